@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(mavmpc VERSION 0.1.0 DESCRIPTION "Model-predictive trajectory tracking for multirotors"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MAVMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MAVMPC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MAVMPC_BUILD_APPS "Build the mavmpc command-line program" ON)
+option(MAVMPC_WERROR "Treat compiler warnings as errors" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+set(MAVMPC_WARNINGS -Wall -Wextra)
+if(MAVMPC_WERROR)
+  list(APPEND MAVMPC_WARNINGS -Werror)
+endif()
+
+# Library: every source under src/ (one folder per part, see DESIGN.md).
+file(GLOB_RECURSE MAVMPC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(mavmpc ${MAVMPC_SOURCES})
+add_library(mavmpc::mavmpc ALIAS mavmpc)
+target_include_directories(mavmpc
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mavmpc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_compile_options(mavmpc PRIVATE ${MAVMPC_WARNINGS})
+set_target_properties(mavmpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(MAVMPC_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+if(MAVMPC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(MAVMPC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# Install and export mavmpc::mavmpc for find_package(mavmpc).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS mavmpc EXPORT mavmpcTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/mavmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavmpc/config)
+install(EXPORT mavmpcTargets NAMESPACE mavmpc::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mavmpc)
+configure_package_config_file(cmake/mavmpcConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/mavmpcConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mavmpc)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mavmpcConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mavmpcConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/mavmpcConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mavmpc)

@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+file(GLOB MAVMPC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(MAVMPC_BENCH_SOURCES)
+  add_executable(mavmpc_bench ${MAVMPC_BENCH_SOURCES})
+  target_link_libraries(mavmpc_bench PRIVATE mavmpc::mavmpc benchmark::benchmark benchmark::benchmark_main)
+  target_compile_options(mavmpc_bench PRIVATE ${MAVMPC_WARNINGS})
+  target_compile_definitions(mavmpc_bench PRIVATE MAVMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

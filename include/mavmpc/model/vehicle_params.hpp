@@ -1,0 +1,97 @@
+#pragma once
+/// \file Vehicle (airframe) parameters: what a vehicle file under config/vehicles/ holds.
+
+#include <string>
+#include <vector>
+
+#include "mavmpc/core/types.hpp"
+
+namespace mavmpc {
+
+/// Rotor layout. "X" puts the body x axis between two arms, "plus" along an arm.
+enum class FrameLayout { kQuadX, kQuadPlus, kHexaX, kHexaPlus };
+const char* to_string(FrameLayout layout);
+
+/// One rotor: where it sits and which way its reaction moment turns the body.
+struct RotorSpec {
+  Vec3 position_m = Vec3::Zero();  ///< rotor hub in the body frame [m]
+  /// +1 or -1: the reaction moment about body z is yaw_moment_sign * k_m * F_i (eq. 2b, where the
+  /// sign is (-1)^(i-1) for rotor i counted from 1 around the frame).
+  double yaw_moment_sign = 1.0;
+};
+
+/// First-order closed-loop attitude response identified on the vehicle (eq. 5, Table 2).
+struct AttitudeLoopModel {
+  double roll_time_constant_s = 0.1901;   ///< tau_phi [s]
+  double pitch_time_constant_s = 0.1721;  ///< tau_theta [s]
+  double roll_gain = 0.91;                ///< k_phi [-]
+  double pitch_gain = 0.96;               ///< k_theta [-]
+};
+
+/// Command limits (the set U of eq. 7 plus the yaw-rate limit).
+struct CommandLimits {
+  double roll_max_rad = kPi / 4;     ///< |phi_cmd| limit [rad] (Table 2: 45 deg)
+  double pitch_max_rad = kPi / 4;    ///< |theta_cmd| limit [rad] (Table 2: 45 deg)
+  double yaw_rate_max_radps = kPi / 2;  ///< |psi_dot_cmd| limit [rad/s]
+  double thrust_min_n = 13.5;        ///< T_cmd,min [N] (Table 2)
+  double thrust_max_n = 40.3;        ///< T_cmd,max [N] (Table 2)
+};
+
+/// Gains of the vehicle's own low-level attitude controller (the autopilot the outer loop talks
+/// to). Attitude error -> desired body rate (P, with a command scale), body-rate error -> angular
+/// acceleration (P + D), times the inertia.
+struct AttitudeControllerGains {
+  double rate_hz = 1000.0;            ///< loop rate [Hz]; a divisor of the simulation rate
+  double roll_p = 6.0;                ///< desired roll rate per rad of roll error [1/s]
+  double pitch_p = 6.5;               ///< desired pitch rate per rad of pitch error [1/s]
+  double roll_command_scale = 0.91;   ///< steady-state roll per commanded roll [-]
+  double pitch_command_scale = 0.96;  ///< steady-state pitch per commanded pitch [-]
+  double rate_p_roll = 25.0;          ///< roll-rate loop gain [1/s]
+  double rate_p_pitch = 25.0;         ///< pitch-rate loop gain [1/s]
+  double rate_p_yaw = 10.0;           ///< yaw-rate loop gain [1/s]
+  double rate_d = 0.0;                ///< rate-loop derivative gain [-] (on measured rate)
+};
+
+/// Everything the simulator and the controllers need to know about one airframe.
+struct VehicleParams {
+  std::string name = "unnamed";
+  double mass_kg = 3.42;                                       ///< m [kg]
+  Mat3 inertia_kgm2 = Vec3(0.0609, 0.0688, 0.129).asDiagonal();  ///< J about the CoG [kg m^2]
+  FrameLayout layout = FrameLayout::kHexaX;
+  double arm_length_m = 0.2895;          ///< hub distance from the CoG [m]
+  std::vector<RotorSpec> rotors;         ///< filled from layout and arm_length_m
+  double thrust_constant = 1.269e-5;     ///< k_n: F_i = k_n n_i^2 [N s^2/rad^2] (eq. 2a)
+  double moment_constant_m = 0.016754;   ///< k_m: M_i = k_m F_i [m] (eq. 2b)
+  double motor_time_constant_s = 0.0182; ///< first-order rotor-speed lag [s]
+  double rotor_speed_min_radps = 100.0;  ///< idle rotor speed [rad/s]
+  double rotor_speed_max_radps = 1047.2; ///< [rad/s]
+  /// k_D of K_drag = diag(k_D, k_D, 0): F_aero = f_T K_drag R^T v_rel, per newton of thrust
+  /// [N/(N m/s) = s/m] (eq. 3b, lumped blade flapping and induced drag).
+  double rotor_drag_coefficient = 0.01;
+  /// Optional quadratic body drag F = -c |v_rel| v_rel [N s^2/m^2]; 0 disables it.
+  double body_drag_coefficient = 0.0;
+  AttitudeLoopModel attitude_model;
+  CommandLimits limits;
+  AttitudeControllerGains attitude_controller;
+
+  /// m g [N].
+  double hover_thrust_n() const { return mass_kg * kGravity; }
+  /// Largest collective thrust the rotors can give [N].
+  double max_rotor_thrust_n() const;
+  /// Throws ConfigError naming the field, its value and the allowed range (where = file name).
+  void validate(const std::string& where = "vehicle") const;
+};
+
+/// Rotor positions and moment signs for a standard layout, numbered counter-clockwise seen from
+/// above starting at the front (first arm at +x for plus, at half the arm spacing for X).
+std::vector<RotorSpec> rotors_for_layout(FrameLayout layout, double arm_length_m);
+
+/// The NEO hexacopter of the paper (Table 2) with NEO-class geometry; equals config/vehicles/neo.yaml.
+VehicleParams neo_hexacopter();
+
+/// Loads and validates a vehicle file. Throws ConfigError naming file, line, key, value, rule.
+VehicleParams load_vehicle_file(const std::string& path);
+/// Same, from YAML text; source names it in errors.
+VehicleParams parse_vehicle_yaml(const std::string& text, const std::string& source);
+
+}  // namespace mavmpc

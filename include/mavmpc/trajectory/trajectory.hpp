@@ -1,0 +1,29 @@
+#pragma once
+/// \file The trajectory interface: a reference that can be sampled at any time.
+
+#include <limits>
+
+#include "mavmpc/trajectory/reference.hpp"
+
+namespace mavmpc {
+
+/// A reference trajectory. sample() is const, allocation-free and never throws, so the outer
+/// loop may call it every tick. After the end the last position and yaw are held with zero
+/// velocity, acceleration and yaw rate.
+class Trajectory {
+ public:
+  virtual ~Trajectory() = default;
+  /// The reference at time t [s] (t < 0 gives the start point).
+  virtual ReferencePoint sample(double t) const = 0;
+  /// Time after which the reference holds still [s]; infinity for endless ones.
+  virtual double duration_s() const { return std::numeric_limits<double>::infinity(); }
+
+  /// Fills out.points[k] = sample(t0 + k out.dt_s) for every point already in out.
+  void sample_horizon(double t0, ReferenceHorizon& out) const {
+    for (std::size_t k = 0; k < out.points.size(); ++k) {
+      out.points[k] = sample(t0 + static_cast<double>(k) * out.dt_s);
+    }
+  }
+};
+
+}  // namespace mavmpc

@@ -1,0 +1,244 @@
+#include "core/yaml_map.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace mavmpc::detail {
+namespace {
+
+std::string line_of(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  if (m.line < 0) return "";
+  return ":" + std::to_string(m.line + 1);
+}
+
+std::string kind_of(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar: return "a scalar '" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Null: return "empty";
+    default: return "undefined";
+  }
+}
+
+}  // namespace
+
+YamlMap::YamlMap(const YAML::Node& node, std::string source, std::string path)
+    : node_(node), source_(std::move(source)), path_(std::move(path)),
+      used_(std::make_shared<std::set<std::string>>()) {
+  if (!node_.IsMap()) {
+    throw ConfigError(source_ + line_of(node_) + ": " +
+                      (path_.empty() ? std::string("document") : "'" + path_ + "'") +
+                      " must be a mapping of keys to values, found " + kind_of(node_));
+  }
+}
+
+YamlMap YamlMap::parse(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
+                      e.msg);
+  }
+  return YamlMap(root, source);
+}
+
+YamlMap YamlMap::load_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse(ss.str(), path);
+}
+
+std::string YamlMap::full_key(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+std::string YamlMap::where(const std::string& key) const {
+  const YAML::Node n = node_[key];
+  return source_ + (n ? line_of(n) : line_of(node_)) + ": '" + full_key(key) + "'";
+}
+
+void YamlMap::fail(const std::string& key, const std::string& message) const {
+  throw ConfigError(where(key) + " " + message);
+}
+
+bool YamlMap::has(const std::string& key) const {
+  const YAML::Node n = node_[key];
+  return n.IsDefined() && !n.IsNull();
+}
+
+std::vector<std::string> YamlMap::keys() const {
+  std::vector<std::string> out;
+  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  return out;
+}
+
+YAML::Node YamlMap::get(const std::string& key) const {
+  used_->insert(key);
+  const YAML::Node n = node_[key];
+  if (!n.IsDefined() || n.IsNull()) {
+    throw ConfigError(source_ + line_of(node_) + ": missing required key '" + full_key(key) + "'");
+  }
+  return n;
+}
+
+double YamlMap::to_number(const std::string& key, const YAML::Node& n) const {
+  if (!n.IsScalar()) fail(key, "must be a number, found " + kind_of(n));
+  const std::string& s = n.Scalar();
+  std::size_t pos = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(s, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != s.size()) fail(key, "= '" + s + "': must be a number");
+  if (!std::isfinite(v)) fail(key, "= '" + s + "': must be finite");
+  return v;
+}
+
+double YamlMap::number(const std::string& key, const Range& range) const {
+  const double v = to_number(key, get(key));
+  if (!range.contains(v)) fail(key, "= " + format_number(v) + ": must be " + range.describe());
+  return v;
+}
+
+double YamlMap::number_or(const std::string& key, double fallback, const Range& range) const {
+  used_->insert(key);
+  return has(key) ? number(key, range) : fallback;
+}
+
+double YamlMap::angle_deg(const std::string& key, const Range& range_deg) const {
+  return number(key, range_deg) * kPi / 180.0;
+}
+
+double YamlMap::angle_deg_or(const std::string& key, double fallback_rad,
+                             const Range& range_deg) const {
+  used_->insert(key);
+  return has(key) ? angle_deg(key, range_deg) : fallback_rad;
+}
+
+int YamlMap::integer(const std::string& key, int min, int max) const {
+  const YAML::Node n = get(key);
+  const double v = to_number(key, n);
+  if (std::floor(v) != v) fail(key, "= " + n.Scalar() + ": must be a whole number");
+  if (v < min || v > max) {
+    fail(key, "= " + n.Scalar() + ": must be in [" + std::to_string(min) + ", " +
+                  std::to_string(max) + "]");
+  }
+  return static_cast<int>(v);
+}
+
+int YamlMap::integer_or(const std::string& key, int fallback, int min, int max) const {
+  used_->insert(key);
+  return has(key) ? integer(key, min, max) : fallback;
+}
+
+bool YamlMap::boolean(const std::string& key) const {
+  const YAML::Node n = get(key);
+  if (n.IsScalar()) {
+    const std::string& s = n.Scalar();
+    if (s == "true" || s == "True" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "False" || s == "no" || s == "off") return false;
+  }
+  fail(key, "must be true or false, found " + kind_of(n));
+}
+
+bool YamlMap::boolean_or(const std::string& key, bool fallback) const {
+  used_->insert(key);
+  return has(key) ? boolean(key) : fallback;
+}
+
+std::string YamlMap::text(const std::string& key) const {
+  const YAML::Node n = get(key);
+  if (!n.IsScalar()) fail(key, "must be text, found " + kind_of(n));
+  return n.Scalar();
+}
+
+std::string YamlMap::text_or(const std::string& key, const std::string& fallback) const {
+  used_->insert(key);
+  return has(key) ? text(key) : fallback;
+}
+
+std::string YamlMap::choice(const std::string& key, const std::vector<std::string>& allowed) const {
+  const std::string v = text(key);
+  for (const auto& a : allowed) {
+    if (a == v) return v;
+  }
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  fail(key, "= '" + v + "': must be one of " + list);
+}
+
+std::string YamlMap::choice_or(const std::string& key, const std::string& fallback,
+                               const std::vector<std::string>& allowed) const {
+  used_->insert(key);
+  return has(key) ? choice(key, allowed) : fallback;
+}
+
+std::vector<double> YamlMap::numbers(const std::string& key, std::size_t min_count,
+                                     std::size_t max_count, const Range& range) const {
+  const YAML::Node n = get(key);
+  if (!n.IsSequence()) fail(key, "must be a list of numbers, found " + kind_of(n));
+  if (n.size() < min_count || n.size() > max_count) {
+    fail(key, "has " + std::to_string(n.size()) + " entries: must have " +
+                  (min_count == max_count ? std::to_string(min_count)
+                                          : std::to_string(min_count) + " to " +
+                                                std::to_string(max_count)));
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const double v = to_number(key, n[i]);
+    if (!range.contains(v)) {
+      fail(key, "[" + std::to_string(i) + "] = " + format_number(v) + ": must be " +
+                    range.describe());
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+Vec3 YamlMap::vec3(const std::string& key, const Range& range) const {
+  const auto v = numbers(key, 3, 3, range);
+  return Vec3(v[0], v[1], v[2]);
+}
+
+Vec3 YamlMap::vec3_or(const std::string& key, const Vec3& fallback, const Range& range) const {
+  used_->insert(key);
+  return has(key) ? vec3(key, range) : fallback;
+}
+
+YamlMap YamlMap::map(const std::string& key) const {
+  return YamlMap(get(key), source_, full_key(key));
+}
+
+std::vector<YamlMap> YamlMap::maps(const std::string& key) const {
+  const YAML::Node n = get(key);
+  if (!n.IsSequence()) fail(key, "must be a list, found " + kind_of(n));
+  std::vector<YamlMap> out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    out.emplace_back(n[i], source_, full_key(key) + "[" + std::to_string(i) + "]");
+  }
+  return out;
+}
+
+YAML::Node YamlMap::raw(const std::string& key) const { return get(key); }
+
+void YamlMap::finish() const {
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.as<std::string>();
+    if (used_->count(k) == 0) {
+      std::string allowed;
+      for (const auto& u : *used_) allowed += (allowed.empty() ? "" : ", ") + u;
+      throw ConfigError(source_ + line_of(kv.first) + ": unknown key '" + full_key(k) +
+                        "'; allowed here: " + allowed);
+    }
+  }
+}
+
+}  // namespace mavmpc::detail

@@ -1,0 +1,76 @@
+#pragma once
+// Private helper for loaders: reads one YAML mapping with strict checking. Every read names the
+// key, so a missing key, a wrong type or an out-of-range value raises a ConfigError that names the
+// source file, the line, the full key path, the value and what is allowed; keys that were never
+// read are reported by finish() as unknown (a typo must not fall back to a default).
+
+#include <yaml-cpp/yaml.h>
+
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "mavmpc/core/config_error.hpp"
+#include "mavmpc/core/types.hpp"
+
+namespace mavmpc::detail {
+
+class YamlMap {
+ public:
+  /// node must be a mapping; source names the file (or "<string>"); path is the key prefix.
+  YamlMap(const YAML::Node& node, std::string source, std::string path = "");
+
+  /// Parses text (throws ConfigError naming source and line on a YAML syntax error).
+  static YamlMap parse(const std::string& text, const std::string& source);
+  /// Reads and parses a file (throws ConfigError if it cannot be read).
+  static YamlMap load_file(const std::string& path);
+
+  bool has(const std::string& key) const;
+  std::vector<std::string> keys() const;
+
+  double number(const std::string& key, const Range& range) const;
+  double number_or(const std::string& key, double fallback, const Range& range) const;
+  /// An angle given in degrees under a key ending in "_deg", returned in radians.
+  double angle_deg(const std::string& key, const Range& range_deg) const;
+  double angle_deg_or(const std::string& key, double fallback_rad, const Range& range_deg) const;
+  int integer(const std::string& key, int min, int max) const;
+  int integer_or(const std::string& key, int fallback, int min, int max) const;
+  bool boolean(const std::string& key) const;
+  bool boolean_or(const std::string& key, bool fallback) const;
+  std::string text(const std::string& key) const;
+  std::string text_or(const std::string& key, const std::string& fallback) const;
+  /// One of the allowed words.
+  std::string choice(const std::string& key, const std::vector<std::string>& allowed) const;
+  std::string choice_or(const std::string& key, const std::string& fallback,
+                        const std::vector<std::string>& allowed) const;
+  std::vector<double> numbers(const std::string& key, std::size_t min_count,
+                              std::size_t max_count, const Range& range) const;
+  Vec3 vec3(const std::string& key, const Range& range) const;
+  Vec3 vec3_or(const std::string& key, const Vec3& fallback, const Range& range) const;
+  YamlMap map(const std::string& key) const;
+  /// A sequence of mappings.
+  std::vector<YamlMap> maps(const std::string& key) const;
+  /// The raw node (marks the key as used); for nodes that may be a scalar or a mapping.
+  YAML::Node raw(const std::string& key) const;
+
+  /// Throws ConfigError naming the first key that was never read, with the keys allowed here.
+  void finish() const;
+
+  const std::string& source() const { return source_; }
+  std::string where(const std::string& key) const;  ///< "file:line: key path"
+  std::string full_key(const std::string& key) const;
+  /// ConfigError with "<file>:<line>: '<key>' ..." prefix.
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+
+ private:
+  YAML::Node get(const std::string& key) const;  // required: throws if missing
+  double to_number(const std::string& key, const YAML::Node& n) const;
+
+  YAML::Node node_;
+  std::string source_;
+  std::string path_;
+  std::shared_ptr<std::set<std::string>> used_;
+};
+
+}  // namespace mavmpc::detail

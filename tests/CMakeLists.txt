@@ -1,0 +1,37 @@
+find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
+# IPOPT is a test-only oracle: the optimal-control tests compare our solvers against it.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+include(GoogleTest)
+
+# One test program per part: tests/<part>/*.cpp -> mavmpc_test_<part>.
+file(GLOB MAVMPC_TEST_PARTS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(part IN LISTS MAVMPC_TEST_PARTS)
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${part} OR part STREQUAL "consumer"
+     OR part STREQUAL "data")
+    continue()
+  endif()
+  file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
+  if(NOT part_sources)
+    continue()
+  endif()
+  add_executable(mavmpc_test_${part} ${part_sources})
+  target_link_libraries(mavmpc_test_${part} PRIVATE mavmpc::mavmpc GTest::gtest GTest::gtest_main
+                                                    GTest::gmock yaml-cpp PkgConfig::IPOPT)
+  target_include_directories(mavmpc_test_${part} PRIVATE ${PROJECT_SOURCE_DIR}/src
+                                                         ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(mavmpc_test_${part} PRIVATE ${MAVMPC_WARNINGS})
+  target_compile_definitions(mavmpc_test_${part} PRIVATE
+    MAVMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MAVMPC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(mavmpc_test_${part} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${part})
+endforeach()
+
+# Install the library into a scratch prefix and build a separate consumer project against it.
+add_test(NAME consumer.find_package
+         COMMAND ${CMAKE_COMMAND}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 600)

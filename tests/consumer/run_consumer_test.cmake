@@ -1,0 +1,17 @@
+# Installs the built library into a scratch prefix, then configures, builds and runs
+# tests/consumer against it. Fails if any step fails.
+set(prefix ${BINARY_DIR}/consumer_test/prefix)
+set(build ${BINARY_DIR}/consumer_test/build)
+file(REMOVE_RECURSE ${BINARY_DIR}/consumer_test)
+function(run)
+  execute_process(COMMAND ${ARGV} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "command failed (${rc}): ${ARGV}\n${out}\n${err}")
+  endif()
+endfunction()
+run(${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${prefix} --component Unspecified)
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${build} -G ${GENERATOR}
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} --build ${build})
+run(${build}/consumer ${prefix}/share/mavmpc/config/vehicles/neo.yaml)
+message(STATUS "consumer project built and ran against the installed mavmpc")

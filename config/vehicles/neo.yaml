@@ -31,11 +31,11 @@ limits:                       # the input set U of eq. (7), Table 2
 
 attitude_controller:          # the vehicle's own low-level controller (simulated autopilot)
   rate_hz: 1000
-  roll_p: 6.0                 # desired rate per rad of attitude error [1/s]
-  pitch_p: 6.5
+  roll_p: 5.45                # desired rate per rad of attitude error [1/s]
+  pitch_p: 6.0
   roll_command_scale: 0.91    # steady-state attitude per commanded attitude
   pitch_command_scale: 0.96
-  rate_p_roll: 25.0           # rate-loop bandwidth [1/s]
-  rate_p_pitch: 25.0
+  rate_p_roll: 30.0           # rate-loop bandwidth [1/s]
+  rate_p_pitch: 30.0
   rate_p_yaw: 10.0
   rate_d: 0.0

@@ -28,11 +28,11 @@ limits:
 
 attitude_controller:
   rate_hz: 1000
-  roll_p: 10.0
-  pitch_p: 10.0
+  roll_p: 8.5
+  pitch_p: 8.5
   roll_command_scale: 1.0
   pitch_command_scale: 1.0
-  rate_p_roll: 35.0
-  rate_p_pitch: 35.0
+  rate_p_roll: 40.0
+  rate_p_pitch: 40.0
   rate_p_yaw: 12.0
   rate_d: 0.0

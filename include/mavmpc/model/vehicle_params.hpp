@@ -42,12 +42,12 @@ struct CommandLimits {
 /// acceleration (P + D), times the inertia.
 struct AttitudeControllerGains {
   double rate_hz = 1000.0;            ///< loop rate [Hz]; a divisor of the simulation rate
-  double roll_p = 6.0;                ///< desired roll rate per rad of roll error [1/s]
-  double pitch_p = 6.5;               ///< desired pitch rate per rad of pitch error [1/s]
+  double roll_p = 5.45;               ///< desired roll rate per rad of roll error [1/s]
+  double pitch_p = 6.0;               ///< desired pitch rate per rad of pitch error [1/s]
   double roll_command_scale = 0.91;   ///< steady-state roll per commanded roll [-]
   double pitch_command_scale = 0.96;  ///< steady-state pitch per commanded pitch [-]
-  double rate_p_roll = 25.0;          ///< roll-rate loop gain [1/s]
-  double rate_p_pitch = 25.0;         ///< pitch-rate loop gain [1/s]
+  double rate_p_roll = 30.0;          ///< roll-rate loop gain [1/s]
+  double rate_p_pitch = 30.0;         ///< pitch-rate loop gain [1/s]
   double rate_p_yaw = 10.0;           ///< yaw-rate loop gain [1/s]
   double rate_d = 0.0;                ///< rate-loop derivative gain [-] (on measured rate)
 };

@@ -1,0 +1,123 @@
+#pragma once
+/// \file The full plant (eq. 1-4): rigid body on SO(3), N_r rotors with first-order motors and
+/// speed limits, rotor drag with the air-relative velocity, wind, and the vehicle's low-level
+/// attitude controller, integrated with fixed-step RK4.
+
+#include <cstdint>
+
+#include "mavmpc/core/types.hpp"
+#include "mavmpc/model/allocation.hpp"
+#include "mavmpc/model/vehicle_params.hpp"
+#include "mavmpc/sim/attitude_controller.hpp"
+#include "mavmpc/sim/plant.hpp"
+#include "mavmpc/sim/sim_settings.hpp"
+#include "mavmpc/sim/wind.hpp"
+
+namespace mavmpc {
+
+/// Full multirotor plant.
+///
+/// State: p, v (world), q = R_IB (unit quaternion, renormalised after every step), omega (body),
+/// rotor speeds n_i. All of them are RK4 state; the rotor-speed commands (from the attitude
+/// controller, or set directly) and the wind are held over each step.
+///
+/// Forces and moments (eq. 2, 3):
+///  - F_i = e_i k_n n_i^2 along body z, e_i the rotor efficiency (1 healthy, 0 lost), eq. (2a);
+///  - torque sum_i r_i x F_i e_z + s_i k_m F_i e_z, eq. (2b), (3d);
+///  - rotor drag -R f_T K_drag R^T v_rel, f_T = sum F_i, v_rel = v - v_wind, eq. (3b);
+///  - optional quadratic body drag -c |v_rel| v_rel (world frame);
+///  - gravity -m g e_z, direct external force (world), gyroscopic -omega x J omega, eq. (3d);
+///  - motors n_dot = (n_cmd - n) / tau_m with n_cmd clamped to [n_min, n_max].
+///
+/// Deterministic: the same vehicle, settings and seed give bit-identical states. step() never
+/// allocates or throws.
+class MultirotorSim : public Plant {
+ public:
+  /// Validates everything (throws ConfigError): settings, wind, vehicle, and that the attitude
+  /// controller rate divides the simulation rate. Starts in hover at the origin (see reset()).
+  MultirotorSim(const VehicleParams& vehicle, const SimSettings& settings = SimSettings{},
+                const WindSettings& wind = WindSettings{}, std::uint64_t seed = 0);
+
+  // Plant interface.
+  /// Attitude command for the low-level controller; switches back to attitude-controller mode
+  /// (after set_rotor_speed_command) and arms the motors.
+  void set_command(const AttitudeCommand& command) override;
+  void step() override;
+  double step_s() const override { return step_s_; }
+  double time_s() const override { return time_s_; }
+  VehicleState state() const override;
+  /// Restarts at `initial` (time taken from initial.time_s): rotor speeds at the hover
+  /// equilibrium (A^+ [m g; 0]), motors armed, attitude-controller mode with a level hover
+  /// command (roll 0, pitch 0, yaw rate 0, thrust m g), wind restarted with the construction
+  /// seed, external force and rotor efficiencies kept.
+  void reset(const VehicleState& initial) override;
+  void set_external_force(const Vec3& force_n) override { external_force_n_ = force_n; }
+
+  /// Bypasses the attitude controller: commands rotor speeds [rad/s] directly (size N_r; clamped
+  /// to [n_min, n_max] by the motors) until the next set_command(). Arms the motors.
+  void set_rotor_speed_command(const RotorVector& rotor_speed_radps);
+  /// Disarmed motors spin down towards zero (n_cmd = 0, below idle) regardless of commands;
+  /// arming again restores the last commanded mode (set_command / set_rotor_speed_command arm).
+  void set_motors_armed(bool armed) { armed_ = armed; }
+  /// Overwrites the current rotor speeds (RK4 state) [rad/s], e.g. zero for a free fall.
+  void set_rotor_speeds(const RotorVector& rotor_speed_radps);
+  /// Rotor-failure hook: efficiency in [0, 1] multiplies rotor i's thrust and moment (1 =
+  /// healthy, 0 = lost). Out-of-range values are clamped; an invalid index is ignored.
+  void set_rotor_efficiency(int rotor_index, double efficiency);
+  /// Hover rotor speeds of this vehicle [rad/s].
+  RotorVector hover_rotor_speeds() const;
+
+  const RotorVector& rotor_speeds() const { return rotor_speed_; }
+  const RotorVector& rotor_speed_commands() const { return rotor_speed_cmd_; }
+  /// Wind velocity held over the last (or next) step, world frame [m/s].
+  Vec3 wind_velocity() const { return wind_.velocity(); }
+  /// True if the attitude controller's last tick saturated the rotors.
+  bool attitude_controller_saturated() const { return saturated_; }
+  /// Rotor-drag force on the body at the current state and wind, world frame [N]:
+  /// -R f_T K_drag R^T v_rel (eq. 3b).
+  Vec3 rotor_drag_force_n() const;
+  /// Number of integration steps since reset.
+  std::int64_t step_count() const { return step_count_; }
+
+  const VehicleParams& vehicle() const { return vehicle_; }
+  const Allocation& allocation() const { return controller_.allocation(); }
+  const AttitudeController& attitude_controller() const { return controller_; }
+
+ private:
+  /// RK4 state (fixed-capacity rotor vector: no heap).
+  struct Body {
+    Vec3 p = Vec3::Zero();
+    Vec3 v = Vec3::Zero();
+    Eigen::Vector4d q = Eigen::Vector4d(1, 0, 0, 0);  // (w, x, y, z)
+    Vec3 w = Vec3::Zero();
+    RotorVector n;
+  };
+  void derivative(const Body& s, const Vec3& wind, Body* d) const;
+  static void axpy(const Body& s, double h, const Body& k, Body* out);
+
+  VehicleParams vehicle_;
+  SimSettings settings_;
+  std::uint64_t seed_;
+  double step_s_;
+  int controller_divisor_;
+  AttitudeController controller_;
+  WindModel wind_;
+  Mat3 inertia_;
+  Mat3 inertia_inv_;
+  RotorVector efficiency_;
+  RotorVector rotor_speed_;
+  RotorVector rotor_speed_cmd_;         // applied to the motors over the step
+  RotorVector direct_rotor_speed_cmd_;  // set_rotor_speed_command()
+  AttitudeCommand command_;
+  bool direct_rotor_mode_ = false;
+  bool armed_ = true;
+  bool saturated_ = false;
+  Vec3 external_force_n_ = Vec3::Zero();
+  Body body_;
+  double time_s_ = 0.0;
+  double start_time_s_ = 0.0;
+  std::int64_t step_count_ = 0;
+  Body k1_, k2_, k3_, k4_, tmp_;
+};
+
+}  // namespace mavmpc

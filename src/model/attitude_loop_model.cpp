@@ -1,0 +1,98 @@
+#include "mavmpc/model/attitude_loop_model.hpp"
+
+#include <cmath>
+
+namespace mavmpc {
+
+namespace {
+
+Mat3 rot_x(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Mat3 r;
+  r << 1, 0, 0, 0, c, -s, 0, s, c;
+  return r;
+}
+Mat3 rot_y(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Mat3 r;
+  r << c, 0, s, 0, 1, 0, -s, 0, c;
+  return r;
+}
+Mat3 rot_z(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Mat3 r;
+  r << c, -s, 0, s, c, 0, 0, 0, 1;
+  return r;
+}
+
+}  // namespace
+
+AttitudeLoopDynamics::AttitudeLoopDynamics(const VehicleParams& vehicle) {
+  parameters_.roll_time_constant_s = vehicle.attitude_model.roll_time_constant_s;
+  parameters_.pitch_time_constant_s = vehicle.attitude_model.pitch_time_constant_s;
+  parameters_.roll_gain = vehicle.attitude_model.roll_gain;
+  parameters_.pitch_gain = vehicle.attitude_model.pitch_gain;
+  parameters_.rotor_drag_coefficient = vehicle.rotor_drag_coefficient;
+}
+
+Mat3 AttitudeLoopDynamics::rotation(double roll_rad, double pitch_rad, double yaw_rad) {
+  return rot_z(yaw_rad) * rot_y(pitch_rad) * rot_x(roll_rad);
+}
+
+AttitudeLoopDynamics::State AttitudeLoopDynamics::derivative(const State& x, const Input& u) const {
+  return derivative(x, u, nullptr, nullptr);
+}
+
+AttitudeLoopDynamics::State AttitudeLoopDynamics::derivative(const State& x, const Input& u,
+                                                             StateJacobian* dfdx,
+                                                             InputJacobian* dfdu) const {
+  const Parameters& p = parameters_;
+  const double phi = x(kRoll), theta = x(kPitch), psi = x(kYaw);
+  const double thrust = u(kThrust);
+  const Mat3 rx = rot_x(phi), ry = rot_y(theta), rz = rot_z(psi);
+  const Mat3 r = rz * ry * rx;
+  const Vec3 kd(p.rotor_drag_coefficient, p.rotor_drag_coefficient, 0.0);
+  const Vec3 v_rel = x.segment<3>(kVelocity) - p.wind_velocity_mps;
+  const Vec3 body_v = r.transpose() * v_rel;
+  const Vec3 e_z = Vec3::UnitZ();
+  // Specific force per unit T: R e_z - R K R^T v_rel (eq. 3b).
+  const Vec3 per_thrust = r.col(2) - r * kd.cwiseProduct(body_v);
+
+  State f;
+  f.segment<3>(kPosition) = x.segment<3>(kVelocity);  // eq. (3a)
+  f.segment<3>(kVelocity) =
+      thrust * per_thrust + p.external_acceleration_mps2 - kGravity * e_z;          // eq. (3b)
+  f(kRoll) = (p.roll_gain * u(kRollCommand) - phi) / p.roll_time_constant_s;        // eq. (5a)
+  f(kPitch) = (p.pitch_gain * u(kPitchCommand) - theta) / p.pitch_time_constant_s;  // eq. (5b)
+  f(kYaw) = p.yaw_rate_radps;                                                       // eq. (5c)
+
+  if (dfdx != nullptr) {
+    StateJacobian& a = *dfdx;
+    a.setZero();
+    a.block<3, 3>(kPosition, kVelocity).setIdentity();
+    // d/dv of -T R K R^T v.
+    a.block<3, 3>(kVelocity, kVelocity) = -thrust * r * kd.asDiagonal() * r.transpose();
+    // d/d(angle) of T (R e_z - R K R^T v_rel) for each Euler angle, with dR from the factors.
+    const Mat3 dr[3] = {rz * ry * skew(Vec3::UnitX()) * rx, rz * skew(Vec3::UnitY()) * ry * rx,
+                        skew(Vec3::UnitZ()) * r};
+    const int cols[3] = {kRoll, kPitch, kYaw};
+    for (int k = 0; k < 3; ++k) {
+      const Mat3& d = dr[k];
+      const Vec3 term =
+          d.col(2) - d * kd.cwiseProduct(body_v) - r * kd.cwiseProduct(d.transpose() * v_rel);
+      a.block<3, 1>(kVelocity, cols[k]) = thrust * term;
+    }
+    a(kRoll, kRoll) = -1.0 / p.roll_time_constant_s;
+    a(kPitch, kPitch) = -1.0 / p.pitch_time_constant_s;
+  }
+  if (dfdu != nullptr) {
+    InputJacobian& b = *dfdu;
+    b.setZero();
+    b.block<3, 1>(kVelocity, kThrust) = per_thrust;
+    b(kRoll, kRollCommand) = p.roll_gain / p.roll_time_constant_s;
+    b(kPitch, kPitchCommand) = p.pitch_gain / p.pitch_time_constant_s;
+  }
+  return f;
+}
+
+}  // namespace mavmpc

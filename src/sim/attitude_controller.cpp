@@ -1,0 +1,135 @@
+#include "mavmpc/sim/attitude_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mavmpc {
+
+namespace {
+
+// Interval [lo, hi] of s such that every lower <= base_i + s dir_i <= upper. Returns false if
+// empty. dir_i == 0 only constrains base_i.
+bool feasible_interval(const RotorVector& base, const RotorVector& dir, double lower, double upper,
+                       double* lo, double* hi) {
+  *lo = -1e300;
+  *hi = 1e300;
+  for (Eigen::Index i = 0; i < base.size(); ++i) {
+    const double d = dir(i);
+    if (std::abs(d) < 1e-300) {
+      if (base(i) < lower || base(i) > upper) return false;
+      continue;
+    }
+    double a = (lower - base(i)) / d;
+    double b = (upper - base(i)) / d;
+    if (a > b) std::swap(a, b);
+    *lo = std::max(*lo, a);
+    *hi = std::min(*hi, b);
+  }
+  return *lo <= *hi;
+}
+
+bool within(const RotorVector& n_sq, double lower, double upper) {
+  return n_sq.minCoeff() >= lower && n_sq.maxCoeff() <= upper;
+}
+
+}  // namespace
+
+AttitudeController::AttitudeController(const VehicleParams& vehicle)
+    : gains_(vehicle.attitude_controller),
+      inertia_(vehicle.inertia_kgm2),
+      mass_kg_(vehicle.mass_kg),
+      allocation_(vehicle),
+      period_s_(1.0 / vehicle.attitude_controller.rate_hz),
+      max_thrust_n_(vehicle.max_rotor_thrust_n()),
+      n_sq_min_(vehicle.rotor_speed_min_radps * vehicle.rotor_speed_min_radps),
+      n_sq_max_(vehicle.rotor_speed_max_radps * vehicle.rotor_speed_max_radps) {}
+
+void AttitudeController::reset() {
+  previous_rate_.setZero();
+  has_previous_rate_ = false;
+  desired_body_rate_.setZero();
+}
+
+bool AttitudeController::update(const AttitudeCommand& command_in, const Quat& attitude,
+                                const Vec3& body_rate_radps, RotorVector* rotor_speed_command) {
+  AttitudeCommand command = command_in;
+  if (!is_finite(command)) {
+    command = AttitudeCommand{};
+    command.thrust_n = mass_kg_ * kGravity;
+  }
+  const EulerAngles e = euler_from_quaternion(attitude);
+  const double roll_rate_des =
+      gains_.roll_p * (gains_.roll_command_scale * command.roll_rad - e.roll_rad);
+  const double pitch_rate_des =
+      gains_.pitch_p * (gains_.pitch_command_scale * command.pitch_rad - e.pitch_rad);
+  const double yaw_rate_des = command.yaw_rate_radps;
+  // ZYX Euler rates -> body rates.
+  const double sp = std::sin(e.roll_rad), cp = std::cos(e.roll_rad);
+  const double st = std::sin(e.pitch_rad), ct = std::cos(e.pitch_rad);
+  desired_body_rate_ =
+      Vec3(roll_rate_des - st * yaw_rate_des, cp * pitch_rate_des + sp * ct * yaw_rate_des,
+           -sp * pitch_rate_des + cp * ct * yaw_rate_des);
+
+  const Vec3 rate_p(gains_.rate_p_roll, gains_.rate_p_pitch, gains_.rate_p_yaw);
+  Vec3 alpha = rate_p.cwiseProduct(desired_body_rate_ - body_rate_radps);
+  if (gains_.rate_d > 0.0 && has_previous_rate_) {
+    alpha -= gains_.rate_d * (body_rate_radps - previous_rate_) / period_s_;
+  }
+  previous_rate_ = body_rate_radps;
+  has_previous_rate_ = true;
+  const Vec3 j_omega = inertia_ * body_rate_radps;
+  const Vec3 torque = inertia_ * alpha + body_rate_radps.cross(j_omega);  // cancels eq. (3d) term
+
+  Wrench w;
+  w(0) = std::clamp(command.thrust_n, 0.0, max_thrust_n_);
+  w.tail<3>() = torque;
+  return allocate(w, rotor_speed_command);
+}
+
+bool AttitudeController::allocate(const Wrench& wrench, RotorVector* rotor_speed_command) const {
+  const InverseAllocationMatrix& inv = allocation_.inverse();
+  const RotorVector thrust_part = inv.col(0) * wrench(0);
+  const RotorVector tilt_part = inv.col(1) * wrench(1) + inv.col(2) * wrench(2);
+  const RotorVector yaw_part = inv.col(3) * wrench(3);
+  RotorVector n_sq = thrust_part + tilt_part + yaw_part;
+  bool saturated = false;
+  if (!within(n_sq, n_sq_min_, n_sq_max_)) {
+    saturated = true;
+    RotorVector base = thrust_part + tilt_part;
+    double lo = 0.0, hi = 0.0;
+    if (within(base, n_sq_min_, n_sq_max_)) {
+      // Reduce the yaw torque first: largest yaw fraction in [0, 1] that fits.
+      feasible_interval(base, yaw_part, n_sq_min_, n_sq_max_, &lo, &hi);
+      n_sq = base + std::clamp(hi, 0.0, 1.0) * yaw_part;
+    } else {
+      // No yaw torque; shift the collective thrust (along the thrust column) so the roll/pitch
+      // torque fits, scaling the torque down if even that is not enough.
+      const RotorVector dir = inv.col(0);
+      double scale = 1.0;
+      if (!feasible_interval(base, dir, n_sq_min_, n_sq_max_, &lo, &hi)) {
+        double good = 0.0, bad = 1.0;  // bisection on the torque scale
+        for (int it = 0; it < 40; ++it) {
+          const double mid = 0.5 * (good + bad);
+          const RotorVector trial = thrust_part + mid * tilt_part;
+          if (feasible_interval(trial, dir, n_sq_min_, n_sq_max_, &lo, &hi)) {
+            good = mid;
+          } else {
+            bad = mid;
+          }
+        }
+        scale = good;
+        base = thrust_part + scale * tilt_part;
+        if (!feasible_interval(base, dir, n_sq_min_, n_sq_max_, &lo, &hi)) lo = hi = 0.0;
+      }
+      const double shift = std::min(std::max(0.0, lo), hi);  // smallest thrust change
+      n_sq = base + shift * dir;
+    }
+  }
+  rotor_speed_command->resize(n_sq.size());
+  for (Eigen::Index i = 0; i < n_sq.size(); ++i) {
+    (*rotor_speed_command)(i) = std::sqrt(std::clamp(n_sq(i), n_sq_min_, n_sq_max_));
+  }
+  return saturated;
+}
+
+}  // namespace mavmpc

@@ -1,0 +1,157 @@
+#include "mavmpc/experiment/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace mavmpc {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void require_same_size(const char* what, std::size_t expected, std::size_t got) {
+  if (expected != got) {
+    throw std::invalid_argument(std::string(what) + ": signal has " + std::to_string(got) +
+                                " samples, time vector has " + std::to_string(expected));
+  }
+}
+
+// Time at which the segment (t0, v0) -> (t1, v1) reaches level (linear interpolation).
+double crossing(double t0, double v0, double t1, double v1, double level) {
+  if (v1 == v0) return t1;
+  return t0 + (level - v0) / (v1 - v0) * (t1 - t0);
+}
+
+}  // namespace
+
+RmseResult rmse(const std::vector<double>& time_s, const std::vector<double>& error_x,
+                const std::vector<double>& error_y, const std::vector<double>& error_z,
+                double t_begin, double t_end) {
+  require_same_size("rmse", time_s.size(), error_x.size());
+  require_same_size("rmse", time_s.size(), error_y.size());
+  require_same_size("rmse", time_s.size(), error_z.size());
+  double sx = 0.0, sy = 0.0, sz = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < time_s.size(); ++k) {
+    if (time_s[k] < t_begin || time_s[k] > t_end) continue;
+    sx += error_x[k] * error_x[k];
+    sy += error_y[k] * error_y[k];
+    sz += error_z[k] * error_z[k];
+    ++n;
+  }
+  RmseResult r;
+  r.samples = n;
+  if (n == 0) {
+    r.x = r.y = r.z = r.xyz = kNaN;
+    return r;
+  }
+  r.x = std::sqrt(sx / n);
+  r.y = std::sqrt(sy / n);
+  r.z = std::sqrt(sz / n);
+  r.xyz = std::sqrt((sx + sy + sz) / n);
+  return r;
+}
+
+double max_error_norm(const std::vector<double>& time_s, const std::vector<double>& error_x,
+                      const std::vector<double>& error_y, const std::vector<double>& error_z,
+                      double t_begin, double t_end) {
+  require_same_size("max_error_norm", time_s.size(), error_x.size());
+  require_same_size("max_error_norm", time_s.size(), error_y.size());
+  require_same_size("max_error_norm", time_s.size(), error_z.size());
+  double best = kNaN;
+  for (std::size_t k = 0; k < time_s.size(); ++k) {
+    if (time_s[k] < t_begin || time_s[k] > t_end) continue;
+    const double e =
+        std::sqrt(error_x[k] * error_x[k] + error_y[k] * error_y[k] + error_z[k] * error_z[k]);
+    if (!(e <= best)) best = e;  // also replaces the initial NaN
+  }
+  return best;
+}
+
+StepMetrics step_metrics(const std::vector<double>& time_s, const std::vector<double>& y,
+                         double step_time_s, double y0, double target, double band_fraction) {
+  require_same_size("step_metrics", time_s.size(), y.size());
+  StepMetrics m;
+  m.rise_time_s = m.overshoot_pct = m.settling_time_s = kNaN;
+  const double step = target - y0;
+  if (!(std::abs(step) > 0.0)) return m;
+
+  // Progress along the step: 0 at y0, 1 at target, for either direction of the step.
+  std::vector<double> t, u;
+  for (std::size_t k = 0; k < time_s.size(); ++k) {
+    if (time_s[k] >= step_time_s) {
+      t.push_back(time_s[k]);
+      u.push_back((y[k] - y0) / step);
+    }
+  }
+  if (t.empty()) return m;
+
+  // Rise: first crossings of 0.1 and 0.9.
+  double t10 = kNaN, t90 = kNaN;
+  for (std::size_t k = 0; k < t.size() && std::isnan(t90); ++k) {
+    const bool first = k == 0;
+    if (std::isnan(t10) && u[k] >= 0.1) {
+      t10 = first ? t[k] : crossing(t[k - 1], u[k - 1], t[k], u[k], 0.1);
+    }
+    if (u[k] >= 0.9) t90 = first ? t[k] : crossing(t[k - 1], u[k - 1], t[k], u[k], 0.9);
+  }
+  m.rose = !std::isnan(t90);
+  if (m.rose) m.rise_time_s = t90 - t10;
+
+  const double peak = *std::max_element(u.begin(), u.end());
+  m.overshoot_pct = 100.0 * std::max(0.0, peak - 1.0);
+
+  // Settling: last sample outside the band, then interpolate where it re-enters.
+  const double band = band_fraction;
+  std::size_t last_out = t.size();
+  for (std::size_t k = t.size(); k-- > 0;) {
+    if (std::abs(u[k] - 1.0) > band) {
+      last_out = k;
+      break;
+    }
+  }
+  if (last_out == t.size()) {
+    m.settled = true;
+    m.settling_time_s = 0.0;
+  } else if (last_out + 1 < t.size()) {
+    m.settled = true;
+    const double e0 = std::abs(u[last_out] - 1.0), e1 = std::abs(u[last_out + 1] - 1.0);
+    m.settling_time_s = crossing(t[last_out], e0, t[last_out + 1], e1, band) - step_time_s;
+  }
+  return m;
+}
+
+double saturation_fraction(const std::vector<bool>& saturated) {
+  if (saturated.empty()) return kNaN;
+  const auto n = std::count(saturated.begin(), saturated.end(), true);
+  return static_cast<double>(n) / static_cast<double>(saturated.size());
+}
+
+double percentile_nearest_rank(const std::vector<double>& sorted, double p) {
+  if (sorted.empty() || !(p >= 0.0 && p <= 100.0)) return kNaN;
+  const double n = static_cast<double>(sorted.size());
+  // The small tolerance keeps e.g. p = 50, n = 10 at rank 5 despite rounding in p / 100 * n.
+  const double rank = std::max(1.0, std::ceil(p / 100.0 * n - 1e-9));
+  return sorted[static_cast<std::size_t>(std::min(rank, n)) - 1];
+}
+
+TimingStats timing_stats(std::vector<double> samples) {
+  TimingStats s;
+  s.count = static_cast<int>(samples.size());
+  if (samples.empty()) {
+    s.mean = s.p50 = s.p99 = s.max = kNaN;
+    return s;
+  }
+  std::sort(samples.begin(), samples.end());
+  double sum = 0.0;
+  for (double v : samples) sum += v;
+  s.mean = sum / static_cast<double>(samples.size());
+  s.p50 = percentile_nearest_rank(samples, 50.0);
+  s.p99 = percentile_nearest_rank(samples, 99.0);
+  s.max = samples.back();
+  return s;
+}
+
+}  // namespace mavmpc

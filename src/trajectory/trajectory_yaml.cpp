@@ -1,0 +1,117 @@
+#include "trajectory/trajectory_yaml.hpp"
+
+#include <limits>
+
+#include "mavmpc/trajectory/circle_trajectory.hpp"
+#include "mavmpc/trajectory/csv_trajectory.hpp"
+#include "mavmpc/trajectory/hover_trajectory.hpp"
+#include "mavmpc/trajectory/lemniscate_trajectory.hpp"
+#include "mavmpc/trajectory/polynomial_trajectory.hpp"
+#include "mavmpc/trajectory/step_trajectory.hpp"
+
+namespace mavmpc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+YawMode read_yaw_mode(const detail::YamlMap& map, const std::vector<std::string>& allowed,
+                      double& yaw_rad) {
+  const std::string mode = map.choice_or("yaw_mode", "fixed", allowed);
+  if (mode == "fixed") {
+    yaw_rad = map.angle_deg_or("yaw_deg", 0.0, Range::any());
+    return YawMode::kFixed;
+  }
+  if (map.has("yaw_deg")) map.fail("yaw_deg", "applies only with yaw_mode: fixed");
+  return mode == "tangent" ? YawMode::kTangent : YawMode::kCenter;
+}
+
+double read_duration(const detail::YamlMap& map) {
+  return map.number_or("duration_s", kInf, Range::positive());
+}
+
+std::unique_ptr<Trajectory> build(const detail::YamlMap& map, const std::string& type,
+                                  const std::string& base_dir) {
+  if (type == "hover") {
+    const Vec3 position = map.vec3("position_m", Range::any());
+    const double yaw = map.angle_deg_or("yaw_deg", 0.0, Range::any());
+    map.finish();
+    return std::make_unique<HoverTrajectory>(position, yaw);
+  }
+  if (type == "step") {
+    const Vec3 start = map.vec3("position_m", Range::any());
+    const double yaw = map.angle_deg_or("yaw_deg", 0.0, Range::any());
+    const Vec3 amplitude = map.vec3("amplitude_m", Range::any());
+    const double step_time = map.number_or("step_time_s", 0.0, Range::non_negative());
+    const double yaw_step = map.angle_deg_or("yaw_step_deg", 0.0, Range::any());
+    map.finish();
+    return std::make_unique<StepTrajectory>(start, yaw, amplitude, step_time, yaw_step);
+  }
+  if (type == "circle") {
+    CircleSettings s;
+    s.center_m = map.vec3("center_m", Range::any());
+    s.radius_m = map.number("radius_m", Range::positive());
+    s.speed_mps = map.number("speed_mps", Range::positive());
+    s.ramp_time_s = map.number_or("ramp_time_s", 0.0, Range::non_negative());
+    s.duration_s = read_duration(map);
+    s.start_angle_rad = map.angle_deg_or("start_angle_deg", 0.0, Range::any());
+    s.clockwise = map.choice_or("direction", "ccw", {"ccw", "cw"}) == "cw";
+    s.yaw_mode = read_yaw_mode(map, {"fixed", "tangent", "center"}, s.yaw_rad);
+    if (!(s.duration_s >= 2.0 * s.ramp_time_s)) {
+      map.fail("duration_s", "= " + format_number(s.duration_s) + ": must be >= 2 * ramp_time_s");
+    }
+    map.finish();
+    return std::make_unique<CircleTrajectory>(s);
+  }
+  if (type == "lemniscate") {
+    LemniscateSettings s;
+    s.shape = map.choice_or("shape", "gerono", {"gerono", "bernoulli"}) == "bernoulli"
+                  ? LemniscateShape::kBernoulli
+                  : LemniscateShape::kGerono;
+    s.center_m = map.vec3("center_m", Range::any());
+    s.size_m = map.number("size_m", Range::positive());
+    s.speed_mps = map.number("speed_mps", Range::positive());
+    s.ramp_time_s = map.number_or("ramp_time_s", 0.0, Range::non_negative());
+    s.duration_s = read_duration(map);
+    s.yaw_mode = read_yaw_mode(map, {"fixed", "tangent"}, s.yaw_rad);
+    if (!(s.duration_s >= 2.0 * s.ramp_time_s)) {
+      map.fail("duration_s", "= " + format_number(s.duration_s) + ": must be >= 2 * ramp_time_s");
+    }
+    map.finish();
+    return std::make_unique<LemniscateTrajectory>(s);
+  }
+  if (type == "csv") {
+    const std::string file = map.text("file");
+    const bool absolute = !file.empty() && file[0] == '/';
+    const std::string path = (absolute || base_dir.empty()) ? file : base_dir + "/" + file;
+    map.finish();  // before reading the file, so a typo is reported first
+    return std::make_unique<CsvTrajectory>(path);
+  }
+  // polynomial
+  std::vector<Waypoint> waypoints;
+  for (const detail::YamlMap& w : map.maps("waypoints")) {
+    Waypoint wp;
+    wp.position_m = w.vec3("position_m", Range::any());
+    if (w.has("yaw_deg")) wp.yaw_rad = w.angle_deg("yaw_deg", Range::any());
+    w.finish();
+    waypoints.push_back(wp);
+  }
+  if (waypoints.size() < 2) map.fail("waypoints", "needs at least 2 waypoints");
+  const std::vector<double> times =
+      map.numbers("segment_times_s", waypoints.size() - 1, waypoints.size() - 1, Range::positive());
+  const PolynomialOrder order = map.choice_or("order", "snap", {"snap", "jerk"}) == "jerk"
+                                    ? PolynomialOrder::kMinimumJerk
+                                    : PolynomialOrder::kMinimumSnap;
+  map.finish();
+  return std::make_unique<PolynomialTrajectory>(waypoints, times, order);
+}
+
+}  // namespace
+
+std::unique_ptr<Trajectory> trajectory_from_yaml(const detail::YamlMap& map,
+                                                 const std::string& base_dir) {
+  const std::string type =
+      map.choice("type", {"hover", "step", "circle", "lemniscate", "csv", "polynomial"});
+  return build(map, type, base_dir);  // each branch calls map.finish(): unknown keys are errors
+}
+
+}  // namespace mavmpc

@@ -1,0 +1,140 @@
+#pragma once
+/// \file Linear model predictive controller of paper §4 on the project's own box-QP solver.
+///
+/// Each update solves eq. (7) for the hover model (eq. 8, see model/linear_model.hpp) with the
+/// disturbance held constant over the horizon, in condensed form: the inputs U = (u_0..u_N-1)
+/// are the only variables and the input boxes U of eq. (7) the only constraints, so the Hessian
+/// is constant and factorised once at construction; each tick builds the gradient by a backward
+/// recursion and warm-starts the active-set solver from the previous tick's working set.
+
+#include <Eigen/Core>
+#include <string>
+
+#include "mavmpc/control/controller.hpp"
+#include "mavmpc/control/yaw_controller.hpp"
+#include "mavmpc/model/linear_model.hpp"
+#include "mavmpc/model/vehicle_params.hpp"
+#include "mavmpc/qp/box_qp.hpp"
+
+namespace mavmpc {
+
+/// Settings of the linear MPC. Flat, with units; validate() names the offending field.
+///
+/// Default weights follow the open-source release of the paper's controller (mav_control_rw
+/// linear MPC: positions 40/40/60, velocities 20/20/25, attitude 20/20, commands 35/35/2) with the
+/// command weights lowered to 25/25/1 for a quicker response. On the hover model a 10 m step in x
+/// (NEO, N = 20, dt = 0.1 s) then rises to 90 % in 2.5 s and settles to 2 % in 3.6 s without
+/// overshoot, with pitch and thrust on their limits for the first second: the position weight
+/// is large enough that the limits, not the weights, shape large manoeuvres, while velocity and
+/// attitude weights keep the response damped (tests/control/test_lmpc.cpp checks < 5 % overshoot).
+struct LinearMpcSettings {
+  int horizon_steps = 20;  ///< N, prediction steps [-], in [1, 200]
+  double dt_s = 0.1;       ///< prediction step [s], in (0, 1]; the controller may run faster
+  Vec3 q_position = Vec3(40.0, 40.0, 60.0);                  ///< Q_x diagonal on p [1/m^2], >= 0
+  Vec3 q_velocity = Vec3(20.0, 20.0, 25.0);                  ///< Q_x diagonal on v [s^2/m^2], >= 0
+  Eigen::Vector2d q_attitude = Eigen::Vector2d(20.0, 20.0);  ///< Q_x on phi_I, theta_I [1/rad^2]
+  /// R_u diagonal on (phi_cmd, theta_cmd, T_cmd) [1/rad^2, 1/rad^2, s^4/m^2], > 0.
+  Vec3 r_command = Vec3(25.0, 25.0, 1.0);
+  /// Optional weight on u_k - u_k-1 (per prediction step, u_-1 = last applied input), >= 0.
+  Vec3 r_delta_command = Vec3(0.0, 0.0, 0.0);
+  double yaw_gain_per_s = 2.0;  ///< P gain of the yaw-rate law [1/s], in [0, 100]
+  int qp_max_iterations = 100;  ///< cap on active-set iterations per update [-], in [0, 10000]
+  double qp_tolerance = 1e-10;  ///< relative multiplier-sign tolerance of the QP [-], in (0, 1e-3]
+
+  /// Throws ConfigError "<where>: '<field>' = <value>: must be <range>".
+  void validate(const std::string& where = "lmpc") const;
+};
+
+/// Linear MPC for trajectory tracking (paper §4).
+class LinearMpc final : public Controller {
+ public:
+  using InputStageMatrix = Eigen::Matrix<double, kHoverInputSize, kHoverStateSize>;
+  using StateTrajectory = Eigen::Matrix<double, kHoverStateSize, Eigen::Dynamic>;
+  using InputTrajectory = Eigen::Matrix<double, kHoverInputSize, Eigen::Dynamic>;
+
+  /// Discretises the model, solves the DARE for P and the LQR gain, condenses and factorises the
+  /// Hessian and allocates every buffer. Throws ConfigError on invalid settings or vehicle.
+  LinearMpc(const VehicleParams& vehicle, const LinearMpcSettings& settings);
+
+  std::string name() const override { return "lmpc"; }
+  int horizon_steps() const override { return n_; }
+  double horizon_dt_s() const override { return settings_.dt_s; }
+  /// One tick: needs input.reference with at least N + 1 points at dt_s. Never allocates.
+  ControllerOutput update(const ControllerInput& input) noexcept override;
+  void reset() noexcept override;
+
+  // ---- inspection (tests, logging) ----
+  const LinearMpcSettings& settings() const { return settings_; }
+  const HoverModel& model() const { return model_; }
+  const HoverStateMatrix& state_weight() const { return q_; }  ///< Q_x
+  const Eigen::Matrix3d& input_weight() const { return r_; }   ///< R_u
+  const Eigen::Matrix3d& input_rate_weight() const { return r_delta_; }
+  const HoverStateMatrix& terminal_weight() const { return p_; }  ///< P from the DARE
+  const InputStageMatrix& lqr_gain() const { return k_; }         ///< K of the fallback
+  const Eigen::MatrixXd& condensed_hessian() const { return h_; }
+  /// Gradient of the condensed QP of the last update (1/2 U'HU + g'U).
+  const Eigen::VectorXd& condensed_gradient() const { return g_; }
+  const Eigen::VectorXd& input_lower_bounds() const { return lb_; }  ///< 3N, heading-free
+  const Eigen::VectorXd& input_upper_bounds() const { return ub_; }
+  /// U of the last successful QP solve: u_k = U.segment<3>(3k), heading-free, T_cmd in m/s^2.
+  const Eigen::VectorXd& planned_inputs() const { return qp_.solution(); }
+  /// x_ref,k, k = 0..N, of the last update.
+  const StateTrajectory& state_reference() const { return x_ref_; }
+  /// u_ref,k, k = 0..N-1, of the last update (eq. 10 minus the disturbance).
+  const InputTrajectory& input_reference() const { return u_ref_; }
+  /// x_0 of the last update (heading-free attitude).
+  const HoverStateVector& initial_state() const { return x0_; }
+  /// u_-1 used by the input-rate weight in the last update.
+  const HoverInputVector& previous_input() const { return u_prev_used_; }
+  const HoverInputVector& applied_input() const { return u_applied_; }  ///< heading-free u_0
+  const BoxQpSolver& qp() const { return qp_; }
+  QpStatus last_qp_status() const { return last_qp_status_; }
+
+  /// Test hook: while set, every update treats the QP as failed (kNumericalFailure) so that the
+  /// LQR fallback path runs exactly as on a real failure.
+  void force_qp_failure_for_testing(bool on) noexcept { force_qp_failure_ = on; }
+
+ private:
+  void fill_references(const ReferenceHorizon& ref, const Vec3& force_n) noexcept;
+  void build_gradient(const Vec3& force_n, const HoverInputVector& u_prev) noexcept;
+  HoverInputVector lqr_input() const noexcept;
+  HoverInputVector clamp_input(const HoverInputVector& u, bool* clamped) const noexcept;
+  void compose_command(const HoverInputVector& u, double roll, double pitch, double yaw,
+                       const ReferencePoint& ref_now, ControllerOutput* out) const noexcept;
+  void safe_hover_command(ControllerOutput* out) const noexcept;
+
+  // Problem (immutable after construction).
+  VehicleParams vehicle_;
+  LinearMpcSettings settings_;
+  int n_;
+  HoverModel model_;
+  HoverStateMatrix q_;
+  Eigen::Matrix3d r_;
+  Eigen::Matrix3d r_delta_;
+  HoverStateMatrix p_;
+  InputStageMatrix k_;
+  Eigen::MatrixXd h_;
+  HoverInputVector u_min_;
+  HoverInputVector u_max_;
+  Eigen::VectorXd lb_;
+  Eigen::VectorXd ub_;
+  YawController yaw_;
+
+  // Workspace (mutable, reused every tick).
+  BoxQpSolver qp_;
+  Eigen::VectorXd g_;
+  StateTrajectory x_ref_;
+  InputTrajectory u_ref_;
+  StateTrajectory err_;  // free-response error x_bar_k - x_ref_k
+  HoverStateVector x0_ = HoverStateVector::Zero();
+  HoverInputVector u_prev_ = HoverInputVector::Zero();
+  HoverInputVector u_prev_used_ = HoverInputVector::Zero();
+  HoverInputVector u_applied_ = HoverInputVector::Zero();
+  bool have_prev_input_ = false;
+  bool have_warm_start_ = false;
+  double warm_start_time_s_ = 0.0;
+  QpStatus last_qp_status_ = QpStatus::kNumericalFailure;
+  bool force_qp_failure_ = false;
+};
+
+}  // namespace mavmpc

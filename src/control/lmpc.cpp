@@ -1,0 +1,383 @@
+#include "mavmpc/control/lmpc.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "mavmpc/core/config_error.hpp"
+
+namespace mavmpc {
+namespace {
+
+using namespace hover_index;
+
+const LinearMpcSettings& validated(const LinearMpcSettings& s) {
+  s.validate();
+  return s;
+}
+
+BoxQpSettings qp_settings(const LinearMpcSettings& s) {
+  BoxQpSettings q;
+  q.max_iterations = s.qp_max_iterations;
+  q.tolerance = s.qp_tolerance;
+  return q;
+}
+
+YawControllerSettings yaw_settings(const LinearMpcSettings& s, const VehicleParams& v) {
+  YawControllerSettings y;
+  y.gain_per_s = s.yaw_gain_per_s;
+  y.rate_limit_radps = v.limits.yaw_rate_max_radps;
+  return y;
+}
+
+bool finite_point(const ReferencePoint& p) {
+  return p.position_m.allFinite() && p.velocity_mps.allFinite() &&
+         p.acceleration_mps2.allFinite() && std::isfinite(p.yaw_rad) &&
+         std::isfinite(p.yaw_rate_radps);
+}
+
+void check_vehicle(const VehicleParams& v) {
+  const std::string w = "lmpc vehicle";
+  require_in_range(w, "mass_kg", v.mass_kg, Range::positive());
+  require_in_range(w, "attitude_model.roll_gain", v.attitude_model.roll_gain, Range::positive());
+  require_in_range(w, "attitude_model.pitch_gain", v.attitude_model.pitch_gain, Range::positive());
+  require_in_range(w, "limits.roll_max_rad", v.limits.roll_max_rad, Range::open_closed(0, 1.5));
+  require_in_range(w, "limits.pitch_max_rad", v.limits.pitch_max_rad, Range::open_closed(0, 1.5));
+  require_in_range(w, "limits.yaw_rate_max_radps", v.limits.yaw_rate_max_radps, Range::positive());
+  // The hover thrust must lie strictly inside the thrust box, or hovering is infeasible.
+  const double hover = v.mass_kg * kGravity;
+  require_in_range(w, "limits.thrust_min_n", v.limits.thrust_min_n, Range{0.0, hover, true, false});
+  require_in_range(w, "limits.thrust_max_n", v.limits.thrust_max_n,
+                   Range{hover, 1e300, false, true});
+}
+
+}  // namespace
+
+void LinearMpcSettings::validate(const std::string& where) const {
+  require_in_range(where, "horizon_steps", horizon_steps, Range::closed(1, 200));
+  require_in_range(where, "dt_s", dt_s, Range::open_closed(0.0, 1.0));
+  const char* axes3[] = {"[0]", "[1]", "[2]"};
+  for (int i = 0; i < 3; ++i) {
+    require_in_range(where, std::string("q_position") + axes3[i], q_position[i],
+                     Range::non_negative());
+    require_in_range(where, std::string("q_velocity") + axes3[i], q_velocity[i],
+                     Range::non_negative());
+    require_in_range(where, std::string("r_command") + axes3[i], r_command[i], Range::positive());
+    require_in_range(where, std::string("r_delta_command") + axes3[i], r_delta_command[i],
+                     Range::non_negative());
+  }
+  for (int i = 0; i < 2; ++i) {
+    require_in_range(where, std::string("q_attitude") + axes3[i], q_attitude[i],
+                     Range::non_negative());
+  }
+  require_in_range(where, "yaw_gain_per_s", yaw_gain_per_s, Range::closed(0.0, 100.0));
+  require_in_range(where, "qp_max_iterations", qp_max_iterations, Range::closed(0, 10000));
+  require_in_range(where, "qp_tolerance", qp_tolerance, Range::open_closed(0.0, 1e-3));
+}
+
+LinearMpc::LinearMpc(const VehicleParams& vehicle, const LinearMpcSettings& settings)
+    : vehicle_(vehicle),
+      settings_(validated(settings)),
+      n_(settings.horizon_steps),
+      model_(discretize_zoh(hover_model_continuous(vehicle), settings.dt_s)),
+      yaw_(yaw_settings(settings, vehicle)),
+      qp_(kHoverInputSize * settings.horizon_steps, qp_settings(settings)) {
+  check_vehicle(vehicle_);
+  constexpr int nx = kHoverStateSize;
+  constexpr int nu = kHoverInputSize;
+  const int nv = nu * n_;
+
+  q_.setZero();
+  q_.diagonal() << settings_.q_position, settings_.q_velocity, settings_.q_attitude;
+  r_ = settings_.r_command.asDiagonal();
+  r_delta_ = settings_.r_delta_command.asDiagonal();
+
+  // Terminal weight: infinite-horizon cost of the unconstrained LQR (DARE).
+  const DareResult dare = solve_dare(model_.a, model_.b, q_, r_);
+  if (!dare.converged || !(dare.residual < 1e-8)) {
+    throw ConfigError(
+        "lmpc: the Riccati equation has no stabilising solution for these weights "
+        "(DARE residual " +
+        format_number(dare.residual) + ")");
+  }
+  p_ = dare.p;
+  k_ = dare.k;
+
+  // Condensing: x_{k+1} = A^{k+1} x0 + sum_j A^{k-j} B u_j + ..., H = G'QG + R + D'R_delta D.
+  Eigen::MatrixXd gamma = Eigen::MatrixXd::Zero(nx * n_, nv);
+  HoverInputMatrix akb = model_.b;  // A^i B
+  for (int i = 0; i < n_; ++i) {
+    for (int j = 0; j + i < n_; ++j) gamma.block<nx, nu>(nx * (j + i), nu * j) = akb;
+    akb = model_.a * akb;
+  }
+  Eigen::MatrixXd qbar = Eigen::MatrixXd::Zero(nx * n_, nx * n_);
+  for (int k = 0; k < n_; ++k) qbar.block<nx, nx>(nx * k, nx * k) = (k + 1 < n_) ? q_ : p_;
+  h_ = gamma.transpose() * qbar * gamma;
+  for (int k = 0; k < n_; ++k) {
+    h_.block<nu, nu>(nu * k, nu * k) += r_;
+    // Input-rate weight: sum_k |u_k - u_{k-1}|^2, u_{-1} fixed (enters the gradient only).
+    h_.block<nu, nu>(nu * k, nu * k) += r_delta_;
+    if (k + 1 < n_) {
+      h_.block<nu, nu>(nu * k, nu * k) += r_delta_;
+      h_.block<nu, nu>(nu * k, nu * (k + 1)) -= r_delta_;
+      h_.block<nu, nu>(nu * (k + 1), nu * k) -= r_delta_;
+    }
+  }
+  h_ = 0.5 * (h_ + h_.transpose()).eval();
+  if (!qp_.set_hessian(h_)) {
+    throw ConfigError("lmpc: condensed Hessian is not positive definite (check r_command)");
+  }
+
+  // eq. (7) input set U in the heading-free frame; thrust as mass-normalised deviation.
+  const double m = vehicle_.mass_kg;
+  u_min_ << -vehicle_.limits.roll_max_rad, -vehicle_.limits.pitch_max_rad,
+      vehicle_.limits.thrust_min_n / m - kGravity;
+  u_max_ << vehicle_.limits.roll_max_rad, vehicle_.limits.pitch_max_rad,
+      vehicle_.limits.thrust_max_n / m - kGravity;
+  lb_.resize(nv);
+  ub_.resize(nv);
+  for (int k = 0; k < n_; ++k) {
+    lb_.segment<nu>(nu * k) = u_min_;
+    ub_.segment<nu>(nu * k) = u_max_;
+  }
+
+  g_ = Eigen::VectorXd::Zero(nv);
+  x_ref_ = StateTrajectory::Zero(nx, n_ + 1);
+  u_ref_ = InputTrajectory::Zero(nu, n_);
+  err_ = StateTrajectory::Zero(nx, n_ + 1);
+  reset();
+}
+
+void LinearMpc::reset() noexcept {
+  qp_.reset_warm_start();
+  have_warm_start_ = false;
+  have_prev_input_ = false;
+  warm_start_time_s_ = 0.0;
+  u_prev_.setZero();
+}
+
+void LinearMpc::fill_references(const ReferenceHorizon& ref, const Vec3& force_n) noexcept {
+  // eq. (10) in the heading-free frame (the model's frame) plus the drag and disturbance terms of
+  // eq. (8), so (x_ref, u_ref) is an equilibrium of the prediction model and tracking is offset
+  // free for a correct F_ext estimate.
+  const double g = kGravity;
+  const double drag = vehicle_.rotor_drag_coefficient * g;
+  const Vec3 d = force_n / vehicle_.mass_kg;
+  const auto& att = vehicle_.attitude_model;
+  for (int k = 0; k <= n_; ++k) {
+    const ReferencePoint& pt = ref.points[static_cast<std::size_t>(k)];
+    const Vec3 acc = pt.acceleration_mps2 +
+                     Vec3(drag * pt.velocity_mps.x(), drag * pt.velocity_mps.y(), 0.0) - d;
+    const double theta_i = acc.x() / g;
+    const double phi_i = -acc.y() / g;
+    auto x = x_ref_.col(k);
+    x.segment<3>(kPx) = pt.position_m;
+    x.segment<3>(kVx) = pt.velocity_mps;
+    x(kRoll) = phi_i;
+    x(kPitch) = theta_i;
+    if (k < n_) {
+      // Attitude-loop steady state of eq. (5): phi = k_phi phi_cmd.
+      u_ref_(kRollCmd, k) = phi_i / att.roll_gain;
+      u_ref_(kPitchCmd, k) = theta_i / att.pitch_gain;
+      u_ref_(kThrust, k) = acc.z();
+    }
+  }
+}
+
+void LinearMpc::build_gradient(const Vec3& force_n, const HoverInputVector& u_prev) noexcept {
+  constexpr int nu = kHoverInputSize;
+  // Free response (U = 0) with the constant disturbance, then the adjoint recursion
+  // s_N = P e_N, s_k = Q e_k + A' s_{k+1}: g_k = B' s_{k+1} - R u_ref,k  (= Gamma' Qbar e - R
+  // U_ref).
+  const HoverStateVector dist = model_.b_d * force_n;
+  HoverStateVector xb = x0_;
+  HoverStateVector tmp;
+  for (int k = 1; k <= n_; ++k) {
+    tmp.noalias() = model_.a * xb;
+    xb = tmp + dist;
+    err_.col(k) = xb - x_ref_.col(k);
+  }
+  HoverStateVector s;
+  s.noalias() = p_ * err_.col(n_);
+  HoverInputVector gk;
+  for (int k = n_; k >= 1; --k) {
+    gk.noalias() = model_.b.transpose() * s;
+    gk.noalias() -= r_ * u_ref_.col(k - 1);
+    g_.segment<nu>(nu * (k - 1)) = gk;
+    if (k > 1) {
+      tmp.noalias() = model_.a.transpose() * s;
+      s = tmp;
+      s.noalias() += q_ * err_.col(k - 1);
+    }
+  }
+  g_.segment<nu>(0).noalias() -= r_delta_ * u_prev;
+}
+
+HoverInputVector LinearMpc::lqr_input() const noexcept {
+  HoverInputVector u = u_ref_.col(0);
+  u.noalias() -= k_ * (x0_ - x_ref_.col(0));
+  return u;
+}
+
+HoverInputVector LinearMpc::clamp_input(const HoverInputVector& u, bool* clamped) const noexcept {
+  HoverInputVector c = u.cwiseMax(u_min_).cwiseMin(u_max_);
+  if (clamped != nullptr) *clamped = (c.array() != u.array()).any();
+  return c;
+}
+
+void LinearMpc::compose_command(const HoverInputVector& u, double roll, double pitch, double yaw,
+                                const ReferencePoint& ref_now,
+                                ControllerOutput* out) const noexcept {
+  const auto& lim = vehicle_.limits;
+  bool saturated = false;
+  auto clamp = [&saturated](double v, double lo, double hi) {
+    const double c = std::clamp(v, lo, hi);
+    if (c != v) saturated = true;
+    return c;
+  };
+  // eq. (6): heading-free attitude command into the body frame.
+  const double cy = std::cos(yaw);
+  const double sy = std::sin(yaw);
+  const double roll_cmd = cy * u(kRollCmd) + sy * u(kPitchCmd);
+  const double pitch_cmd = -sy * u(kRollCmd) + cy * u(kPitchCmd);
+  out->command.roll_rad = clamp(roll_cmd, -lim.roll_max_rad, lim.roll_max_rad);
+  out->command.pitch_rad = clamp(pitch_cmd, -lim.pitch_max_rad, lim.pitch_max_rad);
+  // eq. (9): thrust compensation with the measured attitude, whose angles are limited to the
+  // command limits so the division stays well conditioned; then newtons and the thrust box.
+  const double r = std::clamp(roll, -lim.roll_max_rad, lim.roll_max_rad);
+  const double p = std::clamp(pitch, -lim.pitch_max_rad, lim.pitch_max_rad);
+  const double thrust = vehicle_.mass_kg * (u(kThrust) + kGravity) / (std::cos(r) * std::cos(p));
+  out->command.thrust_n = clamp(thrust, lim.thrust_min_n, lim.thrust_max_n);
+  bool yaw_sat = false;
+  out->command.yaw_rate_radps =
+      yaw_.command(yaw, ref_now.yaw_rad, ref_now.yaw_rate_radps, &yaw_sat);
+  out->saturated = out->saturated || saturated || yaw_sat;
+}
+
+void LinearMpc::safe_hover_command(ControllerOutput* out) const noexcept {
+  const auto& lim = vehicle_.limits;
+  out->command.roll_rad = 0.0;
+  out->command.pitch_rad = 0.0;
+  out->command.yaw_rate_radps = 0.0;
+  out->command.thrust_n =
+      std::clamp(vehicle_.mass_kg * kGravity, lim.thrust_min_n, lim.thrust_max_n);
+}
+
+ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
+  using Clock = std::chrono::steady_clock;
+  const auto t_start = Clock::now();
+  ControllerOutput out;
+  auto stamp = [&out, t_start]() {
+    const double us = std::chrono::duration<double, std::micro>(Clock::now() - t_start).count();
+    out.info.solve_time_us = us;
+    out.info.feedback_time_us = us;
+  };
+
+  const ReferenceHorizon* ref = input.reference;
+  const bool state_ok = is_finite(input.state);
+  const bool ref_shape_ok = ref != nullptr && ref->steps() >= n_;
+  const bool ref_now_ok = ref_shape_ok && finite_point(ref->now());
+  if (!state_ok || !ref_now_ok) {
+    // Nothing trustworthy to feed back on: level attitude at hover thrust.
+    out.status = ControllerStatus::kInvalidInput;
+    safe_hover_command(&out);
+    reset();
+    stamp();
+    return out;
+  }
+  bool ref_ok = true;
+  for (int k = 0; k <= n_; ++k)
+    ref_ok = ref_ok && finite_point(ref->points[static_cast<std::size_t>(k)]);
+  const bool force_ok = input.external_force_n.allFinite();
+  const Vec3 force = force_ok ? input.external_force_n : Vec3::Zero();
+
+  const EulerAngles e = euler_from_quaternion(input.state.attitude);
+  const double cy = std::cos(e.yaw_rad);
+  const double sy = std::sin(e.yaw_rad);
+  // Inverse of eq. (6): body roll/pitch to the heading-free frame.
+  x0_.segment<3>(kPx) = input.state.position_m;
+  x0_.segment<3>(kVx) = input.state.velocity_mps;
+  x0_(kRoll) = cy * e.roll_rad - sy * e.pitch_rad;
+  x0_(kPitch) = sy * e.roll_rad + cy * e.pitch_rad;
+
+  if (!ref_ok || !force_ok) {
+    // Reference beyond now or the force estimate is bad: LQR about the current reference point
+    // (horizon of one point), without the disturbance if that is the bad part.
+    const double drag = vehicle_.rotor_drag_coefficient * kGravity;
+    const ReferencePoint& pt = ref->now();
+    const Vec3 acc = pt.acceleration_mps2 +
+                     Vec3(drag * pt.velocity_mps.x(), drag * pt.velocity_mps.y(), 0.0) -
+                     force / vehicle_.mass_kg;
+    x_ref_.col(0) << pt.position_m, pt.velocity_mps, -acc.y() / kGravity, acc.x() / kGravity;
+    u_ref_.col(0) << x_ref_(kRoll, 0) / vehicle_.attitude_model.roll_gain,
+        x_ref_(kPitch, 0) / vehicle_.attitude_model.pitch_gain, acc.z();
+    bool clamped = false;
+    u_applied_ = clamp_input(lqr_input(), &clamped);
+    out.saturated = clamped;
+    out.status = ControllerStatus::kInvalidInput;
+    compose_command(u_applied_, e.roll_rad, e.pitch_rad, e.yaw_rad, pt, &out);
+    u_prev_ = u_applied_;
+    have_prev_input_ = true;
+    qp_.reset_warm_start();
+    have_warm_start_ = false;
+    stamp();
+    return out;
+  }
+
+  fill_references(*ref, force);
+  u_prev_used_ = have_prev_input_ ? u_prev_ : HoverInputVector(u_ref_.col(0));
+  build_gradient(force, u_prev_used_);
+
+  // Warm start: shift the previous working set by the whole prediction steps elapsed since it
+  // was computed (the controller runs faster than the prediction step).
+  const double t = input.state.time_s;
+  bool warm = have_warm_start_;
+  if (warm) {
+    const double elapsed = t - warm_start_time_s_;
+    if (!(elapsed > -0.5 * settings_.dt_s) || !std::isfinite(elapsed)) {
+      warm = false;
+    } else {
+      const int steps = static_cast<int>(std::floor(elapsed / settings_.dt_s + 0.5));
+      if (steps > 0) {
+        qp_.shift_warm_start(kHoverInputSize, std::min(steps, n_));
+        warm_start_time_s_ += steps * settings_.dt_s;
+      }
+    }
+  }
+  if (!warm) warm_start_time_s_ = t;
+
+  QpStatus status = qp_.solve(g_, lb_, ub_, warm);
+  if (force_qp_failure_) status = QpStatus::kNumericalFailure;
+  last_qp_status_ = status;
+  out.info.iterations = qp_.info().iterations;
+  out.info.kkt_residual = qp_.info().kkt_residual;
+
+  const HoverInputVector u0 = qp_.solution().head<kHoverInputSize>();
+  const bool usable = (status == QpStatus::kOptimal || status == QpStatus::kIterationLimit) &&
+                      qp_.solution().allFinite();
+  if (usable) {
+    u_applied_ = u0;
+    out.status =
+        status == QpStatus::kOptimal ? ControllerStatus::kOk : ControllerStatus::kIterationLimit;
+    const auto& ws = qp_.working_set();
+    for (int i = 0; i < kHoverInputSize; ++i) {
+      if (ws[static_cast<std::size_t>(i)] != BoundState::kFree) out.saturated = true;
+    }
+    have_warm_start_ = true;
+  } else {
+    // LQR law with the same weights (u = u_ref - K (x - x_ref)), clamped to U.
+    bool clamped = false;
+    u_applied_ = clamp_input(lqr_input(), &clamped);
+    out.saturated = clamped;
+    out.status = ControllerStatus::kSolverFailed;
+    qp_.reset_warm_start();
+    have_warm_start_ = false;
+  }
+  u_prev_ = u_applied_;
+  have_prev_input_ = true;
+  compose_command(u_applied_, e.roll_rad, e.pitch_rad, e.yaw_rad, ref->now(), &out);
+  stamp();
+  return out;
+}
+
+}  // namespace mavmpc

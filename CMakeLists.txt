@@ -17,6 +17,7 @@ option(MAVMPC_WERROR "Treat compiler warnings as errors" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 set(MAVMPC_WARNINGS -Wall -Wextra)
 if(MAVMPC_WERROR)
@@ -30,7 +31,7 @@ add_library(mavmpc::mavmpc ALIAS mavmpc)
 target_include_directories(mavmpc
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mavmpc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(mavmpc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(mavmpc PRIVATE ${MAVMPC_WARNINGS})
 set_target_properties(mavmpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -1,5 +1,4 @@
 find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
 file(GLOB MAVMPC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mavmpc/*.cpp)
 add_executable(mavmpc_cli ${MAVMPC_APP_SOURCES})
 set_target_properties(mavmpc_cli PROPERTIES OUTPUT_NAME mavmpc RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,67 @@
+#pragma once
+/// \file The closed-loop runner: plant, odometry, reference horizon and a controller at the
+/// outer-loop rate, with the metrics of one run (paper §7).
+
+#include <string>
+#include <vector>
+
+#include "mavmpc/control/controller.hpp"
+#include "mavmpc/experiment/metrics.hpp"
+#include "mavmpc/experiment/scenario.hpp"
+
+namespace mavmpc {
+
+/// One outer-loop tick as logged in log.csv.
+struct TickRecord {
+  double time_s = 0.0;
+  VehicleState truth;              ///< true plant state at the tick
+  VehicleState estimate;           ///< what the controller saw (odometry / observer output)
+  ReferencePoint reference;        ///< reference at the tick
+  Vec3 external_force_est_n = Vec3::Zero();  ///< F_ext given to the controller [N]
+  /// The force the observer should see: what the plant adds to the controllers' model, i.e.
+  /// the wind's share of the rotor drag plus any direct external force, world frame [N].
+  Vec3 external_force_true_n = Vec3::Zero();
+  Vec3 wind_mps = Vec3::Zero();    ///< wind at the vehicle [m/s]
+  AttitudeCommand command;         ///< command sent
+  ControllerStatus status = ControllerStatus::kOk;
+  SolverInfo info;
+  bool saturated = false;
+  bool odometry_fresh = true;      ///< a new odometry message arrived for this tick
+};
+
+/// The figures of one run (the results.json keys of DESIGN.md).
+struct RunSummary {
+  RmseResult rmse;                 ///< over [metrics_start_s, end] [m]
+  double max_error_m = 0.0;        ///< over the same window [m]
+  std::optional<StepMetrics> step; ///< step scenarios only
+  TimingStats solve_time_us;       ///< controller update time per tick [us]
+  /// RMS of (estimated - true) F_ext over the metrics window, per axis and of the norm [N];
+  /// NaN without an observer.
+  RmseResult force_error_n;
+  double saturation_fraction = 0.0;
+  int solver_failures = 0;         ///< ticks with kSolverFailed
+  int invalid_inputs = 0;          ///< ticks with kInvalidInput
+  bool crashed = false;
+  std::string crash_reason;        ///< empty unless crashed
+  double duration_s = 0.0;         ///< simulated time actually flown [s]
+  double reference_peak_speed_mps = 0.0;
+  double reference_peak_acceleration_mps2 = 0.0;
+};
+
+struct RunResult {
+  std::string controller;
+  std::string scenario;
+  std::uint64_t seed = 0;
+  std::vector<TickRecord> ticks;
+  RunSummary summary;
+};
+
+/// Runs the scenario with the given controller from the trajectory's start point (at rest, in
+/// hover). Never throws once the scenario is valid; a vehicle that leaves the safety limits or
+/// produces a non-finite state ends the run with crashed = true.
+RunResult run_closed_loop(const Scenario& scenario, Controller& controller);
+
+/// Recomputes the summary from the ticks (used by run_closed_loop; exposed for tests).
+RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ticks);
+
+}  // namespace mavmpc

@@ -1,0 +1,26 @@
+#pragma once
+/// \file Serialising runs: log.csv (one row per tick) and results.json (the keys of DESIGN.md).
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "mavmpc/experiment/closed_loop.hpp"
+
+namespace mavmpc {
+
+/// Writes the per-tick log with a header row: time, true and estimated state, reference,
+/// command, solver status, iterations and solve time.
+void write_log_csv(std::ostream& out, const RunResult& run);
+
+/// The results.json object of one run: controller, scenario, seed, rmse_m {x,y,z,xyz},
+/// max_error_m, step {rise_time_s, overshoot_pct, settling_time_s} (step scenarios; null
+/// otherwise), solve_time_us {mean,p50,p99,max}, saturation_fraction, solver_failures, crashed,
+/// crash_reason, duration_s, reference {peak_speed_mps, peak_acceleration_mps2}.
+/// Non-finite numbers are written as null. Pretty-printed with the given indent.
+std::string results_json(const RunResult& run, int indent = 2);
+
+/// A short human-readable summary table of runs (what `mavmpc run` prints).
+std::string summary_table(const std::vector<const RunResult*>& runs);
+
+}  // namespace mavmpc

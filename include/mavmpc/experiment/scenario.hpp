@@ -1,0 +1,76 @@
+#pragma once
+/// \file A scenario: one closed-loop experiment (vehicle, trajectory, wind, sensor, controller
+/// settings, duration, seed), loaded from a YAML file under config/scenarios/.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "mavmpc/control/lmpc.hpp"
+#include "mavmpc/control/pid_controller.hpp"
+#include "mavmpc/estimation/disturbance_observer.hpp"
+#include "mavmpc/model/vehicle_params.hpp"
+#include "mavmpc/sim/odometry_sensor.hpp"
+#include "mavmpc/sim/sim_settings.hpp"
+#include "mavmpc/sim/wind.hpp"
+#include "mavmpc/trajectory/trajectory.hpp"
+
+namespace mavmpc {
+
+/// When a run counts as crashed (it is then stopped and reported, never a hang).
+struct SafetyLimits {
+  double max_position_error_m = 10.0;  ///< distance from the reference [m]
+  double max_tilt_rad = 1.4;           ///< angle of body z from world z [rad] (80 deg: flipped)
+
+  void validate(const std::string& where) const;
+};
+
+/// What a step scenario measures: the response of one axis to a set-point step.
+struct StepSpec {
+  int axis = 0;              ///< 0 = x, 1 = y, 2 = z
+  double step_time_s = 0.0;  ///< when the set point jumps [s]
+  double from_m = 0.0;       ///< set point before the step [m]
+  double to_m = 1.0;         ///< set point after the step [m]
+};
+
+struct Scenario {
+  std::string name;         ///< file stem unless `name:` is given
+  std::string description;  ///< one line for reports
+  std::string source;       ///< file it came from ("<string>" when parsed from text)
+  VehicleParams vehicle;    ///< the airframe (plant and controllers)
+  std::shared_ptr<const Trajectory> trajectory;
+  SimSettings sim;
+  WindSettings wind;
+  OdometrySettings sensor;
+  double duration_s = 10.0;        ///< simulated time [s]
+  std::uint64_t seed = 1;          ///< seeds wind and sensor noise
+  double control_rate_hz = 100.0;  ///< outer-loop rate [Hz]; must divide the simulation rate
+  double metrics_start_s = 0.0;    ///< RMSE and max error are taken over [start, duration]
+  /// Whether the controllers see the future reference over their horizon (a trajectory) or only
+  /// the current set point held over the horizon (a set-point change, as in the paper's step
+  /// experiment, where the step is not known before it happens). YAML `reference_preview`.
+  bool reference_preview = true;
+  SafetyLimits safety;
+  std::optional<StepSpec> step;  ///< set for step trajectories (step metrics are reported)
+  PidSettings pid;
+  LinearMpcSettings lmpc;
+  /// The disturbance observer (§6) gives the controllers F_ext; off, they get zero.
+  bool observer_enabled = true;
+  DisturbanceObserverSettings observer;
+  IntegralActionSettings integral_action;  ///< optional, off by default
+  /// A constant force applied directly to the plant, world frame [N] (`disturbance: force_n`).
+  Vec3 external_force_n = Vec3::Zero();
+
+  /// Throws ConfigError naming the field, value and rule.
+  void validate() const;
+};
+
+/// Loads a scenario file; relative paths inside it (vehicle, CSV trajectory) are relative to
+/// the file's folder. Unknown keys are errors. Throws ConfigError naming file, line and key.
+Scenario load_scenario_file(const std::string& path);
+/// Same from text; base_dir resolves relative paths.
+Scenario parse_scenario_yaml(const std::string& text, const std::string& source,
+                             const std::string& base_dir);
+
+}  // namespace mavmpc

@@ -1,0 +1,207 @@
+#include "mavmpc/experiment/closed_loop.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "mavmpc/estimation/disturbance_observer.hpp"
+#include "mavmpc/sim/multirotor_sim.hpp"
+#include "mavmpc/sim/odometry_sensor.hpp"
+#include "mavmpc/trajectory/trajectory_stats.hpp"
+
+namespace mavmpc {
+namespace {
+
+// Independent random streams for the wind and the sensor from the one scenario seed.
+constexpr std::uint64_t kSensorSeedSalt = 0x9E3779B97F4A7C15ull;
+
+double tilt_rad(const VehicleState& s) {
+  const Vec3 body_z = s.attitude * Vec3::UnitZ();
+  return std::acos(std::clamp(body_z.z(), -1.0, 1.0));
+}
+
+// The wind's share of the rotor drag (eq. 3b is linear in v_rel, so drag(v - w) - drag(v) =
+// R f_T K R^T w) plus the direct force: what the controllers' model does not contain.
+Vec3 true_disturbance_n(const MultirotorSim& plant, const Vec3& direct_force_n) {
+  const VehicleState s = plant.state();
+  const Mat3 r = s.attitude.toRotationMatrix();
+  const double f_t = plant.allocation().matrix().row(0).dot(plant.rotor_speeds().cwiseAbs2());
+  const double kd = plant.vehicle().rotor_drag_coefficient;
+  const Vec3 wind_body = r.transpose() * plant.wind_velocity();
+  return r * (f_t * Vec3(kd * wind_body.x(), kd * wind_body.y(), 0.0)) + direct_force_n;
+}
+
+bool command_within_limits(const AttitudeCommand& c, const CommandLimits& l) {
+  const double eps = 1e-9;
+  return is_finite(c) && std::abs(c.roll_rad) <= l.roll_max_rad + eps &&
+         std::abs(c.pitch_rad) <= l.pitch_max_rad + eps &&
+         std::abs(c.yaw_rate_radps) <= l.yaw_rate_max_radps + eps &&
+         c.thrust_n >= l.thrust_min_n - eps && c.thrust_n <= l.thrust_max_n + eps;
+}
+
+}  // namespace
+
+RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
+  RunResult result;
+  result.controller = controller.name();
+  result.scenario = scenario.name;
+  result.seed = scenario.seed;
+
+  MultirotorSim plant(scenario.vehicle, scenario.sim, scenario.wind, scenario.seed);
+  const ReferencePoint start = scenario.trajectory->sample(0.0);
+  VehicleState initial;
+  initial.position_m = start.position_m;
+  initial.attitude = quaternion_from_euler({0.0, 0.0, start.yaw_rad});
+  plant.reset(initial);
+  plant.set_external_force(scenario.external_force_n);
+  DisturbanceObserver observer(scenario.vehicle, scenario.observer);
+  PositionIntegralAction integral(scenario.vehicle.mass_kg, scenario.integral_action);
+  const double tick_s = 1.0 / scenario.control_rate_hz;
+  OdometrySensor sensor(scenario.sensor, plant.step_s(), scenario.seed ^ kSensorSeedSalt);
+  controller.reset();
+
+  VehicleState odometry = plant.state();
+  sensor.update(plant.state(), &odometry);
+  bool fresh = true;
+  observer.set_command(AttitudeCommand{0.0, 0.0, 0.0, scenario.vehicle.hover_thrust_n()});
+
+  ReferenceHorizon horizon(std::max(controller.horizon_steps(), 0), controller.horizon_dt_s());
+  const int steps_per_tick =
+      static_cast<int>(std::lround(scenario.sim.rate_hz / scenario.control_rate_hz));
+  const long ticks = static_cast<long>(std::floor(scenario.duration_s * scenario.control_rate_hz));
+  result.ticks.reserve(static_cast<std::size_t>(ticks));
+
+  for (long k = 0; k < ticks; ++k) {
+    TickRecord rec;
+    rec.time_s = plant.time_s();
+    rec.truth = plant.state();
+    rec.estimate = odometry;
+    rec.odometry_fresh = fresh;
+    rec.wind_mps = plant.wind_velocity();
+    if (scenario.reference_preview) {
+      scenario.trajectory->sample_horizon(rec.time_s, horizon);
+    } else {
+      const ReferencePoint now = scenario.trajectory->sample(rec.time_s);
+      for (ReferencePoint& p : horizon.points) p = now;
+    }
+    rec.reference = horizon.now();
+    rec.external_force_true_n = true_disturbance_n(plant, scenario.external_force_n);
+    if (scenario.observer_enabled) {
+      if (fresh) observer.update(odometry);
+      rec.external_force_est_n = observer.external_force_n();
+    }
+    if (scenario.integral_action.enabled) {
+      rec.external_force_est_n +=
+          integral.update(odometry.position_m - rec.reference.position_m, tick_s);
+    }
+
+    ControllerInput input;
+    input.state = odometry;
+    input.reference = &horizon;
+    input.external_force_n = rec.external_force_est_n;
+    const auto t0 = std::chrono::steady_clock::now();
+    const ControllerOutput out = controller.update(input);
+    const auto t1 = std::chrono::steady_clock::now();
+    rec.command = out.command;
+    rec.status = out.status;
+    rec.info = out.info;
+    // The runner times every controller the same way: wall time of update().
+    rec.info.solve_time_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    rec.saturated = out.saturated;
+    result.ticks.push_back(rec);
+
+    if (!command_within_limits(out.command, scenario.vehicle.limits)) {
+      result.summary.crashed = true;
+      result.summary.crash_reason = "controller sent a non-finite or out-of-limit command at t = " +
+                                    std::to_string(rec.time_s) + " s";
+      break;
+    }
+    plant.set_command(out.command);
+    observer.set_command(out.command);
+    fresh = false;
+    for (int i = 0; i < steps_per_tick; ++i) {
+      plant.step();
+      if (sensor.update(plant.state(), &odometry)) fresh = true;
+    }
+
+    const VehicleState now = plant.state();
+    char reason[200] = {0};
+    if (!is_finite(now)) {
+      std::snprintf(reason, sizeof(reason), "non-finite vehicle state at t = %.2f s",
+                    plant.time_s());
+    } else if (tilt_rad(now) > scenario.safety.max_tilt_rad) {
+      std::snprintf(reason, sizeof(reason), "flipped: tilt %.0f deg at t = %.2f s",
+                    tilt_rad(now) * 180.0 / kPi, plant.time_s());
+    } else {
+      const double err =
+          (now.position_m - scenario.trajectory->sample(plant.time_s()).position_m).norm();
+      if (err > scenario.safety.max_position_error_m) {
+        std::snprintf(reason, sizeof(reason),
+                      "left the safety box: %.2f m from the reference at t = %.2f s", err,
+                      plant.time_s());
+      }
+    }
+    if (reason[0] != '\0') {
+      result.summary.crashed = true;
+      result.summary.crash_reason = reason;
+      break;
+    }
+  }
+
+  const bool crashed = result.summary.crashed;
+  const std::string reason = result.summary.crash_reason;
+  result.summary = summarize(scenario, result.ticks);
+  result.summary.crashed = crashed;
+  result.summary.crash_reason = reason;
+  return result;
+}
+
+RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ticks) {
+  RunSummary s;
+  const std::size_t n = ticks.size();
+  std::vector<double> t(n), ex(n), ey(n), ez(n), solve(n);
+  std::vector<bool> sat(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const TickRecord& r = ticks[i];
+    t[i] = r.time_s;
+    const Vec3 e = r.truth.position_m - r.reference.position_m;
+    ex[i] = e.x();
+    ey[i] = e.y();
+    ez[i] = e.z();
+    solve[i] = r.info.solve_time_us;
+    sat[i] = r.saturated;
+    if (r.status == ControllerStatus::kSolverFailed) ++s.solver_failures;
+    if (r.status == ControllerStatus::kInvalidInput) ++s.invalid_inputs;
+  }
+  const double t_end = n > 0 ? t.back() : 0.0;
+  s.rmse = rmse(t, ex, ey, ez, scenario.metrics_start_s, t_end);
+  s.max_error_m = max_error_norm(t, ex, ey, ez, scenario.metrics_start_s, t_end);
+  if (scenario.step && n > 0) {
+    std::vector<double> y(n);
+    for (std::size_t i = 0; i < n; ++i) y[i] = ticks[i].truth.position_m(scenario.step->axis);
+    s.step = step_metrics(t, y, scenario.step->step_time_s, scenario.step->from_m,
+                          scenario.step->to_m);
+  }
+  s.solve_time_us = timing_stats(solve);
+  if (scenario.observer_enabled) {
+    std::vector<double> fx(n), fy(n), fz(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 e = ticks[i].external_force_est_n - ticks[i].external_force_true_n;
+      fx[i] = e.x();
+      fy[i] = e.y();
+      fz[i] = e.z();
+    }
+    s.force_error_n = rmse(t, fx, fy, fz, scenario.metrics_start_s, t_end);
+  } else {
+    const double nan = std::nan("");
+    s.force_error_n = RmseResult{nan, nan, nan, nan, 0};
+  }
+  s.saturation_fraction = n > 0 ? saturation_fraction(sat) : 0.0;
+  s.duration_s = n > 0 ? t_end + 1.0 / scenario.control_rate_hz : 0.0;
+  const TrajectoryPeaks peaks = trajectory_peaks(*scenario.trajectory, scenario.duration_s);
+  s.reference_peak_speed_mps = peaks.max_speed_mps;
+  s.reference_peak_acceleration_mps2 = peaks.max_acceleration_mps2;
+  return s;
+}
+
+}  // namespace mavmpc

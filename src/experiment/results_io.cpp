@@ -1,0 +1,123 @@
+#include "mavmpc/experiment/results_io.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace mavmpc {
+namespace {
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+void put_state(std::ostream& out, const VehicleState& s) {
+  const EulerAngles e = euler_from_quaternion(s.attitude);
+  char buf[512];
+  std::snprintf(buf, sizeof(buf), ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f",
+                s.position_m.x(), s.position_m.y(), s.position_m.z(), s.velocity_mps.x(),
+                s.velocity_mps.y(), s.velocity_mps.z(), e.roll_rad, e.pitch_rad, e.yaw_rad);
+  out << buf;
+}
+
+}  // namespace
+
+void write_log_csv(std::ostream& out, const RunResult& run) {
+  out << "time_s"
+         ",x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_rad,pitch_rad,yaw_rad"
+         ",est_x_m,est_y_m,est_z_m,est_vx_mps,est_vy_mps,est_vz_mps,est_roll_rad,est_pitch_rad,"
+         "est_yaw_rad"
+         ",ref_x_m,ref_y_m,ref_z_m,ref_vx_mps,ref_vy_mps,ref_vz_mps,ref_ax_mps2,ref_ay_mps2,"
+         "ref_az_mps2,ref_yaw_rad"
+         ",cmd_roll_rad,cmd_pitch_rad,cmd_yaw_rate_radps,cmd_thrust_n"
+         ",fext_est_x_n,fext_est_y_n,fext_est_z_n,fext_true_x_n,fext_true_y_n,fext_true_z_n"
+         ",wind_x_mps,wind_y_mps,wind_z_mps"
+         ",status,iterations,solve_time_us,saturated,odometry_fresh\n";
+  char buf[512];
+  for (const TickRecord& t : run.ticks) {
+    std::snprintf(buf, sizeof(buf), "%.4f", t.time_s);
+    out << buf;
+    put_state(out, t.truth);
+    put_state(out, t.estimate);
+    const ReferencePoint& r = t.reference;
+    std::snprintf(buf, sizeof(buf), ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f",
+                  r.position_m.x(), r.position_m.y(), r.position_m.z(), r.velocity_mps.x(),
+                  r.velocity_mps.y(), r.velocity_mps.z(), r.acceleration_mps2.x(),
+                  r.acceleration_mps2.y(), r.acceleration_mps2.z(), r.yaw_rad);
+    out << buf;
+    const AttitudeCommand& c = t.command;
+    std::snprintf(buf, sizeof(buf),
+                  ",%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f", c.roll_rad,
+                  c.pitch_rad, c.yaw_rate_radps, c.thrust_n, t.external_force_est_n.x(),
+                  t.external_force_est_n.y(), t.external_force_est_n.z(),
+                  t.external_force_true_n.x(), t.external_force_true_n.y(),
+                  t.external_force_true_n.z(), t.wind_mps.x(), t.wind_mps.y(), t.wind_mps.z());
+    out << buf;
+    std::snprintf(buf, sizeof(buf), ",%s,%d,%.3f,%d,%d\n", to_string(t.status), t.info.iterations,
+                  t.info.solve_time_us, t.saturated ? 1 : 0, t.odometry_fresh ? 1 : 0);
+    out << buf;
+  }
+}
+
+std::string results_json(const RunResult& run, int indent) {
+  const RunSummary& s = run.summary;
+  nlohmann::json j;
+  j["controller"] = run.controller;
+  j["scenario"] = run.scenario;
+  j["seed"] = run.seed;
+  j["rmse_m"] = {{"x", num(s.rmse.x)}, {"y", num(s.rmse.y)}, {"z", num(s.rmse.z)},
+                 {"xyz", num(s.rmse.xyz)}};
+  j["max_error_m"] = num(s.max_error_m);
+  j["force_error_n"] = {{"x", num(s.force_error_n.x)}, {"y", num(s.force_error_n.y)},
+                        {"z", num(s.force_error_n.z)}, {"xyz", num(s.force_error_n.xyz)}};
+  if (s.step) {
+    j["step"] = {{"rise_time_s", num(s.step->rise_time_s)},
+                 {"overshoot_pct", num(s.step->overshoot_pct)},
+                 {"settling_time_s", num(s.step->settling_time_s)}};
+  } else {
+    j["step"] = nullptr;
+  }
+  j["solve_time_us"] = {{"mean", num(s.solve_time_us.mean)},
+                        {"p50", num(s.solve_time_us.p50)},
+                        {"p99", num(s.solve_time_us.p99)},
+                        {"max", num(s.solve_time_us.max)}};
+  j["saturation_fraction"] = num(s.saturation_fraction);
+  j["solver_failures"] = s.solver_failures;
+  j["invalid_inputs"] = s.invalid_inputs;
+  j["crashed"] = s.crashed;
+  j["crash_reason"] = s.crash_reason;
+  j["duration_s"] = num(s.duration_s);
+  j["reference"] = {{"peak_speed_mps", num(s.reference_peak_speed_mps)},
+                    {"peak_acceleration_mps2", num(s.reference_peak_acceleration_mps2)}};
+  return j.dump(indent);
+}
+
+std::string summary_table(const std::vector<const RunResult*>& runs) {
+  std::ostringstream o;
+  char buf[512];
+  std::snprintf(buf, sizeof(buf), "%-22s %-6s %8s %8s %8s %8s %8s %9s %9s %6s %7s\n", "scenario",
+                "ctrl", "rmse_x", "rmse_y", "rmse_z", "rmse", "max_err", "solve_p50", "solve_p99",
+                "sat%", "crashed");
+  o << buf;
+  std::snprintf(buf, sizeof(buf), "%-22s %-6s %8s %8s %8s %8s %8s %9s %9s %6s %7s\n", "", "",
+                "[cm]", "[cm]", "[cm]", "[cm]", "[cm]", "[us]", "[us]", "", "");
+  o << buf;
+  for (const RunResult* r : runs) {
+    const RunSummary& s = r->summary;
+    std::snprintf(buf, sizeof(buf),
+                  "%-22s %-6s %8.2f %8.2f %8.2f %8.2f %8.2f %9.1f %9.1f %6.1f %7s\n",
+                  r->scenario.c_str(), r->controller.c_str(), 100 * s.rmse.x, 100 * s.rmse.y,
+                  100 * s.rmse.z, 100 * s.rmse.xyz, 100 * s.max_error_m, s.solve_time_us.p50,
+                  s.solve_time_us.p99, 100 * s.saturation_fraction, s.crashed ? "YES" : "no");
+    o << buf;
+    if (s.step) {
+      std::snprintf(buf, sizeof(buf),
+                    "%-22s %-6s step: rise %.2f s, overshoot %.2f %%, settling %.2f s\n", "", "",
+                    s.step->rise_time_s, s.step->overshoot_pct, s.step->settling_time_s);
+      o << buf;
+    }
+    if (s.crashed) o << "    crash: " << s.crash_reason << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace mavmpc

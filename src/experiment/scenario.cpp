@@ -1,0 +1,196 @@
+#include "mavmpc/experiment/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/yaml_map.hpp"
+#include "mavmpc/core/config_error.hpp"
+#include "mavmpc/trajectory/step_trajectory.hpp"
+#include "model/vehicle_yaml.hpp"
+#include "sim/sim_yaml.hpp"
+#include "trajectory/trajectory_yaml.hpp"
+
+namespace mavmpc {
+
+void SafetyLimits::validate(const std::string& where) const {
+  require_in_range(where, "safety.max_position_error_m", max_position_error_m, Range::positive());
+  require_in_range(where, "safety.max_tilt_deg", max_tilt_rad * 180.0 / kPi,
+                   Range::open_closed(0.0, 180.0));
+}
+
+void Scenario::validate() const {
+  vehicle.validate(source);
+  sim.validate(source);
+  wind.validate(source);
+  sensor.validate(source);
+  safety.validate(source);
+  pid.validate(source + ": controller.pid");
+  lmpc.validate(source + ": controller.lmpc");
+  observer.validate(source + ": observer");
+  integral_action.validate(source + ": observer.integral");
+  require_in_range(source, "duration_s", duration_s, Range::positive());
+  require_in_range(source, "control_rate_hz", control_rate_hz, Range::closed(1.0, sim.rate_hz));
+  const double ratio = sim.rate_hz / control_rate_hz;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9) {
+    throw ConfigError(source + ": 'control_rate_hz' = " + format_number(control_rate_hz) +
+                      ": must divide the simulation rate " + format_number(sim.rate_hz) + " Hz");
+  }
+  require_in_range(source, "metrics.start_s", metrics_start_s, {0.0, duration_s, true, false});
+  if (!trajectory) throw ConfigError(source + ": no trajectory");
+}
+
+namespace {
+
+PidSettings pid_from_yaml(const detail::YamlMap& m) {
+  PidSettings p;
+  p.position_p = m.vec3_or("position_p", p.position_p, Range::non_negative());
+  p.velocity_p = m.vec3_or("velocity_p", p.velocity_p, Range::positive());
+  p.velocity_i = m.vec3_or("velocity_i", p.velocity_i, Range::non_negative());
+  p.velocity_d = m.vec3_or("velocity_d", p.velocity_d, Range::non_negative());
+  p.integral_limit_mps2 = m.vec3_or("integral_limit_mps2", p.integral_limit_mps2,
+                                    Range::non_negative());
+  p.max_horizontal_speed_mps =
+      m.number_or("max_horizontal_speed_mps", p.max_horizontal_speed_mps, Range::positive());
+  p.max_vertical_speed_mps =
+      m.number_or("max_vertical_speed_mps", p.max_vertical_speed_mps, Range::positive());
+  p.tilt_max_rad = m.angle_deg_or("tilt_max_deg", p.tilt_max_rad, {0.0, 90.0, false, false});
+  p.yaw_p = m.number_or("yaw_p", p.yaw_p, Range::non_negative());
+  p.use_feedforward = m.boolean_or("use_feedforward", p.use_feedforward);
+  m.finish();
+  return p;
+}
+
+LinearMpcSettings lmpc_from_yaml(const detail::YamlMap& m) {
+  LinearMpcSettings l;
+  l.horizon_steps = m.integer_or("horizon_steps", l.horizon_steps, 1, 200);
+  l.dt_s = m.number_or("dt_s", l.dt_s, Range::open_closed(0.0, 1.0));
+  l.q_position = m.vec3_or("q_position", l.q_position, Range::non_negative());
+  l.q_velocity = m.vec3_or("q_velocity", l.q_velocity, Range::non_negative());
+  if (m.has("q_attitude")) {
+    const std::vector<double> q = m.numbers("q_attitude", 2, 2, Range::non_negative());
+    l.q_attitude = Eigen::Vector2d(q[0], q[1]);
+  }
+  l.r_command = m.vec3_or("r_command", l.r_command, Range::positive());
+  l.r_delta_command = m.vec3_or("r_delta_command", l.r_delta_command, Range::non_negative());
+  l.yaw_gain_per_s = m.number_or("yaw_gain_per_s", l.yaw_gain_per_s, Range::closed(0.0, 100.0));
+  l.qp_max_iterations = m.integer_or("qp_max_iterations", l.qp_max_iterations, 0, 10000);
+  l.qp_tolerance = m.number_or("qp_tolerance", l.qp_tolerance, Range::open_closed(0.0, 1e-3));
+  m.finish();
+  return l;
+}
+
+void observer_from_yaml(const detail::YamlMap& m, Scenario* s) {
+  DisturbanceObserverSettings& o = s->observer;
+  s->observer_enabled = m.boolean_or("enabled", true);
+  o.position_noise_m = m.number_or("position_noise_m", o.position_noise_m, Range::positive());
+  o.velocity_noise_mps = m.number_or("velocity_noise_mps", o.velocity_noise_mps, Range::positive());
+  o.attitude_noise_rad = m.number_or("attitude_noise_rad", o.attitude_noise_rad, Range::positive());
+  o.position_process_noise =
+      m.number_or("position_process_noise", o.position_process_noise, Range::positive());
+  o.velocity_process_noise =
+      m.number_or("velocity_process_noise", o.velocity_process_noise, Range::positive());
+  o.attitude_process_noise =
+      m.number_or("attitude_process_noise", o.attitude_process_noise, Range::positive());
+  o.force_random_walk_n =
+      m.number_or("force_random_walk_n", o.force_random_walk_n, Range::positive());
+  o.initial_force_std_n =
+      m.number_or("initial_force_std_n", o.initial_force_std_n, Range::positive());
+  o.max_force_n = m.number_or("max_force_n", o.max_force_n, Range::positive());
+  o.max_gap_s = m.number_or("max_gap_s", o.max_gap_s, Range::positive());
+  o.calibration_duration_s =
+      m.number_or("calibration_duration_s", o.calibration_duration_s, Range::non_negative());
+  o.force_offset_n = m.vec3_or("force_offset_n", o.force_offset_n, Range::any());
+  if (m.has("integral")) {
+    const detail::YamlMap im = m.map("integral");
+    IntegralActionSettings& i = s->integral_action;
+    i.enabled = im.boolean_or("enabled", true);
+    i.gain_per_s2 = im.number_or("gain_per_s2", i.gain_per_s2, Range::non_negative());
+    i.ball_radius_m = im.number_or("ball_radius_m", i.ball_radius_m, Range::positive());
+    i.limit_n = im.number_or("limit_n", i.limit_n, Range::non_negative());
+    im.finish();
+  }
+  m.finish();
+}
+
+std::string resolve(const std::string& base_dir, const std::string& file) {
+  const std::filesystem::path p(file);
+  if (p.is_absolute() || base_dir.empty()) return file;
+  return (std::filesystem::path(base_dir) / p).lexically_normal().string();
+}
+
+Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir,
+                           const std::string& default_name) {
+  Scenario s;
+  s.source = m.source();
+  s.name = m.text_or("name", default_name);
+  s.description = m.text_or("description", "");
+
+  // vehicle: a file (relative to the scenario) or an inline mapping.
+  if (!m.has("vehicle")) m.fail("vehicle", "is missing: give a vehicle file or an inline mapping");
+  const YAML::Node vn = m.raw("vehicle");
+  if (vn.IsScalar()) {
+    s.vehicle = load_vehicle_file(resolve(base_dir, vn.Scalar()));
+  } else {
+    s.vehicle = vehicle_from_map(m.map("vehicle"));
+  }
+
+  s.trajectory = trajectory_from_yaml(m.map("trajectory"), base_dir);
+  if (const auto* step = dynamic_cast<const StepTrajectory*>(s.trajectory.get())) {
+    int axis = 0;
+    step->amplitude_m().cwiseAbs().maxCoeff(&axis);
+    s.step = StepSpec{axis, step->step_time_s(), step->start_m()(axis),
+                      step->start_m()(axis) + step->amplitude_m()(axis)};
+  }
+
+  s.duration_s = m.number("duration_s", Range::positive());
+  s.seed = static_cast<std::uint64_t>(m.integer_or("seed", 1, 0, 2147483647));
+  s.control_rate_hz = m.number_or("control_rate_hz", s.control_rate_hz, Range::positive());
+  s.reference_preview = m.boolean_or("reference_preview", true);
+  if (m.has("simulation")) s.sim = sim_from_yaml(m.map("simulation"));
+  if (m.has("wind")) s.wind = wind_from_yaml(m.map("wind"));
+  if (m.has("sensor")) s.sensor = sensor_from_yaml(m.map("sensor"));
+  if (m.has("metrics")) {
+    const detail::YamlMap mm = m.map("metrics");
+    s.metrics_start_s = mm.number_or("start_s", 0.0, Range::non_negative());
+    mm.finish();
+  }
+  if (m.has("safety")) {
+    const detail::YamlMap sm = m.map("safety");
+    s.safety.max_position_error_m =
+        sm.number_or("max_position_error_m", s.safety.max_position_error_m, Range::positive());
+    s.safety.max_tilt_rad =
+        sm.angle_deg_or("max_tilt_deg", s.safety.max_tilt_rad, Range::open_closed(0.0, 180.0));
+    sm.finish();
+  }
+  if (m.has("observer")) observer_from_yaml(m.map("observer"), &s);
+  if (m.has("disturbance")) {
+    const detail::YamlMap dm = m.map("disturbance");
+    s.external_force_n = dm.vec3_or("force_n", Vec3::Zero(), Range::any());
+    dm.finish();
+  }
+  if (m.has("controller")) {
+    const detail::YamlMap cm = m.map("controller");
+    if (cm.has("pid")) s.pid = pid_from_yaml(cm.map("pid"));
+    if (cm.has("lmpc")) s.lmpc = lmpc_from_yaml(cm.map("lmpc"));
+    cm.finish();
+  }
+  m.finish();
+  s.validate();
+  return s;
+}
+
+}  // namespace
+
+Scenario parse_scenario_yaml(const std::string& text, const std::string& source,
+                             const std::string& base_dir) {
+  return scenario_from_map(detail::YamlMap::parse(text, source), base_dir,
+                           std::filesystem::path(source).stem().string());
+}
+
+Scenario load_scenario_file(const std::string& path) {
+  const std::filesystem::path p(path);
+  return scenario_from_map(detail::YamlMap::load_file(path), p.parent_path().string(),
+                           p.stem().string());
+}
+
+}  // namespace mavmpc

@@ -1,0 +1,113 @@
+// The model-predictive controllers in closed loop on the full simulator: the paper's
+// experiments fly, limits hold, the disturbance observer makes tracking offset free.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mavmpc/control/lmpc.hpp"
+#include "mavmpc/experiment/closed_loop.hpp"
+#include "mavmpc/experiment/controller_factory.hpp"
+#include "mavmpc/experiment/scenario.hpp"
+
+namespace mavmpc {
+namespace {
+
+const std::string kScenarios = std::string(MAVMPC_SOURCE_DIR) + "/config/scenarios/";
+
+Scenario from_text(const std::string& body) {
+  return parse_scenario_yaml("vehicle: ../vehicles/neo.yaml\n" + body, "test.yaml", kScenarios);
+}
+
+RunResult fly(const std::string& controller, const Scenario& s) {
+  auto c = make_controller(controller, s);
+  return run_closed_loop(s, *c);
+}
+
+void expect_commands_within_limits(const RunResult& r, const VehicleParams& v) {
+  for (const TickRecord& t : r.ticks) {
+    ASSERT_TRUE(is_finite(t.command)) << t.time_s;
+    ASSERT_LE(std::abs(t.command.roll_rad), v.limits.roll_max_rad + 1e-12);
+    ASSERT_LE(std::abs(t.command.pitch_rad), v.limits.pitch_max_rad + 1e-12);
+    ASSERT_LE(std::abs(t.command.yaw_rate_radps), v.limits.yaw_rate_max_radps + 1e-12);
+    ASSERT_GE(t.command.thrust_n, v.limits.thrust_min_n - 1e-12);
+    ASSERT_LE(t.command.thrust_n, v.limits.thrust_max_n + 1e-12);
+  }
+}
+
+// Steady-state position error over the last seconds of a run [m].
+double steady_error(const RunResult& r, double last_s) {
+  Vec3 mean = Vec3::Zero();
+  int n = 0;
+  const double t_end = r.ticks.back().time_s;
+  for (const TickRecord& t : r.ticks) {
+    if (t.time_s < t_end - last_s) continue;
+    mean += t.truth.position_m - t.reference.position_m;
+    ++n;
+  }
+  return (mean / n).norm();
+}
+
+TEST(ClosedLoopLmpc, StepInXSettlesWithoutOffsetWithConstraintsActive) {
+  const Scenario s = load_scenario_file(kScenarios + "step_x.yaml");
+  const RunResult r = fly("lmpc", s);
+  ASSERT_FALSE(r.summary.crashed) << r.summary.crash_reason;
+  ASSERT_TRUE(r.summary.step.has_value());
+  EXPECT_TRUE(r.summary.step->settled);
+  EXPECT_LT(r.summary.step->overshoot_pct, 5.0);
+  EXPECT_GT(r.summary.step->rise_time_s, 0.8);  // paper: about 1.6 s for the linear MPC
+  EXPECT_LT(r.summary.step->rise_time_s, 2.2);
+  EXPECT_LT(steady_error(r, 2.0), 0.005);
+  EXPECT_GT(r.summary.saturation_fraction, 0.0);  // the 2 m step drives inputs to their bounds
+  EXPECT_EQ(r.summary.solver_failures, 0);
+  expect_commands_within_limits(r, s.vehicle);
+}
+
+TEST(ClosedLoopLmpc, HoversAndTracksTheAggressiveTrajectoryInWind) {
+  const Scenario hover = load_scenario_file(kScenarios + "hover_no_wind.yaml");
+  const RunResult h = fly("lmpc", hover);
+  ASSERT_FALSE(h.summary.crashed) << h.summary.crash_reason;
+  EXPECT_LT(h.summary.rmse.xyz, 0.01);
+  expect_commands_within_limits(h, hover.vehicle);
+
+  const Scenario agg = load_scenario_file(kScenarios + "aggressive_wind.yaml");
+  const RunResult a = fly("lmpc", agg);
+  ASSERT_FALSE(a.summary.crashed) << a.summary.crash_reason;
+  EXPECT_LT(a.summary.rmse.xyz, 0.10);  // paper: 10.8 cm on the real vehicle
+  EXPECT_EQ(a.summary.solver_failures, 0);
+  expect_commands_within_limits(a, agg.vehicle);
+}
+
+TEST(ClosedLoopLmpc, HorizonAndStepAreRunTimeSettings) {
+  for (const char* settings : {"{horizon_steps: 10, dt_s: 0.15}", "{horizon_steps: 40, dt_s: 0.05}"}) {
+    const Scenario s = from_text(std::string("duration_s: 8\nreference_preview: false\n") +
+                                 "trajectory: {type: step, position_m: [0, 0, 1], "
+                                 "amplitude_m: [1, 0, 0], step_time_s: 1}\n" +
+                                 "controller: {lmpc: " + settings + "}\n");
+    auto c = make_controller("lmpc", s);
+    EXPECT_EQ(c->horizon_steps(), s.lmpc.horizon_steps);
+    EXPECT_EQ(c->horizon_dt_s(), s.lmpc.dt_s);
+    const RunResult r = run_closed_loop(s, *c);
+    ASSERT_FALSE(r.summary.crashed) << settings;
+    EXPECT_LT(steady_error(r, 1.0), 0.01) << settings;
+    expect_commands_within_limits(r, s.vehicle);
+  }
+}
+
+// Issue 6: with the observer the steady-state error in a constant 11 m/s wind is below 5 mm;
+// without it the MPC, which has no integrator of its own, keeps a visible offset.
+TEST(ClosedLoopLmpc, ObserverMakesTrackingInConstantWindOffsetFree) {
+  const std::string body = R"(duration_s: 15
+trajectory: {type: hover, position_m: [0, 0, 1]}
+wind: {mean_mps: [11, 0, 0]}
+)";
+  const RunResult on = fly("lmpc", from_text(body));
+  ASSERT_FALSE(on.summary.crashed);
+  EXPECT_LT(steady_error(on, 3.0), 0.005);
+  const RunResult off = fly("lmpc", from_text(body + "observer: {enabled: false}\n"));
+  ASSERT_FALSE(off.summary.crashed);
+  EXPECT_GT(steady_error(off, 3.0), 0.05);
+}
+
+}  // namespace
+}  // namespace mavmpc

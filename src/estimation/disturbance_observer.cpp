@@ -1,0 +1,293 @@
+#include "mavmpc/estimation/disturbance_observer.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "mavmpc/core/config_error.hpp"
+
+namespace mavmpc {
+namespace {
+
+constexpr double kMaxSubstepS = 0.01;
+
+}  // namespace
+
+const char* to_string(ObserverStatus s) {
+  switch (s) {
+    case ObserverStatus::kOk: return "ok";
+    case ObserverStatus::kInitialised: return "initialised";
+    case ObserverStatus::kRestartedAfterGap: return "restarted_after_gap";
+    case ObserverStatus::kRejectedNonFinite: return "rejected_non_finite";
+    case ObserverStatus::kRejectedOutOfOrder: return "rejected_out_of_order";
+    case ObserverStatus::kCovarianceRepaired: return "covariance_repaired";
+  }
+  return "unknown";
+}
+
+void DisturbanceObserverSettings::validate(const std::string& where) const {
+  require_in_range(where, "position_noise_m", position_noise_m, Range::positive());
+  require_in_range(where, "velocity_noise_mps", velocity_noise_mps, Range::positive());
+  require_in_range(where, "attitude_noise_rad", attitude_noise_rad, Range::positive());
+  require_in_range(where, "position_process_noise", position_process_noise, Range::positive());
+  require_in_range(where, "velocity_process_noise", velocity_process_noise, Range::positive());
+  require_in_range(where, "attitude_process_noise", attitude_process_noise, Range::positive());
+  require_in_range(where, "force_random_walk_n", force_random_walk_n, Range::positive());
+  require_in_range(where, "initial_force_std_n", initial_force_std_n, Range::positive());
+  require_in_range(where, "max_force_n", max_force_n, Range::positive());
+  require_in_range(where, "max_gap_s", max_gap_s, Range::positive());
+  require_in_range(where, "calibration_duration_s", calibration_duration_s, Range::non_negative());
+  for (int i = 0; i < 3; ++i) {
+    require_in_range(where, "force_offset_n", force_offset_n(i), Range::any());
+  }
+}
+
+void IntegralActionSettings::validate(const std::string& where) const {
+  require_in_range(where, "gain_per_s2", gain_per_s2, Range::non_negative());
+  require_in_range(where, "ball_radius_m", ball_radius_m, Range::positive());
+  require_in_range(where, "limit_n", limit_n, Range::non_negative());
+}
+
+DisturbanceObserver::DisturbanceObserver(const VehicleParams& vehicle,
+                                         const DisturbanceObserverSettings& settings)
+    : vehicle_(vehicle), settings_(settings), dynamics_(vehicle) {
+  vehicle_.validate();
+  settings_.validate();
+  r_.setZero();
+  r_.diagonal().segment<3>(0).setConstant(settings_.position_noise_m * settings_.position_noise_m);
+  r_.diagonal().segment<3>(3).setConstant(settings_.velocity_noise_mps *
+                                          settings_.velocity_noise_mps);
+  r_.diagonal().segment<3>(6).setConstant(settings_.attitude_noise_rad *
+                                          settings_.attitude_noise_rad);
+  q_diag_.segment<3>(0).setConstant(std::pow(settings_.position_process_noise, 2));
+  q_diag_.segment<3>(3).setConstant(std::pow(settings_.velocity_process_noise, 2));
+  q_diag_.segment<3>(6).setConstant(std::pow(settings_.attitude_process_noise, 2));
+  q_diag_.segment<3>(kForce).setConstant(std::pow(settings_.force_random_walk_n, 2));
+  input_(Dynamics::kThrust) = kGravity;
+  reset();
+}
+
+void DisturbanceObserver::reset() noexcept {
+  initialised_ = false;
+  z_.setZero();
+  p_.setIdentity();
+  offset_n_ = settings_.force_offset_n;
+  calibration_sum_n_.setZero();
+  calibration_samples_ = 0;
+  calibrating_ = false;
+  repairs_ = 0;
+}
+
+void DisturbanceObserver::set_command(const AttitudeCommand& command) noexcept {
+  if (!is_finite(command)) return;  // keep the last valid command
+  input_(Dynamics::kRollCommand) = command.roll_rad;
+  input_(Dynamics::kPitchCommand) = command.pitch_rad;
+  input_(Dynamics::kThrust) = command.thrust_n / vehicle_.mass_kg;  // mass-normalised
+  dynamics_.set_yaw_rate(command.yaw_rate_radps);
+}
+
+DisturbanceObserver::State DisturbanceObserver::derivative(
+    const State& z, Eigen::Matrix<double, kStateSize, kStateSize>* jac) const {
+  // The force enters eq. (3b) as F_ext / m; it is a random walk (zero drift).
+  Dynamics d = dynamics_;
+  d.set_external_acceleration(z.segment<3>(kForce) / vehicle_.mass_kg);
+  const Dynamics::State x = z.head<Dynamics::kStateSize>();
+  State dz = State::Zero();
+  if (jac != nullptr) {
+    Dynamics::StateJacobian a;
+    dz.head<Dynamics::kStateSize>() = d.derivative(x, input_, &a, nullptr);
+    jac->setZero();
+    jac->topLeftCorner<Dynamics::kStateSize, Dynamics::kStateSize>() = a;
+    jac->block<3, 3>(Dynamics::kVelocity, kForce) = Mat3::Identity() / vehicle_.mass_kg;
+  } else {
+    dz.head<Dynamics::kStateSize>() = d.derivative(x, input_);
+  }
+  return dz;
+}
+
+DisturbanceObserver::State DisturbanceObserver::predict_mean(const State& z0,
+                                                             double dt) const noexcept {
+  const int n = std::max(1, static_cast<int>(std::ceil(dt / kMaxSubstepS - 1e-9)));
+  const double h = dt / n;
+  State z = z0;
+  for (int i = 0; i < n; ++i) {
+    const State k1 = derivative(z, nullptr);
+    const State k2 = derivative(z + 0.5 * h * k1, nullptr);
+    const State k3 = derivative(z + 0.5 * h * k2, nullptr);
+    const State k4 = derivative(z + h * k3, nullptr);
+    z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return z;
+}
+
+DisturbanceObserver::Covariance DisturbanceObserver::transition_jacobian(const State& z0,
+                                                                         double dt) const noexcept {
+  // The RK4 map's Jacobian, propagated through the same stages as predict_mean: the covariance
+  // model is the derivative of the mean model (same drag, same everything), by construction.
+  const int n = std::max(1, static_cast<int>(std::ceil(dt / kMaxSubstepS - 1e-9)));
+  const double h = dt / n;
+  State z = z0;
+  Covariance phi = Covariance::Identity();
+  Covariance j1, j2, j3, j4;
+  for (int i = 0; i < n; ++i) {
+    const State k1 = derivative(z, &j1);
+    const State z2 = z + 0.5 * h * k1;
+    const State k2 = derivative(z2, &j2);
+    const State z3 = z + 0.5 * h * k2;
+    const State k3 = derivative(z3, &j3);
+    const State z4 = z + h * k3;
+    const State k4 = derivative(z4, &j4);
+    const Covariance d1 = j1;
+    const Covariance d2 = j2 * (Covariance::Identity() + 0.5 * h * d1);
+    const Covariance d3 = j3 * (Covariance::Identity() + 0.5 * h * d2);
+    const Covariance d4 = j4 * (Covariance::Identity() + h * d3);
+    const Covariance step = Covariance::Identity() + h / 6.0 * (d1 + 2.0 * d2 + 2.0 * d3 + d4);
+    phi = step * phi;
+    z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return phi;
+}
+
+void DisturbanceObserver::initialise_from(const Measurement& m, double time_s,
+                                          bool keep_force) noexcept {
+  const Vec3 force = keep_force ? Vec3(z_.segment<3>(kForce)) : Vec3::Zero();
+  const Covariance p_force = p_;
+  z_.head<kMeasurementSize>() = m;
+  z_.segment<3>(kForce) = force;
+  p_.setZero();
+  p_.topLeftCorner<kMeasurementSize, kMeasurementSize>() = r_;
+  if (keep_force) {
+    p_.block<3, 3>(kForce, kForce) = p_force.block<3, 3>(kForce, kForce);
+  } else {
+    p_.block<3, 3>(kForce, kForce) =
+        Mat3::Identity() * settings_.initial_force_std_n * settings_.initial_force_std_n;
+  }
+  time_s_ = time_s;
+  initialised_ = true;
+}
+
+bool DisturbanceObserver::repair_covariance() noexcept {
+  // Symmetrise, then make positive definite by lifting the eigenvalues to a floor.
+  const double asym = (p_ - p_.transpose()).cwiseAbs().maxCoeff();
+  p_ = 0.5 * (p_ + p_.transpose());
+  Eigen::LLT<Covariance> llt(p_);
+  const bool finite = p_.allFinite();
+  if (finite && llt.info() == Eigen::Success && asym <= 1e-9 * (1.0 + p_.cwiseAbs().maxCoeff())) {
+    return false;
+  }
+  if (!finite) {
+    p_.setZero();
+    p_.topLeftCorner<kMeasurementSize, kMeasurementSize>() = r_;
+    p_.block<3, 3>(kForce, kForce) =
+        Mat3::Identity() * settings_.initial_force_std_n * settings_.initial_force_std_n;
+    return true;
+  }
+  Eigen::SelfAdjointEigenSolver<Covariance> eig(p_);
+  Eigen::Matrix<double, kStateSize, 1> lambda = eig.eigenvalues();
+  const double floor = 1e-12;
+  lambda = lambda.cwiseMax(floor);
+  p_ = eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose();
+  p_ = 0.5 * (p_ + p_.transpose());
+  return true;
+}
+
+ObserverStatus DisturbanceObserver::update(const VehicleState& odometry) noexcept {
+  if (!odometry.position_m.allFinite() || !odometry.velocity_mps.allFinite() ||
+      !odometry.attitude.coeffs().allFinite() || !std::isfinite(odometry.time_s) ||
+      odometry.attitude.norm() < 0.5) {
+    return ObserverStatus::kRejectedNonFinite;
+  }
+  const EulerAngles e = euler_from_quaternion(odometry.attitude);
+  Measurement m;
+  m << odometry.position_m, odometry.velocity_mps, e.roll_rad, e.pitch_rad, e.yaw_rad;
+
+  if (!initialised_) {
+    initialise_from(m, odometry.time_s, false);
+    if (settings_.calibration_duration_s > 0.0) {
+      calibrating_ = true;
+      calibration_start_s_ = odometry.time_s;
+    }
+    return ObserverStatus::kInitialised;
+  }
+  const double dt = odometry.time_s - time_s_;
+  if (!(dt > 0.0)) return ObserverStatus::kRejectedOutOfOrder;
+  if (dt > settings_.max_gap_s) {
+    initialise_from(m, odometry.time_s, true);
+    return ObserverStatus::kRestartedAfterGap;
+  }
+
+  // Predict with the command actually sent over the interval; Q scales with dt.
+  const Covariance phi = transition_jacobian(z_, dt);
+  State z_pred = predict_mean(z_, dt);
+  Covariance p_pred = phi * p_ * phi.transpose();
+  p_pred.diagonal() += q_diag_ * dt;
+
+  // Update. The innovation uses the PREDICTED state (one of the release's defects used the old
+  // one); the yaw innovation is wrapped.
+  Measurement innovation = m - z_pred.head<kMeasurementSize>();
+  innovation(Dynamics::kYaw) = wrap_angle(innovation(Dynamics::kYaw));
+  const auto p_hz = p_pred.leftCols<kMeasurementSize>();  // P H^T, H = [I 0]
+  Eigen::Matrix<double, kMeasurementSize, kMeasurementSize> s =
+      p_pred.topLeftCorner<kMeasurementSize, kMeasurementSize>() + r_;
+  const Eigen::LLT<Eigen::Matrix<double, kMeasurementSize, kMeasurementSize>> llt(s);
+  if (llt.info() != Eigen::Success) return ObserverStatus::kRejectedNonFinite;
+  const Eigen::Matrix<double, kStateSize, kMeasurementSize> k =
+      llt.solve(p_hz.transpose()).transpose();
+  z_pred += k * innovation;
+  z_pred(Dynamics::kYaw) = wrap_angle(z_pred(Dynamics::kYaw));
+  // Joseph form keeps P symmetric positive semi-definite in floating point.
+  Covariance ikh = Covariance::Identity();
+  ikh.leftCols<kMeasurementSize>() -= k;
+  p_ = ikh * p_pred * ikh.transpose() + k * r_ * k.transpose();
+  z_ = z_pred;
+  z_.segment<3>(kForce) = z_.segment<3>(kForce).cwiseMax(-settings_.max_force_n * 2.0)
+                              .cwiseMin(settings_.max_force_n * 2.0);
+  time_s_ = odometry.time_s;
+
+  if (calibrating_) {
+    calibration_sum_n_ += raw_force_n();
+    ++calibration_samples_;
+    if (odometry.time_s - calibration_start_s_ >= settings_.calibration_duration_s) {
+      offset_n_ = settings_.force_offset_n + calibration_sum_n_ / calibration_samples_;
+      calibrating_ = false;
+    }
+  }
+  if (repair_covariance()) {
+    ++repairs_;
+    return ObserverStatus::kCovarianceRepaired;
+  }
+  return ObserverStatus::kOk;
+}
+
+Vec3 DisturbanceObserver::external_force_n() const {
+  if (!initialised_ || calibrating_) return Vec3::Zero();
+  const Vec3 f = raw_force_n() - offset_n_;
+  return f.cwiseMax(-settings_.max_force_n).cwiseMin(settings_.max_force_n);
+}
+
+void DisturbanceObserver::set_state(const State& z, const Covariance& p, double time_s) noexcept {
+  z_ = z;
+  p_ = p;
+  time_s_ = time_s;
+  initialised_ = true;
+}
+
+PositionIntegralAction::PositionIntegralAction(double mass_kg,
+                                               const IntegralActionSettings& settings)
+    : mass_kg_(mass_kg), settings_(settings) {
+  require_in_range("observer.integral", "mass_kg", mass_kg, Range::positive());
+  settings_.validate();
+}
+
+Vec3 PositionIntegralAction::update(const Vec3& position_error_m, double dt_s) noexcept {
+  if (!settings_.enabled || !position_error_m.allFinite() || !(dt_s > 0.0) ||
+      position_error_m.norm() >= settings_.ball_radius_m) {
+    return force_n_;
+  }
+  force_n_ += mass_kg_ * settings_.gain_per_s2 * position_error_m * std::min(dt_s, 0.1);
+  force_n_ = force_n_.cwiseMax(-settings_.limit_n).cwiseMin(settings_.limit_n);
+  return force_n_;
+}
+
+}  // namespace mavmpc

@@ -1,0 +1,214 @@
+#pragma once
+/// \file Nonlinear model predictive controller of paper §5 (eq. 13-16): multiple shooting over
+/// the attitude-loop model of eq. (3a), (3b), (5), Gauss-Newton SQP in the real-time iteration
+/// (RTI) form, with each QP condensed onto the inputs and solved by the project's box-QP solver.
+///
+/// One control tick = one SQP iteration, split in two phases:
+/// - prepare(): shift the previous solution by the expected tick interval, integrate every
+///   shooting interval with sensitivities (A_k, B_k, defects c_k) around that guess, condense
+///   the Gauss-Newton Hessian H onto the input deviations and factorise it. None of this needs
+///   the new state.
+/// - feedback(): embed the new state x0 and reference: a forward pass of the linearised free
+///   response and a backward adjoint pass give the condensed gradient (the affine map from the
+///   initial-state deviation x0 - x_bar_0 and the reference to g, evaluated in O(N nx^2)), the
+///   warm-started box QP gives the input step, the iterate is updated and u_0 returned.
+/// update() (the Controller interface) runs feedback() and then prepare() for the next tick.
+///
+/// The cost is the linear MPC's (same Q, R, R_delta, terminal P from the hover DARE, same
+/// reference and feed-forward), so a comparison isolates the model, as in the paper.
+
+#include <Eigen/Core>
+#include <Eigen/StdVector>
+#include <string>
+#include <vector>
+
+#include "mavmpc/control/controller.hpp"
+#include "mavmpc/control/integrators.hpp"
+#include "mavmpc/control/lmpc.hpp"
+#include "mavmpc/control/yaw_controller.hpp"
+#include "mavmpc/model/attitude_loop_model.hpp"
+#include "mavmpc/model/vehicle_params.hpp"
+#include "mavmpc/qp/box_qp.hpp"
+
+namespace mavmpc {
+
+/// Settings of the nonlinear MPC. The weight fields and their defaults are those of
+/// LinearMpcSettings (see nonlinear_mpc_settings_from()); validate() names the offending field.
+struct NonlinearMpcSettings {
+  int horizon_steps = 20;  ///< N, shooting intervals [-], in [1, 200]
+  double dt_s = 0.1;       ///< shooting interval [s], in (0, 1]; the controller may run faster
+  Vec3 q_position = Vec3(40.0, 40.0, 60.0);  ///< Q_x diagonal on p [1/m^2], >= 0
+  Vec3 q_velocity = Vec3(20.0, 20.0, 25.0);  ///< Q_x diagonal on v [s^2/m^2], >= 0
+  /// Q_x on the heading-free attitude (phi_I, theta_I) of eq. (6) [1/rad^2], >= 0; rotated into
+  /// the body roll/pitch at the predicted yaw. Yaw itself is not penalised (yaw controller).
+  Eigen::Vector2d q_attitude = Eigen::Vector2d(20.0, 20.0);
+  /// R_u diagonal on (phi_cmd, theta_cmd, T) [1/rad^2, 1/rad^2, s^4/m^2], > 0.
+  Vec3 r_command = Vec3(25.0, 25.0, 1.0);
+  /// Weight on u_k - u_k-1 (u_-1 = last applied input), >= 0.
+  Vec3 r_delta_command = Vec3(0.0, 0.0, 0.0);
+  double yaw_gain_per_s = 2.0;  ///< P gain of the yaw-rate law [1/s], in [0, 100]
+  IntegratorType integrator = IntegratorType::kRk4;  ///< scheme on each shooting interval
+  int integrator_substeps = 1;  ///< integration steps per shooting interval [-], in [1, 100]
+  /// SQP iterations per tick [-], in [1, 1000]; 1 is the real-time iteration.
+  int sqp_iterations = 1;
+  /// Iterate each tick until the step norm is below sqp_step_tolerance (at most
+  /// sqp_iterations iterations), globalised by an Armijo line search on the l1 merit function:
+  /// the fully converged SQP used by tests and comparisons. (The RTI takes full steps.)
+  bool sqp_converge = false;
+  double sqp_step_tolerance = 1e-10;  ///< max-norm of the SQP step (x and u) [-], in (0, 1]
+  int qp_max_iterations = 100;        ///< cap on active-set iterations per QP [-], in [0, 10000]
+  double qp_tolerance = 1e-10;  ///< relative multiplier-sign tolerance of the QP [-], in (0, 1e-3]
+
+  /// Throws ConfigError "<where>: '<field>' = <value>: must be <range>".
+  void validate(const std::string& where = "nmpc") const;
+};
+
+/// NMPC settings with the linear MPC's horizon, step, weights, yaw gain and QP options (and the
+/// NMPC defaults for everything else), so both controllers minimise the same cost.
+NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc);
+
+/// Nonlinear MPC for trajectory tracking (paper §5) with the real-time iteration.
+class NonlinearMpc final : public Controller {
+ public:
+  static constexpr int kNx = AttitudeLoopDynamics::kStateSize;  ///< 9
+  static constexpr int kNu = AttitudeLoopDynamics::kInputSize;  ///< 3
+  using State = AttitudeLoopDynamics::State;
+  using Input = AttitudeLoopDynamics::Input;
+  using StateMatrix = AttitudeLoopDynamics::StateJacobian;
+  using InputMatrix = AttitudeLoopDynamics::InputJacobian;
+  using StateTrajectory = Eigen::Matrix<double, kNx, Eigen::Dynamic>;
+  using InputTrajectory = Eigen::Matrix<double, kNu, Eigen::Dynamic>;
+
+  /// Solves the hover DARE for the terminal weight, sizes the condensed QP and allocates every
+  /// buffer. Throws ConfigError on invalid settings or vehicle.
+  NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSettings& settings);
+
+  std::string name() const override { return "nmpc"; }
+  int horizon_steps() const override { return n_; }
+  double horizon_dt_s() const override { return settings_.dt_s; }
+  /// One tick: feedback(input), then prepare() for the next tick. Needs input.reference with at
+  /// least N + 1 points at dt_s. Never allocates or throws.
+  ControllerOutput update(const ControllerInput& input) noexcept override;
+  /// Forgets the iterate, the warm start and the tick timing (next tick starts cold).
+  void reset() noexcept override;
+
+  /// Feedback phase: embeds the state, reference and force of `input`, solves the prepared QP
+  /// (running the preparation first if none is pending or the time moved by more than half an
+  /// interval from the prepared guess), updates the iterate and returns the command. With
+  /// sqp_iterations > 1 it re-linearises and re-solves in a loop. Never allocates.
+  ControllerOutput feedback(const ControllerInput& input) noexcept;
+  /// Preparation phase for a tick expected expected_elapsed_s after the last feedback: shifts
+  /// the iterate by that time, linearises every interval around it and condenses and factorises
+  /// the QP Hessian. Never allocates. Returns false if the integration or factorisation failed
+  /// (the next feedback then reinitialises).
+  bool prepare(double expected_elapsed_s) noexcept;
+  /// prepare() with the last observed tick interval (0 before the second tick).
+  bool prepare() noexcept;
+
+  // ---- inspection (tests, logging) ----
+  const NonlinearMpcSettings& settings() const { return settings_; }
+  const VehicleParams& vehicle() const { return vehicle_; }
+  /// Model with the parameters (held yaw rate, F_ext/m) of the last linearisation.
+  const AttitudeLoopDynamics& model() const { return model_; }
+  const ShootingIntegrator& integrator() const { return integrator_; }
+  /// Q_x of stage k = 1..N-1 in the NMPC state (heading-free block rotated at the predicted yaw).
+  const StateMatrix& stage_state_weight(int k) const { return q_[static_cast<std::size_t>(k)]; }
+  /// Terminal weight P on x_N (the hover DARE solution, rotated likewise).
+  const StateMatrix& terminal_weight() const { return q_[static_cast<std::size_t>(n_)]; }
+  /// P of the 8-state hover model's DARE (heading-free), as the linear MPC's terminal_weight().
+  const HoverStateMatrix& hover_terminal_weight() const { return p_hover_; }
+  const Eigen::Matrix3d& input_weight() const { return r_; }             ///< R_u
+  const Eigen::Matrix3d& input_rate_weight() const { return r_delta_; }  ///< R_delta
+  const Input& input_lower_bound() const { return u_min_; }  ///< (phi, theta, T [m/s^2])
+  const Input& input_upper_bound() const { return u_max_; }
+  /// Iterate after the last feedback: x_k, k = 0..N (x_0 = the embedded state).
+  const StateTrajectory& planned_states() const { return xs_; }
+  /// Iterate after the last feedback: u_k, k = 0..N-1 (T mass-normalised).
+  const InputTrajectory& planned_inputs() const { return us_; }
+  const StateTrajectory& state_reference() const { return x_ref_; }  ///< x_ref,k, k = 0..N
+  const InputTrajectory& input_reference() const { return u_ref_; }  ///< u_ref,k, k = 0..N-1
+  /// u_-1 of the rate weight in the last feedback.
+  const Input& previous_input() const { return u_prev_used_; }
+  /// Condensed Hessian and gradient of the last QP (1/2 dU' H dU + g' dU).
+  const Eigen::MatrixXd& condensed_hessian() const { return h_; }
+  const Eigen::VectorXd& condensed_gradient() const { return g_; }
+  const BoxQpSolver& qp() const { return qp_; }
+  QpStatus last_qp_status() const { return last_qp_status_; }
+  /// Max-norm of the last full SQP step (x and u, before any line-search shortening).
+  double last_step_norm() const { return last_step_norm_; }
+  /// SQP iterations of the last feedback.
+  int last_sqp_iterations() const { return last_sqp_iterations_; }
+  /// Wall time of the last prepare() [us].
+  double last_preparation_time_us() const { return last_prepare_us_; }
+
+  /// Test hook: while set, every QP counts as failed (kNumericalFailure) so that the fallback
+  /// path runs exactly as on a real failure.
+  void force_qp_failure_for_testing(bool on) noexcept { force_qp_failure_ = on; }
+
+ private:
+  void fill_references(const ReferenceHorizon& ref, const Vec3& external_acceleration, double yaw0,
+                       double yaw_rate) noexcept;
+  void initialise_iterate(const State& x0) noexcept;
+  void shift_iterate(double steps) noexcept;
+  bool linearise() noexcept;
+  bool condense() noexcept;
+  bool prepare_now() noexcept;
+  bool solve_qp(const State& x0, bool warm, ControllerOutput* out) noexcept;
+  double merit(const StateTrajectory& xs, const InputTrajectory& us, const State& x0,
+               double mu) noexcept;
+  double line_search(const State& x0) noexcept;
+  bool iterate_valid() const noexcept;
+  void fallback(ControllerStatus status, double yaw_rate, ControllerOutput* out) noexcept;
+  void compose_command(const Input& u, double yaw_rate, ControllerOutput* out) const noexcept;
+
+  // Problem (immutable after construction).
+  VehicleParams vehicle_;
+  NonlinearMpcSettings settings_;
+  int n_;
+  ShootingIntegrator integrator_;
+  YawController yaw_;
+  HoverStateMatrix q_hover_;
+  HoverStateMatrix p_hover_;
+  Eigen::Matrix3d r_;
+  Eigen::Matrix3d r_delta_;
+  Input u_min_;
+  Input u_max_;
+
+  // Workspace (mutable, sized once).
+  AttitudeLoopDynamics model_;
+  std::vector<StateMatrix, Eigen::aligned_allocator<StateMatrix>> a_;  // A_k, k < N
+  std::vector<InputMatrix, Eigen::aligned_allocator<InputMatrix>> b_;  // B_k, k < N
+  std::vector<StateMatrix, Eigen::aligned_allocator<StateMatrix>> q_;  // Q_k (k = N: P)
+  StateTrajectory xs_;                                                 // iterate x_k
+  InputTrajectory us_;                                                 // iterate u_k
+  StateTrajectory defect_;                                             // c_k = F(x_k, u_k) - x_k+1
+  StateTrajectory x_ref_;
+  InputTrajectory u_ref_;
+  StateTrajectory dx_;        // state step / free response
+  StateTrajectory xs_trial_;  // line-search candidates (converged mode)
+  InputTrajectory us_trial_;
+  double merit_penalty_ = 0.0;
+  Eigen::MatrixXd gamma_;  // condensed sensitivities dx_k+1/du_j (9N x 3N, lower block part)
+  Eigen::MatrixXd h_;      // condensed Hessian (3N x 3N)
+  Eigen::VectorXd g_;      // condensed gradient
+  Eigen::VectorXd lb_;     // QP bounds on the input step
+  Eigen::VectorXd ub_;
+  BoxQpSolver qp_;
+  Input u_prev_ = Input::Zero();
+  Input u_prev_used_ = Input::Zero();
+  bool have_prev_input_ = false;
+  bool have_iterate_ = false;  // xs_, us_ hold a plan (from the last feedback, maybe shifted)
+  bool prepared_ = false;      // a_, b_, defect_, H belong to the current (shifted) iterate
+  bool have_warm_start_ = false;
+  double iterate_time_s_ = 0.0;  // time of x_0 of the iterate (after shifting)
+  double last_feedback_time_s_ = 0.0;
+  double tick_interval_s_ = 0.0;  // last observed interval between feedbacks
+  bool have_feedback_time_ = false;
+  QpStatus last_qp_status_ = QpStatus::kNumericalFailure;
+  double last_step_norm_ = 0.0;
+  int last_sqp_iterations_ = 0;
+  double last_prepare_us_ = 0.0;
+  bool force_qp_failure_ = false;
+};
+
+}  // namespace mavmpc

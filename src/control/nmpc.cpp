@@ -1,0 +1,711 @@
+#include "mavmpc/control/nmpc.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "mavmpc/core/config_error.hpp"
+#include "mavmpc/model/linear_model.hpp"
+
+namespace mavmpc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Dyn = AttitudeLoopDynamics;
+constexpr int kNx = Dyn::kStateSize;
+constexpr int kNu = Dyn::kInputSize;
+
+double elapsed_us(Clock::time_point since) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - since).count();
+}
+
+const NonlinearMpcSettings& validated(const NonlinearMpcSettings& s) {
+  s.validate();
+  return s;
+}
+
+BoxQpSettings qp_settings(const NonlinearMpcSettings& s) {
+  BoxQpSettings q;
+  q.max_iterations = s.qp_max_iterations;
+  q.tolerance = s.qp_tolerance;
+  return q;
+}
+
+YawControllerSettings yaw_settings(const NonlinearMpcSettings& s, const VehicleParams& v) {
+  YawControllerSettings y;
+  y.gain_per_s = s.yaw_gain_per_s;
+  y.rate_limit_radps = v.limits.yaw_rate_max_radps;
+  return y;
+}
+
+void check_vehicle(const VehicleParams& v) {
+  const std::string w = "nmpc vehicle";
+  require_in_range(w, "mass_kg", v.mass_kg, Range::positive());
+  require_in_range(w, "attitude_model.roll_gain", v.attitude_model.roll_gain, Range::positive());
+  require_in_range(w, "attitude_model.pitch_gain", v.attitude_model.pitch_gain, Range::positive());
+  require_in_range(w, "attitude_model.roll_time_constant_s", v.attitude_model.roll_time_constant_s,
+                   Range::positive());
+  require_in_range(w, "attitude_model.pitch_time_constant_s",
+                   v.attitude_model.pitch_time_constant_s, Range::positive());
+  require_in_range(w, "rotor_drag_coefficient", v.rotor_drag_coefficient, Range::non_negative());
+  require_in_range(w, "limits.roll_max_rad", v.limits.roll_max_rad, Range::open_closed(0, 1.5));
+  require_in_range(w, "limits.pitch_max_rad", v.limits.pitch_max_rad, Range::open_closed(0, 1.5));
+  require_in_range(w, "limits.yaw_rate_max_radps", v.limits.yaw_rate_max_radps, Range::positive());
+  // The hover thrust must lie strictly inside the thrust box, or hovering is infeasible.
+  const double hover = v.mass_kg * kGravity;
+  require_in_range(w, "limits.thrust_min_n", v.limits.thrust_min_n, Range{0.0, hover, true, false});
+  require_in_range(w, "limits.thrust_max_n", v.limits.thrust_max_n,
+                   Range{hover, 1e300, false, true});
+}
+
+bool finite_point(const ReferencePoint& p) {
+  return p.position_m.allFinite() && p.velocity_mps.allFinite() &&
+         p.acceleration_mps2.allFinite() && std::isfinite(p.yaw_rad) &&
+         std::isfinite(p.yaw_rate_radps);
+}
+
+// W9 = T' W8 T with T the map from the NMPC state (p, v, phi, theta, psi) to the hover model's
+// (p, v, phi_I, theta_I): the inverse of eq. (6) at the yaw psi, no dependence on psi itself.
+NonlinearMpc::StateMatrix rotate_weight(const HoverStateMatrix& w8, double yaw) {
+  Eigen::Matrix<double, kHoverStateSize, kNx> t =
+      Eigen::Matrix<double, kHoverStateSize, kNx>::Zero();
+  t.topLeftCorner<6, 6>().setIdentity();
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  t(6, Dyn::kRoll) = c;
+  t(6, Dyn::kPitch) = -s;
+  t(7, Dyn::kRoll) = s;
+  t(7, Dyn::kPitch) = c;
+  NonlinearMpc::StateMatrix w;
+  w.noalias() = t.transpose() * w8 * t;
+  return 0.5 * (w + w.transpose());
+}
+
+// Products with the shooting Jacobian A_k = dx_k+1/dx_k of the attitude-loop model, which has an
+// exact pattern (the position enters nothing, the roll and pitch responses of eq. (5) are
+// decoupled, the yaw integrates a held rate): A = [I X; 0 Y; 0 D] with X, Y 3 x 6 and D = rows
+// (a_66 e_6, a_77 e_7, e_8) (exactly for RK4, to rounding for GL4). Half the work of the dense
+// 9 x 9 product.
+template <int C>
+void a_times(const NonlinearMpc::StateMatrix& a, const Eigen::Matrix<double, kNx, C>& g,
+             Eigen::Matrix<double, kNx, C>* out) {
+  out->template topRows<3>() = g.template topRows<3>();
+  out->template topRows<3>().noalias() += a.block<3, 6>(0, 3) * g.template bottomRows<6>();
+  out->template middleRows<3>(3).noalias() = a.block<3, 6>(3, 3) * g.template bottomRows<6>();
+  out->row(6) = a(6, 6) * g.row(6);
+  out->row(7) = a(7, 7) * g.row(7);
+  out->row(8) = g.row(8);
+}
+template <int C>
+void at_times(const NonlinearMpc::StateMatrix& a, const Eigen::Matrix<double, kNx, C>& v,
+              Eigen::Matrix<double, kNx, C>* out) {
+  out->template topRows<3>() = v.template topRows<3>();
+  out->template bottomRows<6>().noalias() =
+      a.block<3, 6>(0, 3).transpose() * v.template topRows<3>();
+  out->template bottomRows<6>().noalias() +=
+      a.block<3, 6>(3, 3).transpose() * v.template middleRows<3>(3);
+  out->row(6) += a(6, 6) * v.row(6);
+  out->row(7) += a(7, 7) * v.row(7);
+  out->row(8) += v.row(8);
+}
+// Stage weight times a block: Q_k is diagonal on (p, v), a 2 x 2 block on (phi, theta), zero on
+// psi (rotate_weight of the diagonal hover weight).
+template <int C>
+void stage_weight_times(const NonlinearMpc::StateMatrix& q, const Eigen::Matrix<double, kNx, C>& g,
+                        Eigen::Matrix<double, kNx, C>* out) {
+  out->template topRows<6>() = q.diagonal().head<6>().asDiagonal() * g.template topRows<6>();
+  out->template middleRows<2>(6).noalias() = q.block<2, 2>(6, 6) * g.template middleRows<2>(6);
+  out->row(8).setZero();
+}
+
+}  // namespace
+
+void NonlinearMpcSettings::validate(const std::string& where) const {
+  require_in_range(where, "horizon_steps", horizon_steps, Range::closed(1, 200));
+  require_in_range(where, "dt_s", dt_s, Range::open_closed(0.0, 1.0));
+  const char* axes3[] = {"[0]", "[1]", "[2]"};
+  for (int i = 0; i < 3; ++i) {
+    require_in_range(where, std::string("q_position") + axes3[i], q_position[i],
+                     Range::non_negative());
+    require_in_range(where, std::string("q_velocity") + axes3[i], q_velocity[i],
+                     Range::non_negative());
+    require_in_range(where, std::string("r_command") + axes3[i], r_command[i], Range::positive());
+    require_in_range(where, std::string("r_delta_command") + axes3[i], r_delta_command[i],
+                     Range::non_negative());
+  }
+  for (int i = 0; i < 2; ++i) {
+    require_in_range(where, std::string("q_attitude") + axes3[i], q_attitude[i],
+                     Range::non_negative());
+  }
+  require_in_range(where, "yaw_gain_per_s", yaw_gain_per_s, Range::closed(0.0, 100.0));
+  if (integrator != IntegratorType::kRk4 && integrator != IntegratorType::kGaussLegendre4) {
+    throw ConfigError(where + ": 'integrator' = " + std::to_string(static_cast<int>(integrator)) +
+                      ": must be rk4 or gauss_legendre4");
+  }
+  require_in_range(where, "integrator_substeps", integrator_substeps, Range::closed(1, 100));
+  require_in_range(where, "sqp_iterations", sqp_iterations, Range::closed(1, 1000));
+  require_in_range(where, "sqp_step_tolerance", sqp_step_tolerance, Range::open_closed(0.0, 1.0));
+  require_in_range(where, "qp_max_iterations", qp_max_iterations, Range::closed(0, 10000));
+  require_in_range(where, "qp_tolerance", qp_tolerance, Range::open_closed(0.0, 1e-3));
+}
+
+NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc) {
+  NonlinearMpcSettings s;
+  s.horizon_steps = lmpc.horizon_steps;
+  s.dt_s = lmpc.dt_s;
+  s.q_position = lmpc.q_position;
+  s.q_velocity = lmpc.q_velocity;
+  s.q_attitude = lmpc.q_attitude;
+  s.r_command = lmpc.r_command;
+  s.r_delta_command = lmpc.r_delta_command;
+  s.yaw_gain_per_s = lmpc.yaw_gain_per_s;
+  s.qp_max_iterations = lmpc.qp_max_iterations;
+  s.qp_tolerance = lmpc.qp_tolerance;
+  return s;
+}
+
+NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSettings& settings)
+    : vehicle_(vehicle),
+      settings_(validated(settings)),
+      n_(settings.horizon_steps),
+      integrator_(settings.integrator, settings.dt_s, settings.integrator_substeps),
+      yaw_(yaw_settings(settings, vehicle)),
+      model_(vehicle),
+      qp_(kNu * settings.horizon_steps, qp_settings(settings)) {
+  check_vehicle(vehicle_);
+  const int nv = kNu * n_;
+
+  q_hover_.setZero();
+  q_hover_.diagonal() << settings_.q_position, settings_.q_velocity, settings_.q_attitude;
+  r_ = settings_.r_command.asDiagonal();
+  r_delta_ = settings_.r_delta_command.asDiagonal();
+
+  // Terminal weight: the infinite-horizon LQR cost of the hover linearisation (the linear MPC's
+  // P), rotated into the body angles at the terminal reference yaw in condense().
+  const HoverModel hover = discretize_zoh(hover_model_continuous(vehicle_), settings_.dt_s);
+  const DareResult dare = solve_dare(hover.a, hover.b, q_hover_, r_);
+  if (!dare.converged || !(dare.residual < 1e-8)) {
+    throw ConfigError(
+        "nmpc: the Riccati equation has no stabilising solution for these weights "
+        "(DARE residual " +
+        format_number(dare.residual) + ")");
+  }
+  p_hover_ = dare.p;
+
+  // Input set U of eq. (7) in the NMPC input (body-frame angles, mass-normalised thrust).
+  const double m = vehicle_.mass_kg;
+  u_min_ << -vehicle_.limits.roll_max_rad, -vehicle_.limits.pitch_max_rad,
+      vehicle_.limits.thrust_min_n / m;
+  u_max_ << vehicle_.limits.roll_max_rad, vehicle_.limits.pitch_max_rad,
+      vehicle_.limits.thrust_max_n / m;
+
+  a_.assign(static_cast<std::size_t>(n_), StateMatrix::Zero());
+  b_.assign(static_cast<std::size_t>(n_), InputMatrix::Zero());
+  q_.assign(static_cast<std::size_t>(n_) + 1, StateMatrix::Zero());
+  for (int k = 1; k < n_; ++k) q_[static_cast<std::size_t>(k)] = rotate_weight(q_hover_, 0.0);
+  q_[static_cast<std::size_t>(n_)] = rotate_weight(p_hover_, 0.0);
+  xs_ = StateTrajectory::Zero(kNx, n_ + 1);
+  us_ = InputTrajectory::Zero(kNu, n_);
+  defect_ = StateTrajectory::Zero(kNx, n_);
+  x_ref_ = StateTrajectory::Zero(kNx, n_ + 1);
+  u_ref_ = InputTrajectory::Zero(kNu, n_);
+  dx_ = StateTrajectory::Zero(kNx, n_ + 1);
+  xs_trial_ = StateTrajectory::Zero(kNx, n_ + 1);
+  us_trial_ = InputTrajectory::Zero(kNu, n_);
+  gamma_ = Eigen::MatrixXd::Zero(kNx * n_, nv);
+  h_ = Eigen::MatrixXd::Zero(nv, nv);
+  g_ = Eigen::VectorXd::Zero(nv);
+  lb_ = Eigen::VectorXd::Zero(nv);
+  ub_ = Eigen::VectorXd::Zero(nv);
+  reset();
+}
+
+void NonlinearMpc::reset() noexcept {
+  qp_.reset_warm_start();
+  have_warm_start_ = false;
+  have_iterate_ = false;
+  prepared_ = false;
+  have_prev_input_ = false;
+  have_feedback_time_ = false;
+  tick_interval_s_ = 0.0;
+  u_prev_.setZero();
+}
+
+void NonlinearMpc::fill_references(const ReferenceHorizon& ref, const Vec3& external_acceleration,
+                                   double yaw0, double yaw_rate) noexcept {
+  // Feed-forward as for the linear MPC (eq. 10), but exact for the nonlinear model: the body
+  // roll/pitch and the thrust T for which eq. (3b) gives the reference acceleration,
+  // T (R e_z - R K R' v) = a_ref + g e_z - F_ext/m, at the heading the model predicts,
+  // psi_k = psi_0 + k dt psi_dot_cmd (eq. 5c with the held yaw-rate command: exact, and equal to
+  // the reference yaw once the heading has converged). The linear MPC likewise rotates with the
+  // vehicle's own yaw (eq. 6). The drag term is resolved by a fixed-point iteration. (x_ref,
+  // u_ref) is then an equilibrium of eq. (5).
+  const double kd = vehicle_.rotor_drag_coefficient;
+  const auto& att = vehicle_.attitude_model;
+  for (int k = 0; k <= n_; ++k) {
+    const ReferencePoint& pt = ref.points[static_cast<std::size_t>(k)];
+    const Vec3 f0 = pt.acceleration_mps2 + kGravity * Vec3::UnitZ() - external_acceleration;
+    const double yaw = yaw0 + k * settings_.dt_s * yaw_rate;
+    const double cy = std::cos(yaw), sy = std::sin(yaw);
+    Vec3 f = f0;
+    double phi = 0.0, theta = 0.0, thrust = 0.0;
+    for (int it = 0; it < 20; ++it) {
+      const double fxh = cy * f.x() + sy * f.y();  // f in the heading frame Rz(-psi) f
+      const double fyh = -sy * f.x() + cy * f.y();
+      theta = std::atan2(fxh, f.z());
+      phi = std::atan2(-fyh, std::hypot(fxh, f.z()));
+      thrust = f.norm();
+      if (kd == 0.0) break;
+      const Mat3 r = Dyn::rotation(phi, theta, yaw);
+      const Vec3 body_v = r.transpose() * pt.velocity_mps;
+      const Vec3 next = f0 + thrust * (r * Vec3(kd * body_v.x(), kd * body_v.y(), 0.0));
+      const bool done = (next - f).lpNorm<Eigen::Infinity>() <= 1e-13 * (1.0 + f.norm());
+      f = next;
+      if (done) break;
+    }
+    auto x = x_ref_.col(k);
+    x.segment<3>(Dyn::kPosition) = pt.position_m;
+    x.segment<3>(Dyn::kVelocity) = pt.velocity_mps;
+    x(Dyn::kRoll) = phi;
+    x(Dyn::kPitch) = theta;
+    x(Dyn::kYaw) = yaw;  // not penalised
+    if (k < n_) {
+      u_ref_(Dyn::kRollCommand, k) = phi / att.roll_gain;  // eq. (5) steady state
+      u_ref_(Dyn::kPitchCommand, k) = theta / att.pitch_gain;
+      u_ref_(Dyn::kThrust, k) = thrust;
+    }
+  }
+}
+
+void NonlinearMpc::initialise_iterate(const State& x0) noexcept {
+  // Cold start: the feed-forward inputs (clamped to U) simulated from x0 (zero defects).
+  xs_.col(0) = x0;
+  bool ok = true;
+  for (int k = 0; k < n_; ++k) {
+    us_.col(k) = u_ref_.col(k).cwiseMax(u_min_).cwiseMin(u_max_);
+    State xn;
+    if (ok) ok = integrator_.integrate(model_, xs_.col(k), us_.col(k), &xn);
+    xs_.col(k + 1) = ok ? xn : x0;
+  }
+  if (!ok) {
+    for (int k = 0; k <= n_; ++k) xs_.col(k) = x0;
+  }
+  qp_.reset_warm_start();
+  have_warm_start_ = false;
+  have_iterate_ = true;
+  prepared_ = false;
+}
+
+void NonlinearMpc::shift_iterate(double steps) noexcept {
+  // Warm start by shifting (RTI): node k takes the previous plan at k + steps, linearly
+  // interpolated between nodes (the controller runs faster than the shooting grid); past the
+  // end the last node and input are held. In place: sources are never behind their targets.
+  if (!(steps > 0.0)) return;
+  for (int k = 0; k <= n_; ++k) {
+    const double src = k + steps;
+    const int i0 = std::min(static_cast<int>(std::floor(src)), n_);
+    const double a = std::min(src - i0, 1.0);
+    const int i1 = std::min(i0 + 1, n_);
+    xs_.col(k) = (1.0 - a) * xs_.col(i0) + a * xs_.col(i1);
+    if (k < n_) {
+      const int j0 = std::min(i0, n_ - 1);
+      const int j1 = std::min(i1, n_ - 1);
+      us_.col(k) = (1.0 - a) * us_.col(j0) + a * us_.col(j1);
+    }
+  }
+  const int whole = static_cast<int>(std::floor(steps + 0.5));
+  if (whole > 0) qp_.shift_warm_start(kNu, std::min(whole, n_));
+}
+
+bool NonlinearMpc::linearise() noexcept {
+  // Multiple shooting: x_k+1 = F(x_k, u_k) on every interval with A_k, B_k and the defects.
+  for (int k = 0; k < n_; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    State xn;
+    if (!integrator_.integrate(model_, xs_.col(k), us_.col(k), &xn, &a_[ku], &b_[ku])) {
+      return false;
+    }
+    defect_.col(k) = xn - xs_.col(k + 1);
+  }
+  return true;
+}
+
+bool NonlinearMpc::condense() noexcept {
+  // Stage weights: the linear MPC's heading-free attitude weight rotated into the body angles
+  // at the predicted heading (eq. 6), which the yaw dynamics (eq. 5c) fix independently of u.
+  for (int k = 1; k < n_; ++k) {
+    q_[static_cast<std::size_t>(k)] = rotate_weight(q_hover_, xs_(Dyn::kYaw, k));
+  }
+  q_[static_cast<std::size_t>(n_)] = rotate_weight(p_hover_, xs_(Dyn::kYaw, n_));
+
+  // Gamma_{k,j} = dx_k/du_j = A_k-1 ... A_j+1 B_j, stored at row block k-1 (k > j).
+  Eigen::Matrix<double, kNx, kNu> gk, gn;
+  for (int j = 0; j < n_; ++j) {
+    gk = b_[static_cast<std::size_t>(j)];
+    gamma_.block<kNx, kNu>(kNx * j, kNu * j) = gk;
+    for (int k = j + 1; k < n_; ++k) {
+      a_times(a_[static_cast<std::size_t>(k)], gk, &gn);
+      gk = gn;
+      gamma_.block<kNx, kNu>(kNx * k, kNu * j) = gk;
+    }
+  }
+  // Gauss-Newton Hessian H = Gamma' Qbar Gamma + Rbar by one backward recursion per column
+  // block (O(N^2 nx^2 nu)): V_N = P Gamma_N,j, H_m,j = B_m' V_m+1, V_m = Q_m Gamma_m,j + A_m'
+  // V_m+1.
+  Eigen::Matrix<double, kNx, kNu> v, vn;
+  Eigen::Matrix3d blk;
+  for (int j = 0; j < n_; ++j) {
+    v.noalias() =
+        q_[static_cast<std::size_t>(n_)] * gamma_.block<kNx, kNu>(kNx * (n_ - 1), kNu * j);
+    for (int m = n_ - 1; m > j; --m) {
+      const auto mu = static_cast<std::size_t>(m);
+      blk.noalias() = b_[mu].transpose() * v;
+      h_.block<kNu, kNu>(kNu * m, kNu * j) = blk;
+      h_.block<kNu, kNu>(kNu * j, kNu * m) = blk.transpose();
+      gk = gamma_.block<kNx, kNu>(kNx * (m - 1), kNu * j);
+      stage_weight_times(q_[mu], gk, &gn);
+      at_times(a_[mu], v, &vn);
+      v = vn + gn;
+    }
+    blk.noalias() = b_[static_cast<std::size_t>(j)].transpose() * v;
+    h_.block<kNu, kNu>(kNu * j, kNu * j) = 0.5 * (blk + blk.transpose()) + r_;
+  }
+  // Input-rate weight: sum_k |u_k - u_k-1|^2_Rdelta, u_-1 fixed (as in the linear MPC).
+  for (int k = 0; k < n_; ++k) {
+    h_.block<kNu, kNu>(kNu * k, kNu * k) += r_delta_;
+    if (k + 1 < n_) {
+      h_.block<kNu, kNu>(kNu * k, kNu * k) += r_delta_;
+      h_.block<kNu, kNu>(kNu * k, kNu * (k + 1)) -= r_delta_;
+      h_.block<kNu, kNu>(kNu * (k + 1), kNu * k) -= r_delta_;
+    }
+  }
+  return qp_.set_hessian(h_);
+}
+
+bool NonlinearMpc::prepare_now() noexcept {
+  prepared_ = linearise() && condense();
+  return prepared_;
+}
+
+bool NonlinearMpc::prepare(double expected_elapsed_s) noexcept {
+  const auto t0 = Clock::now();
+  bool ok = false;
+  if (have_iterate_ && std::isfinite(expected_elapsed_s) && expected_elapsed_s >= 0.0) {
+    shift_iterate(expected_elapsed_s / settings_.dt_s);
+    iterate_time_s_ += expected_elapsed_s;
+    ok = prepare_now();
+  }
+  last_prepare_us_ = elapsed_us(t0);
+  return ok;
+}
+
+bool NonlinearMpc::prepare() noexcept { return prepare(tick_interval_s_); }
+
+bool NonlinearMpc::solve_qp(const State& x0, bool warm, ControllerOutput* out) noexcept {
+  // Condensed gradient for the new x0 and reference: free response of the linearised dynamics
+  // (dU = 0) from dx_0 = x0 - x_bar_0, then the adjoint recursion
+  //   lambda_N = P e_N,  g_k = R (u_k - u_ref,k) + B_k' lambda_k+1,  lambda_k = Q_k e_k + A_k'
+  //   lambda_k+1.
+  dx_.col(0) = x0 - xs_.col(0);
+  State tmp;
+  for (int k = 0; k < n_; ++k) {
+    tmp.noalias() = a_[static_cast<std::size_t>(k)] * dx_.col(k);
+    dx_.col(k + 1) = tmp + defect_.col(k);
+  }
+  State e = xs_.col(n_) + dx_.col(n_) - x_ref_.col(n_);
+  State lam;
+  lam.noalias() = q_[static_cast<std::size_t>(n_)] * e;
+  Input gk;
+  for (int k = n_ - 1; k >= 0; --k) {
+    const auto ku = static_cast<std::size_t>(k);
+    gk.noalias() = b_[ku].transpose() * lam;
+    gk.noalias() += r_ * (us_.col(k) - u_ref_.col(k));
+    const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
+    gk.noalias() += r_delta_ * (us_.col(k) - prev);
+    if (k + 1 < n_) gk.noalias() -= r_delta_ * (us_.col(k + 1) - us_.col(k));
+    g_.segment<kNu>(kNu * k) = gk;
+    lb_.segment<kNu>(kNu * k) = u_min_ - us_.col(k);
+    ub_.segment<kNu>(kNu * k) = u_max_ - us_.col(k);
+    if (k >= 1) {
+      e = xs_.col(k) + dx_.col(k) - x_ref_.col(k);
+      tmp.noalias() = a_[ku].transpose() * lam;
+      lam = tmp;
+      lam.noalias() += q_[ku] * e;
+    }
+  }
+  // Box constraints: the step keeps u inside U (rounding may leave u a hair outside: clip).
+  lb_ = lb_.cwiseMin(0.0);
+  ub_ = ub_.cwiseMax(0.0);
+
+  QpStatus status = qp_.solve(g_, lb_, ub_, warm);
+  if (force_qp_failure_) status = QpStatus::kNumericalFailure;
+  last_qp_status_ = status;
+  out->info.iterations += qp_.info().iterations;
+  out->info.kkt_residual = qp_.info().kkt_residual;
+  const auto& du = qp_.solution();
+  if ((status != QpStatus::kOptimal && status != QpStatus::kIterationLimit) || !du.allFinite()) {
+    return false;
+  }
+  if (status == QpStatus::kIterationLimit) out->status = ControllerStatus::kIterationLimit;
+
+  // SQP step: dx_k+1 = A_k dx_k + B_k du_k + c_k from dx_0 = x0 - x_bar_0.
+  State d = dx_.col(0);
+  for (int k = 0; k < n_; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    tmp.noalias() = a_[ku] * d;
+    tmp.noalias() += b_[ku] * du.segment<kNu>(kNu * k);
+    d = tmp + defect_.col(k);
+    dx_.col(k + 1) = d;
+  }
+  // The real-time iteration takes the full step; the converged mode globalises it.
+  const double alpha = settings_.sqp_converge ? line_search(x0) : 1.0;
+  // The convergence measure is the full step (a short line-search step is no convergence).
+  double step = 0.0;
+  for (int k = 0; k <= n_; ++k) {
+    step = std::max(step, dx_.col(k).lpNorm<Eigen::Infinity>());
+    xs_.col(k) += alpha * dx_.col(k);
+    if (k < n_) {
+      const Input duk = du.segment<kNu>(kNu * k);
+      step = std::max(step, duk.lpNorm<Eigen::Infinity>());
+      us_.col(k) = (us_.col(k) + alpha * duk).cwiseMax(u_min_).cwiseMin(u_max_);
+    }
+  }
+  last_step_norm_ = step;
+  return xs_.allFinite() && us_.allFinite();
+}
+
+double NonlinearMpc::merit(const StateTrajectory& xs, const InputTrajectory& us, const State& x0,
+                           double mu) noexcept {
+  // l1 merit function: cost + mu (|x_0 - x0|_1 + sum_k |F(x_k, u_k) - x_k+1|_1).
+  double cost = 0.0;
+  double violation = (xs.col(0) - x0).lpNorm<1>();
+  for (int k = 0; k < n_; ++k) {
+    State xn;
+    if (!integrator_.integrate(model_, xs.col(k), us.col(k), &xn)) {
+      return std::numeric_limits<double>::infinity();
+    }
+    violation += (xn - xs.col(k + 1)).lpNorm<1>();
+    const State e = xs.col(k + 1) - x_ref_.col(k + 1);
+    cost += 0.5 * e.dot(q_[static_cast<std::size_t>(k + 1)] * e);
+    const Input eu = us.col(k) - u_ref_.col(k);
+    cost += 0.5 * eu.dot(r_ * eu);
+    const Input du = us.col(k) - (k > 0 ? Input(us.col(k - 1)) : u_prev_used_);
+    cost += 0.5 * du.dot(r_delta_ * du);
+  }
+  return cost + mu * violation;
+}
+
+double NonlinearMpc::line_search(const State& x0) noexcept {
+  // Armijo backtracking on the l1 merit function with the penalty above the largest costate of
+  // the QP solution (its dynamics multipliers), so the Gauss-Newton step is a descent direction.
+  const auto& du = qp_.solution();
+  // Near the solution the full Gauss-Newton step converges locally, while the l1 merit would
+  // reject it (Maratos effect: the second-order growth of the defects outweighs the first-order
+  // cost decrease): small steps are taken in full.
+  double full = du.lpNorm<Eigen::Infinity>();
+  for (int k = 0; k <= n_; ++k) full = std::max(full, dx_.col(k).lpNorm<Eigen::Infinity>());
+  if (full < 1e-3) return 1.0;
+  State lam = q_[static_cast<std::size_t>(n_)] * (xs_.col(n_) + dx_.col(n_) - x_ref_.col(n_));
+  double lam_max = lam.lpNorm<Eigen::Infinity>();
+  for (int k = n_ - 1; k >= 1; --k) {
+    const State e = xs_.col(k) + dx_.col(k) - x_ref_.col(k);
+    const State next = a_[static_cast<std::size_t>(k)].transpose() * lam;
+    lam = next + q_[static_cast<std::size_t>(k)] * e;
+    lam_max = std::max(lam_max, lam.lpNorm<Eigen::Infinity>());
+  }
+  merit_penalty_ = std::max(merit_penalty_, 2.0 * lam_max + 1.0);
+  const double mu = merit_penalty_;
+  // Directional derivative of the merit along the step: grad J . d - mu * violation.
+  double slope = 0.0;
+  double violation = (xs_.col(0) - x0).lpNorm<1>();
+  for (int k = 0; k < n_; ++k) {
+    violation += defect_.col(k).lpNorm<1>();
+    const State e = xs_.col(k + 1) - x_ref_.col(k + 1);
+    slope += e.dot(q_[static_cast<std::size_t>(k + 1)] * dx_.col(k + 1));
+    const Input duk = du.segment<kNu>(kNu * k);
+    slope += (us_.col(k) - u_ref_.col(k)).dot(r_ * duk);
+    const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
+    const Input dprev = k > 0 ? Input(du.segment<kNu>(kNu * (k - 1))) : Input::Zero();
+    slope += (us_.col(k) - prev).dot(r_delta_ * (duk - dprev));
+  }
+  slope -= mu * violation;
+  const double m0 = merit(xs_, us_, x0, mu);
+  double alpha = 1.0;
+  for (int it = 0; it < 30; ++it) {
+    for (int k = 0; k <= n_; ++k) {
+      xs_trial_.col(k) = xs_.col(k) + alpha * dx_.col(k);
+      if (k < n_) {
+        us_trial_.col(k) =
+            (us_.col(k) + alpha * du.segment<kNu>(kNu * k)).cwiseMax(u_min_).cwiseMin(u_max_);
+      }
+    }
+    if (merit(xs_trial_, us_trial_, x0, mu) <= m0 + 1e-4 * alpha * std::min(slope, 0.0)) break;
+    alpha *= 0.5;
+  }
+  return alpha;
+}
+
+bool NonlinearMpc::iterate_valid() const noexcept {
+  if (!have_iterate_ || !xs_.allFinite() || !us_.allFinite()) return false;
+  for (int k = 0; k < n_; ++k) {
+    for (int i = 0; i < kNu; ++i) {
+      if (!(us_(i, k) >= u_min_[i] - 1e-9 && us_(i, k) <= u_max_[i] + 1e-9)) return false;
+    }
+  }
+  return true;
+}
+
+void NonlinearMpc::compose_command(const Input& u, double yaw_rate,
+                                   ControllerOutput* out) const noexcept {
+  const auto& lim = vehicle_.limits;
+  bool saturated = false;
+  auto clamp = [&saturated](double v, double lo, double hi) {
+    const double c = std::clamp(v, lo, hi);
+    if (!(c == v)) saturated = true;
+    return std::isfinite(c) ? c : 0.5 * (lo + hi);
+  };
+  // The NMPC input is already the body-frame command (no eq. 6 rotation, no eq. 9
+  // compensation: the model carries the full attitude); T is mass-normalised.
+  out->command.roll_rad = clamp(u(Dyn::kRollCommand), -lim.roll_max_rad, lim.roll_max_rad);
+  out->command.pitch_rad = clamp(u(Dyn::kPitchCommand), -lim.pitch_max_rad, lim.pitch_max_rad);
+  out->command.thrust_n =
+      clamp(vehicle_.mass_kg * u(Dyn::kThrust), lim.thrust_min_n, lim.thrust_max_n);
+  // Bounds active in the first stage count as saturation too (the QP clamped the command).
+  for (int i = 0; i < kNu; ++i) {
+    if (u(i) <= u_min_[i] + 1e-9 || u(i) >= u_max_[i] - 1e-9) saturated = true;
+  }
+  out->command.yaw_rate_radps = std::isfinite(yaw_rate) ? yaw_rate : 0.0;
+  out->saturated = out->saturated || saturated;
+}
+
+void NonlinearMpc::fallback(ControllerStatus status, double yaw_rate,
+                            ControllerOutput* out) noexcept {
+  // Keep the (shifted) previous plan's first input if the plan is still valid, else hover; then
+  // reinitialise so the next tick starts cold.
+  out->status = status;
+  Input u;
+  if (iterate_valid()) {
+    u = us_.col(0);
+  } else {
+    u << 0.0, 0.0, kGravity;
+    u = u.cwiseMax(u_min_).cwiseMin(u_max_);
+    yaw_rate = 0.0;
+  }
+  compose_command(u, yaw_rate, out);
+  u_prev_ = u;
+  have_prev_input_ = true;
+  qp_.reset_warm_start();
+  have_warm_start_ = false;
+  have_iterate_ = false;
+  prepared_ = false;
+}
+
+ControllerOutput NonlinearMpc::feedback(const ControllerInput& input) noexcept {
+  const auto t_start = Clock::now();
+  ControllerOutput out;
+  out.info.iterations = 0;
+  last_sqp_iterations_ = 0;
+  auto stamp = [&out, t_start]() {
+    const double us = elapsed_us(t_start);
+    out.info.solve_time_us = us;
+    out.info.feedback_time_us = us;
+  };
+
+  const ReferenceHorizon* ref = input.reference;
+  bool ok = is_finite(input.state) && input.external_force_n.allFinite() && ref != nullptr &&
+            ref->steps() >= n_;
+  for (int k = 0; ok && k <= n_; ++k) ok = finite_point(ref->points[static_cast<std::size_t>(k)]);
+  const EulerAngles e = euler_from_quaternion(input.state.attitude);
+  double yaw_rate = 0.0;
+  bool yaw_sat = false;
+  if (ok)
+    yaw_rate = yaw_.command(e.yaw_rad, ref->now().yaw_rad, ref->now().yaw_rate_radps, &yaw_sat);
+  if (!ok) {
+    fallback(ControllerStatus::kInvalidInput, 0.0, &out);
+    stamp();
+    return out;
+  }
+  out.saturated = yaw_sat;
+
+  const double t = input.state.time_s;
+  if (have_feedback_time_) {
+    const double dt = t - last_feedback_time_s_;
+    if (std::isfinite(dt) && dt >= 0.0 && dt < settings_.dt_s * n_) tick_interval_s_ = dt;
+  }
+  last_feedback_time_s_ = t;
+  have_feedback_time_ = true;
+
+  const Vec3 a_ext = input.external_force_n / vehicle_.mass_kg;
+
+  State x0;
+  x0.segment<3>(Dyn::kPosition) = input.state.position_m;
+  x0.segment<3>(Dyn::kVelocity) = input.state.velocity_mps;
+  x0(Dyn::kRoll) = e.roll_rad;
+  x0(Dyn::kPitch) = e.pitch_rad;
+  // The model's yaw is continuous: unwrap the measurement next to the plan's.
+  x0(Dyn::kYaw) =
+      have_iterate_ ? xs_(Dyn::kYaw, 0) + wrap_angle(e.yaw_rad - xs_(Dyn::kYaw, 0)) : e.yaw_rad;
+  fill_references(*ref, a_ext, x0(Dyn::kYaw), yaw_rate);
+  u_prev_used_ = have_prev_input_ ? u_prev_ : Input(u_ref_.col(0));
+
+  // Parameters held over the horizon (eq. 3b F_ext/m, eq. 5c yaw rate); a preparation made
+  // before this tick used the previous ones (the RTI's one-tick lag), the next uses these.
+  auto set_parameters = [this, &a_ext, yaw_rate]() {
+    model_.set_external_acceleration(a_ext);
+    model_.set_yaw_rate(yaw_rate);
+  };
+  if (have_iterate_ && !iterate_valid()) have_iterate_ = false;
+  if (have_iterate_) {
+    const double mismatch = t - iterate_time_s_;
+    if (!std::isfinite(mismatch) || mismatch < -0.5 * settings_.dt_s) {
+      have_iterate_ = false;  // time went backwards: start over
+    } else if (mismatch > 0.5 * settings_.dt_s) {
+      shift_iterate(mismatch / settings_.dt_s);  // late tick: shift now and re-linearise
+      prepared_ = false;
+    }
+  }
+  if (!have_iterate_) {
+    set_parameters();
+    initialise_iterate(x0);
+  }
+  iterate_time_s_ = t;
+
+  const int max_iter = settings_.sqp_iterations;
+  bool solved = false;
+  merit_penalty_ = 0.0;
+  for (int it = 0; it < max_iter; ++it) {
+    if (it > 0 || !prepared_) {
+      set_parameters();
+      if (!prepare_now()) break;
+    }
+    const bool warm = have_warm_start_;
+    solved = solve_qp(x0, warm, &out);
+    prepared_ = false;
+    ++last_sqp_iterations_;
+    if (!solved) break;
+    have_warm_start_ = true;
+    if (settings_.sqp_converge && last_step_norm_ < settings_.sqp_step_tolerance) break;
+  }
+  set_parameters();
+  if (!solved) {
+    fallback(ControllerStatus::kSolverFailed, yaw_rate, &out);
+    stamp();
+    return out;
+  }
+  const Input u0 = us_.col(0);
+  compose_command(u0, yaw_rate, &out);
+  u_prev_ = u0;
+  have_prev_input_ = true;
+  stamp();
+  return out;
+}
+
+ControllerOutput NonlinearMpc::update(const ControllerInput& input) noexcept {
+  const auto t_start = Clock::now();
+  ControllerOutput out = feedback(input);
+  if (have_iterate_) prepare();
+  out.info.solve_time_us = elapsed_us(t_start);
+  return out;
+}
+
+}  // namespace mavmpc

@@ -1,0 +1,411 @@
+// NonlinearMpc: settings, cost identical to the linear MPC's, RTI convergence to the full SQP
+// solution, failure handling, horizon changes and a closed-loop step on the reduced plant.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "mavmpc/control/lmpc.hpp"
+#include "mavmpc/control/nmpc.hpp"
+#include "mavmpc/core/config_error.hpp"
+#include "mavmpc/sim/attitude_loop_plant.hpp"
+#include "nmpc_test_util.hpp"
+
+namespace mavmpc {
+namespace {
+
+using nmpc_test::hover_reference;
+using nmpc_test::state_from_model;
+using nmpc_test::test_vehicle;
+
+void expect_in_limits(const ControllerOutput& out, const VehicleParams& v) {
+  const auto& c = out.command;
+  ASSERT_TRUE(is_finite(c));
+  EXPECT_LE(std::abs(c.roll_rad), v.limits.roll_max_rad + 1e-12);
+  EXPECT_LE(std::abs(c.pitch_rad), v.limits.pitch_max_rad + 1e-12);
+  EXPECT_LE(std::abs(c.yaw_rate_radps), v.limits.yaw_rate_max_radps + 1e-12);
+  EXPECT_GE(c.thrust_n, v.limits.thrust_min_n - 1e-9);
+  EXPECT_LE(c.thrust_n, v.limits.thrust_max_n + 1e-9);
+}
+
+TEST(NonlinearMpcSettings, DefaultsValidateAndErrorsNameTheField) {
+  NonlinearMpcSettings s;
+  EXPECT_NO_THROW(s.validate());
+  EXPECT_EQ(s.horizon_steps, 20);
+  EXPECT_DOUBLE_EQ(s.dt_s, 0.1);
+  EXPECT_EQ(s.integrator, IntegratorType::kRk4);
+  EXPECT_EQ(s.integrator_substeps, 1);
+  EXPECT_EQ(s.sqp_iterations, 1);
+  s.horizon_steps = 0;
+  try {
+    s.validate();
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("horizon_steps"), std::string::npos) << e.what();
+  }
+  s = NonlinearMpcSettings{};
+  s.r_command[2] = 0.0;
+  EXPECT_THROW(s.validate(), ConfigError);
+  s = NonlinearMpcSettings{};
+  s.integrator_substeps = 0;
+  EXPECT_THROW(NonlinearMpc(test_vehicle(), s), ConfigError);
+  s = NonlinearMpcSettings{};
+  s.sqp_iterations = 0;
+  EXPECT_THROW(s.validate(), ConfigError);
+}
+
+TEST(NonlinearMpc, WeightsAreTheLinearMpcs) {
+  LinearMpcSettings ls;
+  ls.q_position = Vec3(11, 12, 13);
+  ls.q_velocity = Vec3(4, 5, 6);
+  ls.q_attitude = Eigen::Vector2d(7, 8);
+  ls.r_command = Vec3(3, 2, 0.5);
+  ls.r_delta_command = Vec3(0.1, 0.2, 0.3);
+  ls.horizon_steps = 15;
+  ls.dt_s = 0.08;
+  ls.yaw_gain_per_s = 1.5;
+  const NonlinearMpcSettings ns = nonlinear_mpc_settings_from(ls);
+  EXPECT_EQ(ns.q_position, ls.q_position);
+  EXPECT_EQ(ns.q_velocity, ls.q_velocity);
+  EXPECT_EQ(ns.q_attitude, ls.q_attitude);
+  EXPECT_EQ(ns.r_command, ls.r_command);
+  EXPECT_EQ(ns.r_delta_command, ls.r_delta_command);
+  EXPECT_EQ(ns.horizon_steps, ls.horizon_steps);
+  EXPECT_EQ(ns.dt_s, ls.dt_s);
+  EXPECT_EQ(ns.yaw_gain_per_s, ls.yaw_gain_per_s);
+  // Defaults agree too.
+  const NonlinearMpcSettings nd = nonlinear_mpc_settings_from(LinearMpcSettings{});
+  const NonlinearMpcSettings d;
+  EXPECT_EQ(nd.q_position, d.q_position);
+  EXPECT_EQ(nd.q_velocity, d.q_velocity);
+  EXPECT_EQ(nd.q_attitude, d.q_attitude);
+  EXPECT_EQ(nd.r_command, d.r_command);
+  EXPECT_EQ(nd.r_delta_command, d.r_delta_command);
+
+  const VehicleParams v = test_vehicle();
+  const LinearMpc lmpc(v, ls);
+  const NonlinearMpc nmpc(v, ns);
+  EXPECT_LT((nmpc.hover_terminal_weight() - lmpc.terminal_weight()).cwiseAbs().maxCoeff(),
+            1e-9 * lmpc.terminal_weight().cwiseAbs().maxCoeff());
+  EXPECT_LT((nmpc.input_weight() - lmpc.input_weight()).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((nmpc.input_rate_weight() - lmpc.input_rate_weight()).cwiseAbs().maxCoeff(), 1e-15);
+  // At yaw 0 the body and heading-free angles coincide: Q_k and P are the linear MPC's with a
+  // zero row and column for the (unpenalised) yaw.
+  for (int k = 1; k < ns.horizon_steps; ++k) {
+    const auto& q9 = nmpc.stage_state_weight(k);
+    EXPECT_LT((q9.topLeftCorner<8, 8>() - lmpc.state_weight()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_EQ(q9.row(8).cwiseAbs().maxCoeff(), 0.0);
+  }
+  const auto& p9 = nmpc.terminal_weight();
+  EXPECT_LT((p9.topLeftCorner<8, 8>() - lmpc.terminal_weight()).cwiseAbs().maxCoeff(),
+            1e-9 * lmpc.terminal_weight().cwiseAbs().maxCoeff());
+  EXPECT_EQ(p9.col(8).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(NonlinearMpc, AttitudeWeightIsRotatedToThePredictedYaw) {
+  NonlinearMpcSettings s;
+  s.q_attitude = Eigen::Vector2d(5.0, 30.0);  // anisotropic, so the rotation matters
+  const VehicleParams v = test_vehicle();
+  NonlinearMpc c(v, s);
+  const double yaw = 0.9;
+  const ReferenceHorizon ref = hover_reference(20, 0.1, Vec3::Zero(), yaw);
+  ControllerInput in;
+  in.reference = &ref;
+  in.state.attitude = quaternion_from_euler({0.0, 0.0, yaw});
+  c.update(in);
+  // A body-roll error e maps to the heading-free error (cos, sin) e (inverse of eq. 6).
+  const auto& q = c.stage_state_weight(5);
+  const double cy = std::cos(yaw), sy = std::sin(yaw);
+  EXPECT_NEAR(q(6, 6), 5.0 * cy * cy + 30.0 * sy * sy, 1e-12);
+  EXPECT_NEAR(q(7, 7), 5.0 * sy * sy + 30.0 * cy * cy, 1e-12);
+  EXPECT_NEAR(q(6, 7), (30.0 - 5.0) * cy * sy, 1e-12);
+}
+
+TEST(NonlinearMpc, HoversAtTheReferenceWithTheHoverCommand) {
+  const VehicleParams v = test_vehicle();
+  NonlinearMpc c(v, NonlinearMpcSettings{});
+  const Vec3 p(1.0, -2.0, 3.0);
+  const ReferenceHorizon ref = hover_reference(20, 0.1, p);
+  ControllerInput in;
+  in.reference = &ref;
+  in.state.position_m = p;
+  for (int i = 0; i < 5; ++i) {
+    in.state.time_s = 0.01 * i;
+    const ControllerOutput out = c.update(in);
+    EXPECT_EQ(out.status, ControllerStatus::kOk);
+    EXPECT_NEAR(out.command.roll_rad, 0.0, 1e-9);
+    EXPECT_NEAR(out.command.pitch_rad, 0.0, 1e-9);
+    EXPECT_NEAR(out.command.thrust_n, v.mass_kg * kGravity, 1e-7);
+    EXPECT_NEAR(out.command.yaw_rate_radps, 0.0, 1e-12);
+    EXPECT_FALSE(out.saturated);
+  }
+}
+
+TEST(NonlinearMpc, ReferenceFeedForwardIsAnEquilibriumOfTheModel) {
+  // With drag, a tilted reference, a velocity and F_ext, (x_ref, u_ref) must make v_dot equal
+  // the reference acceleration and the attitude rates vanish.
+  const VehicleParams v = test_vehicle();
+  NonlinearMpc c(v, NonlinearMpcSettings{});
+  ReferenceHorizon ref = hover_reference(20, 0.1, Vec3::Zero(), 0.7);
+  for (auto& pt : ref.points) {
+    pt.velocity_mps = Vec3(2.0, -1.0, 0.5);
+    pt.acceleration_mps2 = Vec3(1.5, 2.0, -0.5);
+  }
+  ControllerInput in;
+  in.reference = &ref;
+  in.external_force_n = Vec3(3.0, -2.0, 1.0);
+  in.state.attitude = quaternion_from_euler({0.0, 0.0, 0.7});
+  c.feedback(in);
+  AttitudeLoopDynamics m = c.model();
+  m.set_yaw_rate(0.0);
+  const NonlinearMpc::State f =
+      m.derivative(c.state_reference().col(3), c.input_reference().col(3));
+  EXPECT_LT((f.segment<3>(3) - ref.points[3].acceleration_mps2).norm(), 1e-6);
+  EXPECT_NEAR(f(6), 0.0, 1e-12);
+  EXPECT_NEAR(f(7), 0.0, 1e-12);
+}
+
+NonlinearMpcSettings converged_settings() {
+  NonlinearMpcSettings s;
+  s.sqp_converge = true;
+  s.sqp_iterations = 500;
+  s.sqp_step_tolerance = 1e-11;
+  return s;
+}
+
+TEST(NonlinearMpc, RepeatedRtiTicksConvergeToTheSqpSolution) {
+  const VehicleParams v = test_vehicle();
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 4; ++trial) {
+    // Moderate offsets from the reference (up to 0.6 m, 0.6 m/s): the full-step RTI (no
+    // globalisation) then converges; far from it, full steps may cycle between active sets.
+    const auto prob = nmpc_test::near_problem(rng, 20, 0.1, 2.0, 0.3);
+    ControllerInput in;
+    in.reference = &prob.reference;
+    in.external_force_n = prob.force_n;
+    in.state = state_from_model(prob.x0, 0.0);
+    NonlinearMpc sqp(v, converged_settings());
+    const ControllerOutput o_sqp = sqp.feedback(in);
+    ASSERT_EQ(o_sqp.status, ControllerStatus::kOk);
+    ASSERT_LT(sqp.last_step_norm(), 1e-11);
+    ASSERT_GT(sqp.last_sqp_iterations(), 2);  // really nonlinear: RTI's first tick is not it
+    NonlinearMpc rti(v, NonlinearMpcSettings{});
+    double first_diff = 0.0, diff = 0.0;
+    for (int tick = 0; tick < 100; ++tick) {
+      const ControllerOutput o = rti.update(in);  // same x0, same time, same reference
+      ASSERT_NE(o.status, ControllerStatus::kSolverFailed);
+      diff = (rti.planned_inputs() - sqp.planned_inputs()).cwiseAbs().maxCoeff();
+      if (tick == 0) first_diff = diff;
+    }
+    EXPECT_GT(first_diff, 1e-6) << "trial " << trial;
+    EXPECT_LT(diff, 1e-8) << "trial " << trial;
+    EXPECT_LT((rti.planned_states() - sqp.planned_states()).cwiseAbs().maxCoeff(), 1e-8);
+  }
+}
+
+TEST(NonlinearMpc, NanInputGivesInvalidInputAndASafeCommand) {
+  const VehicleParams v = test_vehicle();
+  NonlinearMpc c(v, NonlinearMpcSettings{});
+  ReferenceHorizon ref = hover_reference(20, 0.1, Vec3(3.0, 0.0, 0.0));
+  ControllerInput in;
+  in.reference = &ref;
+  // Cold controller: NaN state -> hover.
+  in.state.position_m.x() = std::nan("");
+  ControllerOutput out = c.update(in);
+  EXPECT_EQ(out.status, ControllerStatus::kInvalidInput);
+  expect_in_limits(out, v);
+  EXPECT_NEAR(out.command.thrust_n, v.mass_kg * kGravity, 1e-9);
+  // With a plan: the shifted plan's first input, still in limits.
+  in.state.position_m.x() = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    in.state.time_s = 0.01 * i;
+    ASSERT_EQ(c.update(in).status, ControllerStatus::kOk);
+  }
+  const NonlinearMpc::Input planned = c.planned_inputs().col(0);
+  in.external_force_n.y() = std::numeric_limits<double>::infinity();
+  out = c.update(in);
+  EXPECT_EQ(out.status, ControllerStatus::kInvalidInput);
+  expect_in_limits(out, v);
+  EXPECT_NEAR(out.command.pitch_rad, planned(1), 0.05);
+  EXPECT_GT(out.command.pitch_rad, 0.05);  // still flying towards +x, not hover
+  in.external_force_n.setZero();
+  ref.points[7].acceleration_mps2.z() = std::nan("");
+  out = c.update(in);
+  EXPECT_EQ(out.status, ControllerStatus::kInvalidInput);
+  expect_in_limits(out, v);
+  in.reference = nullptr;
+  out = c.update(in);
+  EXPECT_EQ(out.status, ControllerStatus::kInvalidInput);
+  expect_in_limits(out, v);
+  // And it recovers.
+  in.reference = &ref;
+  ref.points[7].acceleration_mps2.z() = 0.0;
+  out = c.update(in);
+  EXPECT_EQ(out.status, ControllerStatus::kOk);
+}
+
+TEST(NonlinearMpc, QpFailureFallsBackToThePlanThenHover) {
+  const VehicleParams v = test_vehicle();
+  NonlinearMpc c(v, NonlinearMpcSettings{});
+  const ReferenceHorizon ref = hover_reference(20, 0.1, Vec3(0.0, 3.0, 0.0));
+  ControllerInput in;
+  in.reference = &ref;
+  for (int i = 0; i < 3; ++i) {
+    in.state.time_s = 0.01 * i;
+    ASSERT_EQ(c.update(in).status, ControllerStatus::kOk);
+  }
+  const NonlinearMpc::Input planned = c.planned_inputs().col(0);
+  c.force_qp_failure_for_testing(true);
+  in.state.time_s = 0.03;
+  ControllerOutput out = c.update(in);
+  EXPECT_EQ(out.status, ControllerStatus::kSolverFailed);
+  expect_in_limits(out, v);
+  EXPECT_NEAR(out.command.roll_rad, planned(0), 0.05);  // the shifted plan's input
+  EXPECT_LT(out.command.roll_rad, -0.05);
+  // The plan was dropped (reinitialised): the next failure has no plan left and hovers.
+  in.state.time_s = 0.04;
+  out = c.update(in);
+  EXPECT_EQ(out.status, ControllerStatus::kSolverFailed);
+  expect_in_limits(out, v);
+  EXPECT_EQ(out.command.roll_rad, 0.0);
+  EXPECT_EQ(out.command.pitch_rad, 0.0);
+  EXPECT_NEAR(out.command.thrust_n, v.mass_kg * kGravity, 1e-9);
+  c.force_qp_failure_for_testing(false);
+  in.state.time_s = 0.05;
+  out = c.update(in);
+  EXPECT_EQ(out.status, ControllerStatus::kOk);
+  EXPECT_LT(out.command.roll_rad, -0.05);
+}
+
+TEST(NonlinearMpc, QpIterationCapZeroStillGivesAFeasibleCommand) {
+  const VehicleParams v = test_vehicle();
+  NonlinearMpcSettings s;
+  s.qp_max_iterations = 0;
+  NonlinearMpc c(v, s);
+  const ReferenceHorizon ref = hover_reference(20, 0.1, Vec3(10.0, -10.0, 5.0));
+  ControllerInput in;
+  in.reference = &ref;
+  const ControllerOutput out = c.update(in);
+  EXPECT_TRUE(out.status == ControllerStatus::kIterationLimit ||
+              out.status == ControllerStatus::kOk);
+  expect_in_limits(out, v);
+}
+
+TEST(NonlinearMpc, HorizonAndStepAreSetAtConstruction) {
+  const VehicleParams v = test_vehicle();
+  for (auto [n, dt] : {std::pair<int, double>{5, 0.2}, {10, 0.05}, {40, 0.1}, {1, 0.1}}) {
+    NonlinearMpcSettings s;
+    s.horizon_steps = n;
+    s.dt_s = dt;
+    NonlinearMpc c(v, s);
+    EXPECT_EQ(c.horizon_steps(), n);
+    EXPECT_DOUBLE_EQ(c.horizon_dt_s(), dt);
+    EXPECT_EQ(c.condensed_hessian().rows(), 3 * n);
+    const ReferenceHorizon ref = hover_reference(n, dt, Vec3(1.0, 0.0, 0.0));
+    ControllerInput in;
+    in.reference = &ref;
+    const ControllerOutput out = c.update(in);
+    EXPECT_EQ(out.status, ControllerStatus::kOk) << n << " " << dt;
+    EXPECT_GT(out.command.pitch_rad, 0.0);  // accelerate towards +x
+    expect_in_limits(out, v);
+    // A horizon that is too short is invalid input.
+    const ReferenceHorizon short_ref = hover_reference(n - 1, dt, Vec3::Zero());
+    if (n > 1) {
+      in.reference = &short_ref;
+      EXPECT_EQ(c.update(in).status, ControllerStatus::kInvalidInput);
+    }
+  }
+}
+
+struct StepRun {
+  double final_error = 1e9;
+  double overshoot = 1e9;
+  double rise_time = 1e9;
+  double thrust_min = 1e9, thrust_max = -1e9;
+  double max_tilt = 0.0;
+  int not_ok = 0;
+  bool in_limits = true;
+};
+
+StepRun run_step(const NonlinearMpcSettings& s, double duration_s) {
+  const VehicleParams v = test_vehicle();
+  AttitudeLoopPlant plant(v);
+  NonlinearMpc c(v, s);
+  ReferenceHorizon ref = hover_reference(s.horizon_steps, s.dt_s, Vec3(2.0, 0.0, 0.0));
+  ControllerInput in;
+  in.reference = &ref;
+  StepRun r;
+  r.overshoot = 0.0;
+  const int ticks = static_cast<int>(duration_s * 100.0 + 0.5);
+  for (int i = 0; i < ticks; ++i) {
+    in.state = plant.state();
+    const ControllerOutput out = c.update(in);
+    if (out.status != ControllerStatus::kOk) ++r.not_ok;
+    const auto& cmd = out.command;
+    r.in_limits = r.in_limits && is_finite(cmd) &&
+                  std::abs(cmd.roll_rad) <= v.limits.roll_max_rad + 1e-12 &&
+                  std::abs(cmd.pitch_rad) <= v.limits.pitch_max_rad + 1e-12 &&
+                  cmd.thrust_n >= v.limits.thrust_min_n - 1e-9 &&
+                  cmd.thrust_n <= v.limits.thrust_max_n + 1e-9;
+    r.thrust_min = std::min(r.thrust_min, cmd.thrust_n);
+    r.thrust_max = std::max(r.thrust_max, cmd.thrust_n);
+    r.max_tilt = std::max(r.max_tilt, std::abs(cmd.pitch_rad));
+    plant.set_command(cmd);
+    plant.advance(0.01);
+    const double x = plant.state().position_m.x();
+    r.overshoot = std::max(r.overshoot, (x - 2.0) / 2.0);
+    if (x >= 0.9 * 2.0 && r.rise_time > 1e8) r.rise_time = plant.time_s();
+  }
+  r.final_error = (plant.state().position_m - Vec3(2.0, 0.0, 0.0)).norm();
+  return r;
+}
+
+TEST(NonlinearMpc, ClosedLoopStepOnTheAttitudeLoopPlant) {
+  const VehicleParams v = test_vehicle();
+  const StepRun r = run_step(NonlinearMpcSettings{}, 8.0);
+  EXPECT_EQ(r.not_ok, 0);
+  EXPECT_TRUE(r.in_limits);
+  EXPECT_LT(r.final_error, 0.02);
+  EXPECT_LT(r.overshoot, 0.10);
+  EXPECT_LT(r.rise_time, 2.5);
+  EXPECT_GT(r.max_tilt, 0.3);  // an aggressive manoeuvre, not a creep
+  // Fig. 6: the NMPC uses the thrust range (it knows tilting costs lift and compensates).
+  const double range = v.limits.thrust_max_n - v.limits.thrust_min_n;
+  EXPECT_GT(r.thrust_max - r.thrust_min, 0.15 * range) << r.thrust_min << " .. " << r.thrust_max;
+  std::printf("step: rise %.2f s, overshoot %.1f %%, thrust %.1f..%.1f N, max pitch %.2f rad\n",
+              r.rise_time, 100 * r.overshoot, r.thrust_min, r.thrust_max, r.max_tilt);
+}
+
+TEST(NonlinearMpc, ClosedLoopStepWithGaussLegendre) {
+  NonlinearMpcSettings s;
+  s.integrator = IntegratorType::kGaussLegendre4;
+  const StepRun r = run_step(s, 8.0);
+  EXPECT_EQ(r.not_ok, 0);
+  EXPECT_TRUE(r.in_limits);
+  EXPECT_LT(r.final_error, 0.02);
+  EXPECT_LT(r.overshoot, 0.10);
+}
+
+TEST(NonlinearMpc, GaussLegendreAndRk4ConvergeToNearlyTheSameSolution) {
+  const VehicleParams v = test_vehicle();
+  std::mt19937 rng(3);
+  const auto prob = nmpc_test::random_problem(rng, 20, 0.1, 2.0);
+  ControllerInput in;
+  in.reference = &prob.reference;
+  in.external_force_n = prob.force_n;
+  in.state = state_from_model(prob.x0, 0.0);
+  NonlinearMpcSettings s = converged_settings();
+  NonlinearMpc rk4(v, s);
+  s.integrator = IntegratorType::kGaussLegendre4;
+  NonlinearMpc gl4(v, s);
+  ASSERT_EQ(rk4.feedback(in).status, ControllerStatus::kOk);
+  ASSERT_EQ(gl4.feedback(in).status, ControllerStatus::kOk);
+  const double d = (rk4.planned_inputs() - gl4.planned_inputs()).cwiseAbs().maxCoeff();
+  EXPECT_LT(d, 1e-2);
+  EXPECT_GT(d, 0.0);  // different discretisations really ran
+}
+
+}  // namespace
+}  // namespace mavmpc

@@ -26,6 +26,7 @@ void Scenario::validate() const {
   safety.validate(source);
   pid.validate(source + ": controller.pid");
   lmpc.validate(source + ": controller.lmpc");
+  nmpc.validate(source + ": controller.nmpc");
   observer.validate(source + ": observer");
   integral_action.validate(source + ": observer.integral");
   require_in_range(source, "duration_s", duration_s, Range::positive());
@@ -77,6 +78,21 @@ LinearMpcSettings lmpc_from_yaml(const detail::YamlMap& m) {
   l.qp_tolerance = m.number_or("qp_tolerance", l.qp_tolerance, Range::open_closed(0.0, 1e-3));
   m.finish();
   return l;
+}
+
+// Only the method settings: horizon and weights come from the linear MPC's section.
+void nmpc_from_yaml(const detail::YamlMap& m, NonlinearMpcSettings* n) {
+  const std::string integrator =
+      m.choice_or("integrator", "rk4", {"rk4", "gauss_legendre4"});
+  n->integrator = integrator == "rk4" ? IntegratorType::kRk4 : IntegratorType::kGaussLegendre4;
+  n->integrator_substeps = m.integer_or("integrator_substeps", n->integrator_substeps, 1, 100);
+  n->sqp_iterations = m.integer_or("sqp_iterations", n->sqp_iterations, 1, 1000);
+  n->sqp_converge = m.boolean_or("sqp_converge", n->sqp_converge);
+  n->sqp_step_tolerance =
+      m.number_or("sqp_step_tolerance", n->sqp_step_tolerance, Range::open_closed(0.0, 1.0));
+  n->qp_max_iterations = m.integer_or("qp_max_iterations", n->qp_max_iterations, 0, 10000);
+  n->qp_tolerance = m.number_or("qp_tolerance", n->qp_tolerance, Range::open_closed(0.0, 1e-3));
+  m.finish();
 }
 
 void observer_from_yaml(const detail::YamlMap& m, Scenario* s) {
@@ -172,6 +188,8 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
     const detail::YamlMap cm = m.map("controller");
     if (cm.has("pid")) s.pid = pid_from_yaml(cm.map("pid"));
     if (cm.has("lmpc")) s.lmpc = lmpc_from_yaml(cm.map("lmpc"));
+    s.nmpc = nonlinear_mpc_settings_from(s.lmpc);  // identical costs, as in the paper
+    if (cm.has("nmpc")) nmpc_from_yaml(cm.map("nmpc"), &s.nmpc);
     cm.finish();
   }
   m.finish();

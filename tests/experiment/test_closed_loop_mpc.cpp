@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "mavmpc/control/lmpc.hpp"
@@ -48,9 +49,11 @@ double steady_error(const RunResult& r, double last_s) {
   return (mean / n).norm();
 }
 
-TEST(ClosedLoopLmpc, StepInXSettlesWithoutOffsetWithConstraintsActive) {
+class ClosedLoopMpc : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ClosedLoopMpc, StepInXSettlesWithoutOffsetWithConstraintsActive) {
   const Scenario s = load_scenario_file(kScenarios + "step_x.yaml");
-  const RunResult r = fly("lmpc", s);
+  const RunResult r = fly(GetParam(), s);
   ASSERT_FALSE(r.summary.crashed) << r.summary.crash_reason;
   ASSERT_TRUE(r.summary.step.has_value());
   EXPECT_TRUE(r.summary.step->settled);
@@ -61,31 +64,35 @@ TEST(ClosedLoopLmpc, StepInXSettlesWithoutOffsetWithConstraintsActive) {
   EXPECT_GT(r.summary.saturation_fraction, 0.0);  // the 2 m step drives inputs to their bounds
   EXPECT_EQ(r.summary.solver_failures, 0);
   expect_commands_within_limits(r, s.vehicle);
+  // The step uses the thrust range up to its limit (the paper's Fig. 6 for the NMPC).
+  double thrust_max = 0.0;
+  for (const TickRecord& t : r.ticks) thrust_max = std::max(thrust_max, t.command.thrust_n);
+  EXPECT_GT(thrust_max, 0.97 * s.vehicle.limits.thrust_max_n);
 }
 
-TEST(ClosedLoopLmpc, HoversAndTracksTheAggressiveTrajectoryInWind) {
+TEST_P(ClosedLoopMpc, HoversAndTracksTheAggressiveTrajectoryInWind) {
   const Scenario hover = load_scenario_file(kScenarios + "hover_no_wind.yaml");
-  const RunResult h = fly("lmpc", hover);
+  const RunResult h = fly(GetParam(), hover);
   ASSERT_FALSE(h.summary.crashed) << h.summary.crash_reason;
   EXPECT_LT(h.summary.rmse.xyz, 0.01);
   expect_commands_within_limits(h, hover.vehicle);
 
   const Scenario agg = load_scenario_file(kScenarios + "aggressive_wind.yaml");
-  const RunResult a = fly("lmpc", agg);
+  const RunResult a = fly(GetParam(), agg);
   ASSERT_FALSE(a.summary.crashed) << a.summary.crash_reason;
   EXPECT_LT(a.summary.rmse.xyz, 0.10);  // paper: 10.8 cm on the real vehicle
   EXPECT_EQ(a.summary.solver_failures, 0);
   expect_commands_within_limits(a, agg.vehicle);
 }
 
-TEST(ClosedLoopLmpc, HorizonAndStepAreRunTimeSettings) {
+TEST_P(ClosedLoopMpc, HorizonAndStepAreRunTimeSettings) {
   for (const char* settings : {"{horizon_steps: 10, dt_s: 0.15}", "{horizon_steps: 40, dt_s: 0.05}"}) {
     const Scenario s = from_text(std::string("duration_s: 8\nreference_preview: false\n") +
                                  "trajectory: {type: step, position_m: [0, 0, 1], "
                                  "amplitude_m: [1, 0, 0], step_time_s: 1}\n" +
                                  "controller: {lmpc: " + settings + "}\n");
-    auto c = make_controller("lmpc", s);
-    EXPECT_EQ(c->horizon_steps(), s.lmpc.horizon_steps);
+    auto c = make_controller(GetParam(), s);
+    EXPECT_EQ(c->horizon_steps(), s.lmpc.horizon_steps);  // the NMPC takes the LMPC's horizon
     EXPECT_EQ(c->horizon_dt_s(), s.lmpc.dt_s);
     const RunResult r = run_closed_loop(s, *c);
     ASSERT_FALSE(r.summary.crashed) << settings;
@@ -96,18 +103,21 @@ TEST(ClosedLoopLmpc, HorizonAndStepAreRunTimeSettings) {
 
 // Issue 6: with the observer the steady-state error in a constant 11 m/s wind is below 5 mm;
 // without it the MPC, which has no integrator of its own, keeps a visible offset.
-TEST(ClosedLoopLmpc, ObserverMakesTrackingInConstantWindOffsetFree) {
+TEST_P(ClosedLoopMpc, ObserverMakesTrackingInConstantWindOffsetFree) {
   const std::string body = R"(duration_s: 15
 trajectory: {type: hover, position_m: [0, 0, 1]}
 wind: {mean_mps: [11, 0, 0]}
 )";
-  const RunResult on = fly("lmpc", from_text(body));
+  const RunResult on = fly(GetParam(), from_text(body));
   ASSERT_FALSE(on.summary.crashed);
   EXPECT_LT(steady_error(on, 3.0), 0.005);
-  const RunResult off = fly("lmpc", from_text(body + "observer: {enabled: false}\n"));
+  const RunResult off = fly(GetParam(), from_text(body + "observer: {enabled: false}\n"));
   ASSERT_FALSE(off.summary.crashed);
   EXPECT_GT(steady_error(off, 3.0), 0.05);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothMpcs, ClosedLoopMpc, ::testing::Values("lmpc", "nmpc"),
+                         [](const auto& info) { return std::string(info.param); });
 
 }  // namespace
 }  // namespace mavmpc

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "mavmpc/control/lmpc.hpp"
+#include "mavmpc/control/nmpc.hpp"
 #include "mavmpc/control/pid_controller.hpp"
 #include "mavmpc/estimation/disturbance_observer.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
@@ -55,6 +56,9 @@ struct Scenario {
   std::optional<StepSpec> step;  ///< set for step trajectories (step metrics are reported)
   PidSettings pid;
   LinearMpcSettings lmpc;
+  /// The NMPC's horizon and weights are the linear MPC's (identical costs, as in the paper);
+  /// `controller: nmpc:` sets only the NMPC's own method settings.
+  NonlinearMpcSettings nmpc;
   /// The disturbance observer (§6) gives the controllers F_ext; off, they get zero.
   bool observer_enabled = true;
   DisturbanceObserverSettings observer;

@@ -5,7 +5,12 @@ namespace mavmpc::cli {
 
 /// `mavmpc run --scenario FILE --controller NAME --out DIR`.
 void add_run_command(CLI::App& app);
+/// `mavmpc sysid`: identify tau and k of the attitude loop (docs/sysid.md).
 void add_sysid_command(CLI::App& app);
+/// `mavmpc bench --controller NAME`: solve-time statistics of a controller's update.
+void add_bench_command(CLI::App& app);
+/// `mavmpc compare --out DIR`: the paper's experiment suite, report and plots.
+void add_compare_command(CLI::App& app);
 
 /// Exit code set by the command that ran (0 success, 1 a run crashed, 2 bad input).
 int exit_code();

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   mavmpc::cli::add_run_command(app);
   mavmpc::cli::add_sysid_command(app);
+  mavmpc::cli::add_bench_command(app);
+  mavmpc::cli::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

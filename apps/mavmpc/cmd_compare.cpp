@@ -1,0 +1,153 @@
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.hpp"
+#include "mavmpc/core/config_error.hpp"
+#include "mavmpc/experiment/comparison.hpp"
+#include "mavmpc/experiment/controller_factory.hpp"
+#include "mavmpc/experiment/results_io.hpp"
+#include "mavmpc/experiment/scenario.hpp"
+
+namespace mavmpc::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CompareOptions {
+  std::string out;
+  std::string config_dir = "config/scenarios";
+  std::string plot_script = "scripts/plot_compare.py";
+  std::vector<std::string> controllers;
+  int seeds = 10;
+  int jobs = 0;
+  bool quick = false;
+  bool no_plots = false;
+};
+
+const std::vector<std::string> kExperiments = {"hover_no_wind", "hover_wind", "step_x",
+                                               "aggressive_wind"};
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream f(path);
+  if (!f) throw ConfigError(path.string() + ": cannot write file");
+  f << text;
+}
+
+// Runs the plot script; returns the note for the report.
+std::string make_plots(const CompareOptions& o, const fs::path& out,
+                       const std::vector<Scenario>& scenarios) {
+  if (o.no_plots) return "Plots were not requested (--no-plots).";
+  if (!fs::exists(o.plot_script)) {
+    return "Plots were skipped: the plot script " + o.plot_script + " was not found.";
+  }
+  if (!fs::exists("/usr/bin/python3")) {
+    return "Plots were skipped: /usr/bin/python3 is not installed (apt-get install "
+           "python3-matplotlib).";
+  }
+  std::string meta = "{\"thrust_min_n\": " + std::to_string(scenarios[0].vehicle.limits.thrust_min_n) +
+                     ", \"thrust_max_n\": " + std::to_string(scenarios[0].vehicle.limits.thrust_max_n) +
+                     ", \"metrics_start_s\": {";
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    meta += (i ? ", \"" : "\"") + scenarios[i].name + "\": " + std::to_string(scenarios[i].metrics_start_s);
+  }
+  write_text(out / "plots_meta.json", meta + "}}\n");
+  const std::string cmd = "/usr/bin/python3 '" + o.plot_script + "' '" + out.string() +
+                          "' > '" + (out / "plots.log").string() + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    return "Plots were skipped: the plot script failed (exit status " + std::to_string(rc) +
+           "; matplotlib missing? see plots.log).";
+  }
+  std::vector<std::string> pngs;
+  for (const auto& e : fs::directory_iterator(out / "plots")) {
+    if (e.path().extension() == ".png") pngs.push_back(e.path().filename().string());
+  }
+  std::sort(pngs.begin(), pngs.end());
+  std::string list;
+  for (const std::string& p : pngs) list += "- ![" + p + "](plots/" + p + ")\n";
+  return "PNG plots in plots/:\n\n" + list;
+}
+
+void compare_command(const CompareOptions& o) {
+  std::vector<Scenario> scenarios;
+  for (const std::string& name : kExperiments) {
+    scenarios.push_back(load_scenario_file((fs::path(o.config_dir) / (name + ".yaml")).string()));
+  }
+  const std::vector<std::string> controllers =
+      o.controllers.empty() ? controller_names() : o.controllers;
+  const int seeds = o.quick ? 1 : o.seeds;
+  const int threads =
+      o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const std::vector<ComparisonJob> jobs = comparison_jobs(scenarios.size(), controllers, seeds);
+
+  const fs::path out(o.out);
+  std::error_code ec;
+  fs::create_directories(out / "runs", ec);
+  if (ec) throw ConfigError(o.out + ": cannot create output directory: " + ec.message());
+  fs::create_directories(out / "plots", ec);
+
+  std::fprintf(stderr, "mavmpc compare: %zu runs (%zu experiments x %zu controllers x %d seeds) "
+                       "on %d threads\n",
+               jobs.size(), scenarios.size(), controllers.size(), seeds, threads);
+  const std::vector<RunResult> runs = run_comparison(
+      scenarios, jobs, threads, [](int done, int total, const RunResult& r) {
+        std::fprintf(stderr, "\r[%3d/%3d] done %-16s %-5s seed %-3llu  (%d left)      ", done,
+                     total, r.scenario.c_str(), r.controller.c_str(),
+                     static_cast<unsigned long long>(r.seed), total - done);
+        std::fflush(stderr);
+      });
+  std::fprintf(stderr, "\n");
+
+  for (const RunResult& r : runs) {
+    const fs::path dir =
+        out / "runs" / r.scenario / r.controller / ("seed" + std::to_string(r.seed));
+    fs::create_directories(dir, ec);
+    std::ofstream log(dir / "log.csv");
+    if (!log) throw ConfigError((dir / "log.csv").string() + ": cannot write file");
+    write_log_csv(log, r);
+    write_text(dir / "results.json", results_json(r) + "\n");
+  }
+  const std::vector<ComparisonAggregate> aggregates = aggregate_runs(runs);
+  write_text(out / "results.json", comparison_json(runs, aggregates) + "\n");
+  const std::string plots = make_plots(o, out, scenarios);
+  write_text(out / "report.md", comparison_report(aggregates, seeds, plots));
+
+  int crashed = 0;
+  for (const RunResult& r : runs) crashed += r.summary.crashed ? 1 : 0;
+  std::printf("report: %s\nresults: %s\nlogs: %s\n", (out / "report.md").c_str(),
+              (out / "results.json").c_str(), (out / "runs").c_str());
+  std::printf("%s\n", plots.substr(0, plots.find('\n')).c_str());
+  if (crashed > 0) {
+    std::printf("%d of %zu runs crashed (see report.md)\n", crashed, runs.size());
+    set_exit_code(1);
+  }
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app) {
+  auto opts = std::make_shared<CompareOptions>();
+  CLI::App* c = app.add_subcommand(
+      "compare", "Run the paper's experiment suite for every controller and write report.md, "
+                 "results.json, logs and plots");
+  c->add_option("--out", opts->out, "Output directory")->required();
+  c->add_option("--seeds", opts->seeds, "Seeds per experiment")->check(CLI::Range(1, 1000));
+  c->add_flag("--quick", opts->quick, "One seed per experiment, for a fast look");
+  c->add_option("--jobs", opts->jobs, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 256));
+  c->add_option("--controllers", opts->controllers, "Controllers to compare (default: all)");
+  c->add_option("--config-dir", opts->config_dir, "Folder with the experiment scenario files")
+      ->check(CLI::ExistingDirectory);
+  c->add_option("--plot-script", opts->plot_script, "The matplotlib script that draws the plots");
+  c->add_flag("--no-plots", opts->no_plots, "Do not draw plots");
+  c->callback([opts]() { compare_command(*opts); });
+}
+
+}  // namespace mavmpc::cli

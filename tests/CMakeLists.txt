@@ -35,3 +35,12 @@ add_test(NAME consumer.find_package
                  -DGENERATOR=${CMAKE_GENERATOR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 600)
+
+# The command line end to end (needs the mavmpc program).
+if(TARGET mavmpc_cli)
+  add_test(NAME cli.end_to_end
+           COMMAND ${CMAKE_COMMAND} -DMAVMPC=$<TARGET_FILE:mavmpc_cli>
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${PROJECT_BINARY_DIR}/cli_test
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.cmake)
+  set_tests_properties(cli.end_to_end PROPERTIES LABELS cli TIMEOUT 600)
+endif()

@@ -1,5 +1,6 @@
 #include "core/yaml_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -21,6 +22,22 @@ std::string kind_of(const YAML::Node& n) {
     case YAML::NodeType::Null: return "empty";
     default: return "undefined";
   }
+}
+
+// Edit distance, for "did you mean" hints on typos.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
 }
 
 }  // namespace
@@ -82,7 +99,17 @@ YAML::Node YamlMap::get(const std::string& key) const {
   used_->insert(key);
   const YAML::Node n = node_[key];
   if (!n.IsDefined() || n.IsNull()) {
-    throw ConfigError(source_ + line_of(node_) + ": missing required key '" + full_key(key) + "'");
+    std::string hint;
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (k != key && edit_distance(k, key) <= 2) {
+        hint = "; found unknown key '" + k + "' on line " +
+               std::to_string(kv.first.Mark().line + 1) + ": a typo?";
+        break;
+      }
+    }
+    throw ConfigError(source_ + line_of(node_) + ": missing required key '" + full_key(key) + "'" +
+                      hint);
   }
   return n;
 }

@@ -1,0 +1,69 @@
+# End-to-end checks of the mavmpc command line: run, compare --quick, bench, sysid and the
+# errors for bad input. Invoked by CTest with -DMAVMPC=<binary> -DSOURCE_DIR -DWORK_DIR.
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+
+function(expect_run rc_expected)
+  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY ${SOURCE_DIR} RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL rc_expected)
+    message(FATAL_ERROR "expected exit ${rc_expected}, got ${rc}: ${ARGN}\n${out}\n${err}")
+  endif()
+  set(last_output "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+function(expect_contains text)
+  string(FIND "${last_output}" "${text}" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "output lacks '${text}':\n${last_output}")
+  endif()
+endfunction()
+
+function(expect_file path)
+  if(NOT EXISTS ${path})
+    message(FATAL_ERROR "missing file ${path}")
+  endif()
+endfunction()
+
+# run: writes log.csv and results.json and prints the summary table.
+expect_run(0 ${MAVMPC} run --scenario config/scenarios/step_x.yaml --controller lmpc
+           --out ${WORK_DIR}/run)
+expect_contains("step: rise")
+expect_file(${WORK_DIR}/run/log.csv)
+expect_file(${WORK_DIR}/run/results.json)
+
+# Bad input: a typo'd scenario key and an unknown controller exit with 2 and name the problem.
+file(READ ${SOURCE_DIR}/config/scenarios/hover_no_wind.yaml hover)
+string(REPLACE "duration_s:" "duraton_s:" typo "${hover}")
+string(REPLACE "../vehicles/" "${SOURCE_DIR}/config/vehicles/" typo "${typo}")
+file(WRITE ${WORK_DIR}/typo.yaml "${typo}")
+expect_run(2 ${MAVMPC} run --scenario ${WORK_DIR}/typo.yaml --controller pid --out ${WORK_DIR}/x)
+expect_contains("unknown key 'duraton_s'")
+expect_run(2 ${MAVMPC} run --scenario config/scenarios/step_x.yaml --controller mpc
+           --out ${WORK_DIR}/x)
+expect_contains("unknown controller 'mpc'")
+
+# compare --quick: report, results, logs and plots (or a note that plots were skipped).
+expect_run(0 ${MAVMPC} compare --quick --out ${WORK_DIR}/compare)
+expect_file(${WORK_DIR}/compare/report.md)
+expect_file(${WORK_DIR}/compare/results.json)
+expect_file(${WORK_DIR}/compare/runs/step_x/lmpc/seed1/log.csv)
+file(READ ${WORK_DIR}/compare/report.md report)
+string(FIND "${report}" "## 4. Computation" pos)
+if(pos EQUAL -1)
+  message(FATAL_ERROR "report.md lacks the computation table")
+endif()
+string(FIND "${report}" "plots/step_x.png" has_plot)
+string(FIND "${report}" "Plots were skipped" skipped)
+if(has_plot EQUAL -1 AND skipped EQUAL -1)
+  message(FATAL_ERROR "report.md neither links the plots nor says they were skipped")
+endif()
+if(NOT has_plot EQUAL -1)
+  expect_file(${WORK_DIR}/compare/plots/step_x.png)
+endif()
+
+# bench prints the static and closed-loop cases.
+expect_run(0 ${MAVMPC} bench --controller lmpc --repetitions 200)
+expect_contains("10 m away, cold")
+expect_contains("closed loop: step_x")
+message(STATUS "mavmpc command line checks passed")

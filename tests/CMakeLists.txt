@@ -4,12 +4,18 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 include(GoogleTest)
 
+# Shared test helpers (the allocation counter interposes malloc only in programs that use it).
+add_library(mavmpc_test_support STATIC support/allocation_counter.cpp)
+target_include_directories(mavmpc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(mavmpc_test_support PRIVATE ${MAVMPC_WARNINGS})
+
 # One test program per part: tests/<part>/*.cpp -> mavmpc_test_<part>.
 file(GLOB MAVMPC_TEST_PARTS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(part IN LISTS MAVMPC_TEST_PARTS)
   if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${part} OR part STREQUAL "consumer"
-     OR part STREQUAL "data")
+     OR part STREQUAL "data"
+     OR part STREQUAL "support" OR part STREQUAL "cli")
     continue()
   endif()
   file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*.cpp)
@@ -18,7 +24,8 @@ foreach(part IN LISTS MAVMPC_TEST_PARTS)
   endif()
   add_executable(mavmpc_test_${part} ${part_sources})
   target_link_libraries(mavmpc_test_${part} PRIVATE mavmpc::mavmpc GTest::gtest GTest::gtest_main
-                                                    GTest::gmock yaml-cpp PkgConfig::IPOPT)
+                                                    GTest::gmock yaml-cpp PkgConfig::IPOPT
+                                                    mavmpc_test_support)
   target_include_directories(mavmpc_test_${part} PRIVATE ${PROJECT_SOURCE_DIR}/src
                                                          ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(mavmpc_test_${part} PRIVATE ${MAVMPC_WARNINGS})

@@ -14,6 +14,7 @@
 #include "mavmpc/experiment/controller_factory.hpp"
 #include "mavmpc/experiment/results_io.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "support/command_checks.hpp"
 
 namespace mavmpc {
 namespace {
@@ -29,16 +30,7 @@ RunResult run_pid(const Scenario& s) {
   return run_closed_loop(s, pid);
 }
 
-void expect_commands_within_limits(const RunResult& r, const VehicleParams& v) {
-  for (const TickRecord& t : r.ticks) {
-    ASSERT_TRUE(is_finite(t.command)) << t.time_s;
-    ASSERT_LE(std::abs(t.command.roll_rad), v.limits.roll_max_rad + 1e-12);
-    ASSERT_LE(std::abs(t.command.pitch_rad), v.limits.pitch_max_rad + 1e-12);
-    ASSERT_LE(std::abs(t.command.yaw_rate_radps), v.limits.yaw_rate_max_radps + 1e-12);
-    ASSERT_GE(t.command.thrust_n, v.limits.thrust_min_n - 1e-12);
-    ASSERT_LE(t.command.thrust_n, v.limits.thrust_max_n + 1e-12);
-  }
-}
+using test::expect_commands_within_limits;
 
 TEST(ClosedLoopPid, HoversWithoutWindToMillimetres) {
   const Scenario s = load_scenario_file(kScenarios + "hover_no_wind.yaml");

@@ -1,8 +1,6 @@
 // No heap allocation in NonlinearMpc::prepare(), feedback() or update() after construction.
-// The global operator new is replaced and the C allocation functions are interposed (Eigen's
-// aligned allocator calls malloc/posix_memalign directly, bypassing operator new); both count
-// while the scope flag is set. This file makes the counters process-wide for the nmpc test
-// program, which is why they are test-only globals.
+// Counted by tests/support/allocation_counter (operator new and Eigen's allocator both end in
+// the interposed malloc family).
 
 #include <gtest/gtest.h>
 
@@ -18,94 +16,12 @@
 #include "mavmpc/sim/attitude_loop_plant.hpp"
 #include "mavmpc/trajectory/circle_trajectory.hpp"
 #include "nmpc_test_util.hpp"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-inline void note_allocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-void* counted_new(std::size_t size) {
-  note_allocation();
-  void* p = __libc_malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* counted_aligned_new(std::size_t size, std::align_val_t al) {
-  note_allocation();
-  void* p = __libc_memalign(static_cast<std::size_t>(al), size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return counted_new(size); }
-void* operator new[](std::size_t size) { return counted_new(size); }
-void* operator new(std::size_t size, std::align_val_t al) { return counted_aligned_new(size, al); }
-void* operator new[](std::size_t size, std::align_val_t al) {
-  return counted_aligned_new(size, al);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
-extern "C" {
-void* malloc(std::size_t size) {
-  note_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  note_allocation();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  note_allocation();
-  return __libc_realloc(p, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  note_allocation();
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  note_allocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  note_allocation();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-}
+#include "support/allocation_counter.hpp"
 
 namespace mavmpc {
 namespace {
 
-class AllocationScope {
- public:
-  AllocationScope() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~AllocationScope() { g_counting = false; }
-  long count() {
-    g_counting = false;
-    return g_allocations.load();
-  }
-};
+using test::AllocationScope;
 
 TEST(NmpcNoAllocation, CounterSeesAllocations) {
   long n_new = 0, n_eigen = 0;

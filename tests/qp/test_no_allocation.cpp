@@ -1,9 +1,5 @@
 // No heap allocation after construction: the box-QP solve, set_hessian and LinearMpc::update
-// are run inside a counting scope. This file lives in the qp test program (its own executable)
-// because it interposes the C allocation functions for the whole process: malloc, calloc,
-// realloc and the aligned variants forward to glibc's internal entry points and count while the
-// scope flag is set. operator new (libstdc++) and Eigen's allocator both end in malloc, so both
-// are seen. The counter is test-only global state by necessity.
+// are run inside a counting scope (tests/support/allocation_counter).
 
 #include <gtest/gtest.h>
 
@@ -17,68 +13,12 @@
 
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/qp/box_qp.hpp"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-inline void note_allocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) {
-  note_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  note_allocation();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  note_allocation();
-  return __libc_realloc(p, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  note_allocation();
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  note_allocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  note_allocation();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-}
+#include "support/allocation_counter.hpp"
 
 namespace mavmpc {
 namespace {
 
-/// Counts allocations between construction and count().
-class AllocationScope {
- public:
-  AllocationScope() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~AllocationScope() { g_counting = false; }
-  long count() {
-    g_counting = false;
-    return g_allocations.load();
-  }
-};
+using test::AllocationScope;
 
 TEST(NoAllocation, CounterSeesAllocations) {
   // The check must be able to fail: both std::vector and Eigen allocations are counted.

@@ -1,5 +1,5 @@
 // The real-time path never allocates: step() of both plants, the attitude controller, the wind
-// and the odometry sensor, counted with a replaced global operator new (test binary only).
+// and the odometry sensor, counted by tests/support/allocation_counter.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -11,18 +11,7 @@
 #include "mavmpc/sim/attitude_loop_plant.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};  // test-only instrumentation
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "support/allocation_counter.hpp"
 
 namespace mavmpc {
 namespace {
@@ -46,7 +35,7 @@ TEST(NoAllocation, StepsOfThePlantsControllerWindAndSensor) {
   AttitudeLoopDynamics::InputJacobian b;
   double sink = 0.0;
   bool saturated = false;
-  const long before = g_allocations.load();
+  test::AllocationScope scope;
   sim.set_command(cmd);
   reduced.set_command(cmd);
   for (int i = 0; i < 1000; ++i) {
@@ -59,8 +48,7 @@ TEST(NoAllocation, StepsOfThePlantsControllerWindAndSensor) {
   }
   sim.set_rotor_speed_command(sim.hover_rotor_speeds());
   sim.advance(0.1);
-  const long after = g_allocations.load();
-  EXPECT_EQ(after - before, 0);
+  EXPECT_EQ(scope.count(), 0);
   EXPECT_TRUE(std::isfinite(sink));
   EXPECT_TRUE(saturated);
 }

@@ -1,5 +1,5 @@
 // sample() runs every control tick: check that no trajectory allocates in it, by counting calls
-// to the global operator new while sampling (the replacement covers this test program only).
+// to the allocator while sampling (tests/support/allocation_counter).
 
 #include <gtest/gtest.h>
 
@@ -16,26 +16,7 @@
 #include "mavmpc/trajectory/lemniscate_trajectory.hpp"
 #include "mavmpc/trajectory/polynomial_trajectory.hpp"
 #include "mavmpc/trajectory/step_trajectory.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC's -Wmismatched-new-delete cannot see that these replacements pair malloc with free.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-
-void* operator new(std::size_t size) {
-  if (g_counting.load()) ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;  // NOLINT(cppcoreguidelines-no-malloc)
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }  // NOLINT(cppcoreguidelines-no-malloc)
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);  // NOLINT(cppcoreguidelines-no-malloc)
-}
+#include "support/allocation_counter.hpp"
 
 namespace mavmpc {
 namespace {
@@ -62,25 +43,22 @@ TEST(TrajectorySample, DoesNotAllocate) {
   all.push_back(std::make_unique<PolynomialTrajectory>(w, std::vector<double>{1.0, 2.0}));
   ReferenceHorizon horizon(20, 0.1);
 
-  g_allocations = 0;
-  g_counting = true;
   double sum = 0.0;
+  test::AllocationScope scope;
   for (const auto& traj : all) {
     for (double t = -1.0; t < 8.0; t += 0.013) sum += traj->sample(t).position_m.sum();
     traj->sample_horizon(2.0, horizon);
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(scope.count(), 0);
   EXPECT_TRUE(std::isfinite(sum));
 
   // The counter itself works.
-  g_counting = true;
+  test::AllocationScope check;
   {
     std::vector<double> v(10, 1.0);
     sum += v[3];
   }
-  g_counting = false;
-  EXPECT_GT(g_allocations.load(), 0);
+  EXPECT_GT(check.count(), 0);
 }
 
 }  // namespace

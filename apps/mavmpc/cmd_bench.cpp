@@ -40,8 +40,10 @@ void add_bench_command(CLI::App& app) {
   CLI::App* bench = app.add_subcommand(
       "bench", "Solve-time statistics of a controller (static cases and a closed-loop run)");
   bench->add_option("--controller", opts->controller, "Controller: pid, lmpc or nmpc")->required();
-  bench->add_option("--scenario", opts->scenario, "Scenario for the closed-loop case and the "
-                                                  "vehicle/controller settings")
+  bench
+      ->add_option("--scenario", opts->scenario,
+                   "Scenario for the closed-loop case and the "
+                   "vehicle/controller settings")
       ->check(CLI::ExistingFile);
   bench->add_option("--repetitions", opts->repetitions, "Calls per static case")
       ->check(CLI::Range(10, 10000000));

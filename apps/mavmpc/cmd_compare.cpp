@@ -51,15 +51,17 @@ std::string make_plots(const CompareOptions& o, const fs::path& out,
     return "Plots were skipped: /usr/bin/python3 is not installed (apt-get install "
            "python3-matplotlib).";
   }
-  std::string meta = "{\"thrust_min_n\": " + std::to_string(scenarios[0].vehicle.limits.thrust_min_n) +
-                     ", \"thrust_max_n\": " + std::to_string(scenarios[0].vehicle.limits.thrust_max_n) +
-                     ", \"metrics_start_s\": {";
+  std::string meta =
+      "{\"thrust_min_n\": " + std::to_string(scenarios[0].vehicle.limits.thrust_min_n) +
+      ", \"thrust_max_n\": " + std::to_string(scenarios[0].vehicle.limits.thrust_max_n) +
+      ", \"metrics_start_s\": {";
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    meta += (i ? ", \"" : "\"") + scenarios[i].name + "\": " + std::to_string(scenarios[i].metrics_start_s);
+    meta += (i ? ", \"" : "\"") + scenarios[i].name +
+            "\": " + std::to_string(scenarios[i].metrics_start_s);
   }
   write_text(out / "plots_meta.json", meta + "}}\n");
-  const std::string cmd = "/usr/bin/python3 '" + o.plot_script + "' '" + out.string() +
-                          "' > '" + (out / "plots.log").string() + "' 2>&1";
+  const std::string cmd = "/usr/bin/python3 '" + o.plot_script + "' '" + out.string() + "' > '" +
+                          (out / "plots.log").string() + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
     return "Plots were skipped: the plot script failed (exit status " + std::to_string(rc) +
@@ -93,11 +95,12 @@ void compare_command(const CompareOptions& o) {
   if (ec) throw ConfigError(o.out + ": cannot create output directory: " + ec.message());
   fs::create_directories(out / "plots", ec);
 
-  std::fprintf(stderr, "mavmpc compare: %zu runs (%zu experiments x %zu controllers x %d seeds) "
-                       "on %d threads\n",
+  std::fprintf(stderr,
+               "mavmpc compare: %zu runs (%zu experiments x %zu controllers x %d seeds) "
+               "on %d threads\n",
                jobs.size(), scenarios.size(), controllers.size(), seeds, threads);
-  const std::vector<RunResult> runs = run_comparison(
-      scenarios, jobs, threads, [](int done, int total, const RunResult& r) {
+  const std::vector<RunResult> runs =
+      run_comparison(scenarios, jobs, threads, [](int done, int total, const RunResult& r) {
         std::fprintf(stderr, "\r[%3d/%3d] done %-16s %-5s seed %-3llu  (%d left)      ", done,
                      total, r.scenario.c_str(), r.controller.c_str(),
                      static_cast<unsigned long long>(r.seed), total - done);
@@ -135,8 +138,9 @@ void compare_command(const CompareOptions& o) {
 void add_compare_command(CLI::App& app) {
   auto opts = std::make_shared<CompareOptions>();
   CLI::App* c = app.add_subcommand(
-      "compare", "Run the paper's experiment suite for every controller and write report.md, "
-                 "results.json, logs and plots");
+      "compare",
+      "Run the paper's experiment suite for every controller and write report.md, "
+      "results.json, logs and plots");
   c->add_option("--out", opts->out, "Output directory")->required();
   c->add_option("--seeds", opts->seeds, "Seeds per experiment")->check(CLI::Range(1, 1000));
   c->add_flag("--quick", opts->quick, "One seed per experiment, for a fast look");

@@ -56,8 +56,7 @@ void run_command(const RunOptions& o) {
   if (!o.quiet) {
     std::printf("%s", summary_table({&run}).c_str());
     std::printf("reference peak speed %.2f m/s, peak acceleration %.2f m/s^2\n",
-                run.summary.reference_peak_speed_mps,
-                run.summary.reference_peak_acceleration_mps2);
+                run.summary.reference_peak_speed_mps, run.summary.reference_peak_acceleration_mps2);
     std::printf("wrote %s and %s\n", (out / "log.csv").c_str(), (out / "results.json").c_str());
   }
   if (run.summary.crashed) set_exit_code(1);
@@ -70,13 +69,13 @@ void set_exit_code(int code) { g_exit_code = code; }
 
 void add_run_command(CLI::App& app) {
   auto opts = std::make_shared<RunOptions>();
-  CLI::App* run = app.add_subcommand("run", "Run one closed-loop scenario and write log.csv and "
-                                            "results.json");
+  CLI::App* run = app.add_subcommand("run",
+                                     "Run one closed-loop scenario and write log.csv and "
+                                     "results.json");
   run->add_option("--scenario", opts->scenario, "Scenario file (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
-  run->add_option("--controller", opts->controller, "Controller: pid, lmpc or nmpc")
-      ->required();
+  run->add_option("--controller", opts->controller, "Controller: pid, lmpc or nmpc")->required();
   run->add_option("--out", opts->out, "Output directory")->required();
   run->add_option("--seed", opts->seed, "Override the scenario's seed (>= 0)");
   run->add_option("--duration", opts->duration_s, "Override the scenario's duration [s]");

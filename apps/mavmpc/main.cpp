@@ -8,8 +8,9 @@
 #include "mavmpc/core/config_error.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"mavmpc: model-predictive trajectory tracking for multirotors "
-               "(Kamel, Burri & Siegwart, IFAC 2017, and beyond)"};
+  CLI::App app{
+      "mavmpc: model-predictive trajectory tracking for multirotors "
+      "(Kamel, Burri & Siegwart, IFAC 2017, and beyond)"};
   app.require_subcommand(1);
   mavmpc::cli::add_run_command(app);
   mavmpc::cli::add_sysid_command(app);

@@ -4,11 +4,16 @@ namespace mavmpc {
 
 const char* to_string(ControllerStatus s) {
   switch (s) {
-    case ControllerStatus::kOk: return "ok";
-    case ControllerStatus::kIterationLimit: return "iteration_limit";
-    case ControllerStatus::kSolverFailed: return "solver_failed";
-    case ControllerStatus::kInvalidInput: return "invalid_input";
-    case ControllerStatus::kStaleState: return "stale_state";
+    case ControllerStatus::kOk:
+      return "ok";
+    case ControllerStatus::kIterationLimit:
+      return "iteration_limit";
+    case ControllerStatus::kSolverFailed:
+      return "solver_failed";
+    case ControllerStatus::kInvalidInput:
+      return "invalid_input";
+    case ControllerStatus::kStaleState:
+      return "stale_state";
   }
   return "unknown";
 }

@@ -76,8 +76,8 @@ ControllerOutput PidController::update(const ControllerInput& input) noexcept {
   if (vh > settings_.max_horizontal_speed_mps) {
     v_des.head<2>() *= settings_.max_horizontal_speed_mps / vh;
   }
-  v_des.z() = std::clamp(v_des.z(), -settings_.max_vertical_speed_mps,
-                         settings_.max_vertical_speed_mps);
+  v_des.z() =
+      std::clamp(v_des.z(), -settings_.max_vertical_speed_mps, settings_.max_vertical_speed_mps);
 
   // Velocity PID -> acceleration demand. D acts on the measured acceleration (no kick on
   // reference changes), filtered because it is a difference of noisy velocities.
@@ -95,8 +95,8 @@ ControllerOutput PidController::update(const ControllerInput& input) noexcept {
   // Thrust vector f = m (a + g e_z) with the tilt limit and vertical priority: the vertical
   // component is kept, the horizontal one is shortened.
   const double m = vehicle_.mass_kg;
-  const double tilt_max = std::min({settings_.tilt_max_rad, vehicle_.limits.roll_max_rad,
-                                    vehicle_.limits.pitch_max_rad});
+  const double tilt_max = std::min(
+      {settings_.tilt_max_rad, vehicle_.limits.roll_max_rad, vehicle_.limits.pitch_max_rad});
   Vec3 f = m * (a_des + Vec3(0, 0, kGravity));
   bool saturated = false;
   const double fz_min = 0.1 * m * kGravity;  // never ask for a downward or vanishing thrust
@@ -126,10 +126,10 @@ ControllerOutput PidController::update(const ControllerInput& input) noexcept {
   c.pitch_rad = std::atan2(fh_frame.x(), fh_frame.z());
   c.roll_rad = std::atan2(-fh_frame.y(), std::hypot(fh_frame.x(), fh_frame.z()));
   c.thrust_n = f.norm();
-  const double roll_c = std::clamp(c.roll_rad, -vehicle_.limits.roll_max_rad,
-                                   vehicle_.limits.roll_max_rad);
-  const double pitch_c = std::clamp(c.pitch_rad, -vehicle_.limits.pitch_max_rad,
-                                    vehicle_.limits.pitch_max_rad);
+  const double roll_c =
+      std::clamp(c.roll_rad, -vehicle_.limits.roll_max_rad, vehicle_.limits.roll_max_rad);
+  const double pitch_c =
+      std::clamp(c.pitch_rad, -vehicle_.limits.pitch_max_rad, vehicle_.limits.pitch_max_rad);
   const double thrust_c =
       std::clamp(c.thrust_n, vehicle_.limits.thrust_min_n, vehicle_.limits.thrust_max_n);
   saturated = saturated || roll_c != c.roll_rad || pitch_c != c.pitch_rad || thrust_c != c.thrust_n;
@@ -144,8 +144,8 @@ ControllerOutput PidController::update(const ControllerInput& input) noexcept {
   // Anti-windup: integrate only while the command is not saturated, then clamp.
   if (dt > 0.0 && !saturated) {
     integral_ += settings_.velocity_i.cwiseProduct(v_err) * dt;
-    integral_ = integral_.cwiseMax(-settings_.integral_limit_mps2)
-                    .cwiseMin(settings_.integral_limit_mps2);
+    integral_ =
+        integral_.cwiseMax(-settings_.integral_limit_mps2).cwiseMin(settings_.integral_limit_mps2);
   }
   previous_velocity_ = s.velocity_mps;
   previous_time_s_ = s.time_s;

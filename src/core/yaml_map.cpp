@@ -16,11 +16,16 @@ std::string line_of(const YAML::Node& n) {
 
 std::string kind_of(const YAML::Node& n) {
   switch (n.Type()) {
-    case YAML::NodeType::Scalar: return "a scalar '" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Null: return "empty";
-    default: return "undefined";
+    case YAML::NodeType::Scalar:
+      return "a scalar '" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Null:
+      return "empty";
+    default:
+      return "undefined";
   }
 }
 
@@ -43,7 +48,9 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }  // namespace
 
 YamlMap::YamlMap(const YAML::Node& node, std::string source, std::string path)
-    : node_(node), source_(std::move(source)), path_(std::move(path)),
+    : node_(node),
+      source_(std::move(source)),
+      path_(std::move(path)),
       used_(std::make_shared<std::set<std::string>>()) {
   if (!node_.IsMap()) {
     throw ConfigError(source_ + line_of(node_) + ": " +
@@ -57,8 +64,8 @@ YamlMap YamlMap::parse(const std::string& text, const std::string& source) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
-                      e.msg);
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) +
+                      ": YAML syntax error: " + e.msg);
   }
   return YamlMap(root, source);
 }
@@ -214,16 +221,16 @@ std::vector<double> YamlMap::numbers(const std::string& key, std::size_t min_cou
   if (!n.IsSequence()) fail(key, "must be a list of numbers, found " + kind_of(n));
   if (n.size() < min_count || n.size() > max_count) {
     fail(key, "has " + std::to_string(n.size()) + " entries: must have " +
-                  (min_count == max_count ? std::to_string(min_count)
-                                          : std::to_string(min_count) + " to " +
-                                                std::to_string(max_count)));
+                  (min_count == max_count
+                       ? std::to_string(min_count)
+                       : std::to_string(min_count) + " to " + std::to_string(max_count)));
   }
   std::vector<double> out;
   for (std::size_t i = 0; i < n.size(); ++i) {
     const double v = to_number(key, n[i]);
     if (!range.contains(v)) {
-      fail(key, "[" + std::to_string(i) + "] = " + format_number(v) + ": must be " +
-                    range.describe());
+      fail(key,
+           "[" + std::to_string(i) + "] = " + format_number(v) + ": must be " + range.describe());
     }
     out.push_back(v);
   }

@@ -44,8 +44,8 @@ class YamlMap {
   std::string choice(const std::string& key, const std::vector<std::string>& allowed) const;
   std::string choice_or(const std::string& key, const std::string& fallback,
                         const std::vector<std::string>& allowed) const;
-  std::vector<double> numbers(const std::string& key, std::size_t min_count,
-                              std::size_t max_count, const Range& range) const;
+  std::vector<double> numbers(const std::string& key, std::size_t min_count, std::size_t max_count,
+                              const Range& range) const;
   Vec3 vec3(const std::string& key, const Range& range) const;
   Vec3 vec3_or(const std::string& key, const Vec3& fallback, const Range& range) const;
   YamlMap map(const std::string& key) const;

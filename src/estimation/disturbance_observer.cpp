@@ -16,12 +16,18 @@ constexpr double kMaxSubstepS = 0.01;
 
 const char* to_string(ObserverStatus s) {
   switch (s) {
-    case ObserverStatus::kOk: return "ok";
-    case ObserverStatus::kInitialised: return "initialised";
-    case ObserverStatus::kRestartedAfterGap: return "restarted_after_gap";
-    case ObserverStatus::kRejectedNonFinite: return "rejected_non_finite";
-    case ObserverStatus::kRejectedOutOfOrder: return "rejected_out_of_order";
-    case ObserverStatus::kCovarianceRepaired: return "covariance_repaired";
+    case ObserverStatus::kOk:
+      return "ok";
+    case ObserverStatus::kInitialised:
+      return "initialised";
+    case ObserverStatus::kRestartedAfterGap:
+      return "restarted_after_gap";
+    case ObserverStatus::kRejectedNonFinite:
+      return "rejected_non_finite";
+    case ObserverStatus::kRejectedOutOfOrder:
+      return "rejected_out_of_order";
+    case ObserverStatus::kCovarianceRepaired:
+      return "covariance_repaired";
   }
   return "unknown";
 }
@@ -241,7 +247,8 @@ ObserverStatus DisturbanceObserver::update(const VehicleState& odometry) noexcep
   ikh.leftCols<kMeasurementSize>() -= k;
   p_ = ikh * p_pred * ikh.transpose() + k * r_ * k.transpose();
   z_ = z_pred;
-  z_.segment<3>(kForce) = z_.segment<3>(kForce).cwiseMax(-settings_.max_force_n * 2.0)
+  z_.segment<3>(kForce) = z_.segment<3>(kForce)
+                              .cwiseMax(-settings_.max_force_n * 2.0)
                               .cwiseMin(settings_.max_force_n * 2.0);
   time_s_ = odometry.time_s;
 

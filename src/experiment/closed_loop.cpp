@@ -179,8 +179,8 @@ RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ti
   if (scenario.step && n > 0) {
     std::vector<double> y(n);
     for (std::size_t i = 0; i < n; ++i) y[i] = ticks[i].truth.position_m(scenario.step->axis);
-    s.step = step_metrics(t, y, scenario.step->step_time_s, scenario.step->from_m,
-                          scenario.step->to_m);
+    s.step =
+        step_metrics(t, y, scenario.step->step_time_s, scenario.step->from_m, scenario.step->to_m);
   }
   s.solve_time_us = timing_stats(solve);
   if (scenario.observer_enabled) {

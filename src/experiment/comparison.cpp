@@ -17,8 +17,7 @@
 namespace mavmpc {
 
 std::vector<ComparisonJob> comparison_jobs(std::size_t scenarios,
-                                           const std::vector<std::string>& controllers,
-                                           int seeds) {
+                                           const std::vector<std::string>& controllers, int seeds) {
   std::vector<ComparisonJob> jobs;
   for (std::size_t s = 0; s < scenarios; ++s) {
     for (const std::string& c : controllers) {
@@ -107,7 +106,8 @@ std::vector<ComparisonAggregate> aggregate_runs(const std::vector<RunResult>& ru
     a.rmse_z_m = collect([](const RunSummary& s) { return s.rmse.z; });
     a.rmse_xyz_m = collect([](const RunSummary& s) { return s.rmse.xyz; });
     a.max_error_m = collect([](const RunSummary& s) { return s.max_error_m; });
-    a.rise_time_s = collect([&](const RunSummary& s) { return s.step ? s.step->rise_time_s : nan; });
+    a.rise_time_s =
+        collect([&](const RunSummary& s) { return s.step ? s.step->rise_time_s : nan; });
     a.overshoot_pct =
         collect([&](const RunSummary& s) { return s.step ? s.step->overshoot_pct : nan; });
     a.settling_time_s =
@@ -309,9 +309,9 @@ std::string comparison_report(const std::vector<ComparisonAggregate>& a, int see
   o << "\n## Runs\n\n| scenario | controller | runs | crashed | solver failures | saturated "
        "ticks [%] | force-estimate error [N] |\n|---|---|---|---|---|---|---|\n";
   for (const ComparisonAggregate& x : a) {
-    o << "| " << x.scenario << " | " << upper(x.controller) << " | " << x.runs << " | "
-      << x.crashed << " | " << x.solver_failures << " | " << fmt(x.saturation_fraction, 100, 1)
-      << " | " << fmt(x.force_error_n, 1, 2) << " |\n";
+    o << "| " << x.scenario << " | " << upper(x.controller) << " | " << x.runs << " | " << x.crashed
+      << " | " << x.solver_failures << " | " << fmt(x.saturation_fraction, 100, 1) << " | "
+      << fmt(x.force_error_n, 1, 2) << " |\n";
   }
 
   // Honest differences, with the numbers that support them.
@@ -332,8 +332,7 @@ std::string comparison_report(const std::vector<ComparisonAggregate>& a, int see
     const ComparisonAggregate* l = find(a, "step_x", "lmpc");
     const ComparisonAggregate* n = find(a, "step_x", "nmpc");
     if (l != nullptr && l->rise_time_s.count > 0) {
-      o << "- Step: the linear MPC rises in " << num(l->rise_time_s.mean, 2)
-        << " s (paper 1.6 s)";
+      o << "- Step: the linear MPC rises in " << num(l->rise_time_s.mean, 2) << " s (paper 1.6 s)";
       if (n != nullptr && n->rise_time_s.count > 0) {
         o << ", the nonlinear MPC in " << num(n->rise_time_s.mean, 2) << " s (paper 1.0 s); "
           << (n->rise_time_s.mean < l->rise_time_s.mean
@@ -352,8 +351,10 @@ std::string comparison_report(const std::vector<ComparisonAggregate>& a, int see
     o << "- Aggressive trajectory, " << upper(c) << ": " << num(100 * x->rmse_xyz_m.mean, 1)
       << " cm against " << num(paper.aggressive_rmse_cm[paper_index(c)], 1)
       << " cm. The paper does not publish its trajectory; ours is a minimum-snap loop through "
-         "five waypoints (peak " << num(x->reference_peak_speed_mps, 1) << " m/s, "
-      << num(x->reference_peak_acceleration_mps2, 1) << " m/s²), and the wind is a mean plus Gauss-Markov "
+         "five waypoints (peak "
+      << num(x->reference_peak_speed_mps, 1) << " m/s, "
+      << num(x->reference_peak_acceleration_mps2, 1)
+      << " m/s²), and the wind is a mean plus Gauss-Markov "
          "turbulence acting through the rotor-drag model, not a fan blowing on a real "
          "airframe.\n";
   }

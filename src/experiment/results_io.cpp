@@ -13,9 +13,9 @@ nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlo
 void put_state(std::ostream& out, const VehicleState& s) {
   const EulerAngles e = euler_from_quaternion(s.attitude);
   char buf[512];
-  std::snprintf(buf, sizeof(buf), ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f",
-                s.position_m.x(), s.position_m.y(), s.position_m.z(), s.velocity_mps.x(),
-                s.velocity_mps.y(), s.velocity_mps.z(), e.roll_rad, e.pitch_rad, e.yaw_rad);
+  std::snprintf(buf, sizeof(buf), ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", s.position_m.x(),
+                s.position_m.y(), s.position_m.z(), s.velocity_mps.x(), s.velocity_mps.y(),
+                s.velocity_mps.z(), e.roll_rad, e.pitch_rad, e.yaw_rad);
   out << buf;
 }
 
@@ -64,11 +64,13 @@ std::string results_json(const RunResult& run, int indent) {
   j["controller"] = run.controller;
   j["scenario"] = run.scenario;
   j["seed"] = run.seed;
-  j["rmse_m"] = {{"x", num(s.rmse.x)}, {"y", num(s.rmse.y)}, {"z", num(s.rmse.z)},
-                 {"xyz", num(s.rmse.xyz)}};
+  j["rmse_m"] = {
+      {"x", num(s.rmse.x)}, {"y", num(s.rmse.y)}, {"z", num(s.rmse.z)}, {"xyz", num(s.rmse.xyz)}};
   j["max_error_m"] = num(s.max_error_m);
-  j["force_error_n"] = {{"x", num(s.force_error_n.x)}, {"y", num(s.force_error_n.y)},
-                        {"z", num(s.force_error_n.z)}, {"xyz", num(s.force_error_n.xyz)}};
+  j["force_error_n"] = {{"x", num(s.force_error_n.x)},
+                        {"y", num(s.force_error_n.y)},
+                        {"z", num(s.force_error_n.z)},
+                        {"xyz", num(s.force_error_n.xyz)}};
   if (s.step) {
     j["step"] = {{"rise_time_s", num(s.step->rise_time_s)},
                  {"overshoot_pct", num(s.step->overshoot_pct)},

@@ -48,8 +48,8 @@ PidSettings pid_from_yaml(const detail::YamlMap& m) {
   p.velocity_p = m.vec3_or("velocity_p", p.velocity_p, Range::positive());
   p.velocity_i = m.vec3_or("velocity_i", p.velocity_i, Range::non_negative());
   p.velocity_d = m.vec3_or("velocity_d", p.velocity_d, Range::non_negative());
-  p.integral_limit_mps2 = m.vec3_or("integral_limit_mps2", p.integral_limit_mps2,
-                                    Range::non_negative());
+  p.integral_limit_mps2 =
+      m.vec3_or("integral_limit_mps2", p.integral_limit_mps2, Range::non_negative());
   p.max_horizontal_speed_mps =
       m.number_or("max_horizontal_speed_mps", p.max_horizontal_speed_mps, Range::positive());
   p.max_vertical_speed_mps =
@@ -82,8 +82,7 @@ LinearMpcSettings lmpc_from_yaml(const detail::YamlMap& m) {
 
 // Only the method settings: horizon and weights come from the linear MPC's section.
 void nmpc_from_yaml(const detail::YamlMap& m, NonlinearMpcSettings* n) {
-  const std::string integrator =
-      m.choice_or("integrator", "rk4", {"rk4", "gauss_legendre4"});
+  const std::string integrator = m.choice_or("integrator", "rk4", {"rk4", "gauss_legendre4"});
   n->integrator = integrator == "rk4" ? IntegratorType::kRk4 : IntegratorType::kGaussLegendre4;
   n->integrator_substeps = m.integer_or("integrator_substeps", n->integrator_substeps, 1, 100);
   n->sqp_iterations = m.integer_or("sqp_iterations", n->sqp_iterations, 1, 1000);

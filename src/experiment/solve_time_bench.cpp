@@ -42,12 +42,12 @@ std::vector<SolveTimeCase> time_controller(Controller& controller, const Scenari
   std::vector<SolveTimeCase> cases;
   for (bool warm : {true, false}) {
     const std::string suffix = warm ? ", warm" : ", cold";
-    cases.push_back(time_static_case(controller, "at the reference" + suffix, Vec3::Zero(), warm,
-                                     repetitions));
-    cases.push_back(time_static_case(controller, "2 m away" + suffix, Vec3(2, 0, 0), warm,
-                                     repetitions));
-    cases.push_back(time_static_case(controller, "10 m away" + suffix, Vec3(10, 0, 0), warm,
-                                     repetitions));
+    cases.push_back(
+        time_static_case(controller, "at the reference" + suffix, Vec3::Zero(), warm, repetitions));
+    cases.push_back(
+        time_static_case(controller, "2 m away" + suffix, Vec3(2, 0, 0), warm, repetitions));
+    cases.push_back(
+        time_static_case(controller, "10 m away" + suffix, Vec3(10, 0, 0), warm, repetitions));
   }
   const RunResult run = run_closed_loop(scenario, controller);
   std::vector<double> update_us, feedback_us;

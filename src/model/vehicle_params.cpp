@@ -1,19 +1,23 @@
 #include "mavmpc/model/vehicle_params.hpp"
 
-#include <cmath>
 #include <Eigen/Eigenvalues>
+#include <cmath>
 
-#include "model/vehicle_yaml.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "model/vehicle_yaml.hpp"
 
 namespace mavmpc {
 
 const char* to_string(FrameLayout layout) {
   switch (layout) {
-    case FrameLayout::kQuadX: return "quad_x";
-    case FrameLayout::kQuadPlus: return "quad_plus";
-    case FrameLayout::kHexaX: return "hexa_x";
-    case FrameLayout::kHexaPlus: return "hexa_plus";
+    case FrameLayout::kQuadX:
+      return "quad_x";
+    case FrameLayout::kQuadPlus:
+      return "quad_plus";
+    case FrameLayout::kHexaX:
+      return "hexa_x";
+    case FrameLayout::kHexaPlus:
+      return "hexa_plus";
   }
   return "unknown";
 }
@@ -51,8 +55,10 @@ void VehicleParams::validate(const std::string& where) const {
   const Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia_kgm2);
   const Vec3 principal = eig.eigenvalues();  // ascending
   if (principal(0) <= 0.0) {
-    throw ConfigError(where + ": 'inertia_kgm2' must be positive definite; smallest principal "
-                      "moment is " + format_number(principal(0)) + " kg m^2");
+    throw ConfigError(where +
+                      ": 'inertia_kgm2' must be positive definite; smallest principal "
+                      "moment is " +
+                      format_number(principal(0)) + " kg m^2");
   }
   // Every rigid body satisfies the triangle inequality on its principal moments.
   if (principal(0) + principal(1) < principal(2) * (1.0 - 1e-9)) {
@@ -90,9 +96,9 @@ void VehicleParams::validate(const std::string& where) const {
                    Range::positive());
   require_in_range(where, "limits.thrust_min_n", l.thrust_min_n, Range::non_negative());
   if (!(l.thrust_max_n > l.thrust_min_n)) {
-    throw ConfigError(where + ": 'limits.thrust_max_n' = " + format_number(l.thrust_max_n) +
-                      ": must be greater than limits.thrust_min_n = " +
-                      format_number(l.thrust_min_n));
+    throw ConfigError(
+        where + ": 'limits.thrust_max_n' = " + format_number(l.thrust_max_n) +
+        ": must be greater than limits.thrust_min_n = " + format_number(l.thrust_min_n));
   }
   const double hover = hover_thrust_n();
   if (hover < l.thrust_min_n || hover > l.thrust_max_n) {

@@ -1,6 +1,5 @@
 // Uses the installed library: loads a vehicle file and prints its hover thrust.
 #include <cstdio>
-
 #include <mavmpc/model/vehicle_params.hpp>
 
 int main(int argc, char** argv) {

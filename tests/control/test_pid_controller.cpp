@@ -79,8 +79,8 @@ TEST(PidController, HeadingRotatesTheAttitudeCommand) {
   EXPECT_GT(out.command.roll_rad, 0.01);
   EXPECT_NEAR(out.command.pitch_rad, 0.0, 1e-9);
   // The thrust direction from (roll, pitch, yaw) points towards +x.
-  const Vec3 z = quaternion_from_euler({out.command.roll_rad, out.command.pitch_rad, kPi / 2}) *
-                 Vec3::UnitZ();
+  const Vec3 z =
+      quaternion_from_euler({out.command.roll_rad, out.command.pitch_rad, kPi / 2}) * Vec3::UnitZ();
   EXPECT_GT(z.x(), 0.01);
   EXPECT_NEAR(z.y(), 0.0, 1e-9);
 }
@@ -94,8 +94,8 @@ TEST(PidController, CancelsTheEstimatedExternalForce) {
   // Required thrust vector m g e_z - F: its direction and magnitude.
   const Vec3 t = f.vehicle.mass_kg * kGravity * Vec3::UnitZ() - force;
   EXPECT_NEAR(out.command.thrust_n, t.norm(), 1e-9);
-  const Vec3 z = quaternion_from_euler({out.command.roll_rad, out.command.pitch_rad, 0}) *
-                 Vec3::UnitZ();
+  const Vec3 z =
+      quaternion_from_euler({out.command.roll_rad, out.command.pitch_rad, 0}) * Vec3::UnitZ();
   EXPECT_TRUE(z.isApprox(t.normalized(), 1e-9));
 }
 
@@ -109,8 +109,8 @@ TEST(PidController, FarAwayEveryCommandStaysInsideTheLimitsAndTheIntegratorDoesN
     const ControllerOutput out = f.tick(s, ref);
     expect_within_limits(out.command, f.vehicle);
     EXPECT_TRUE(out.saturated);
-    const Vec3 z = quaternion_from_euler({out.command.roll_rad, out.command.pitch_rad, 0}) *
-                   Vec3::UnitZ();
+    const Vec3 z =
+        quaternion_from_euler({out.command.roll_rad, out.command.pitch_rad, 0}) * Vec3::UnitZ();
     EXPECT_LE(std::acos(z.z()), kPi / 4 + 1e-9);  // tilt limit
   }
   // Saturated the whole time: conditional integration kept the integrator at zero.

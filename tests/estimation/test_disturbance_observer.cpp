@@ -104,7 +104,7 @@ TEST(DisturbanceObserver, CalibratedForceOffsetIsApplied) {
   }
   EXPECT_FALSE(obs.calibrating());
   EXPECT_NEAR((obs.raw_force_n() - bias).norm(), 0.0, 0.1);  // the filter sees the bias...
-  EXPECT_LT(obs.external_force_n().norm(), 0.3);              // ...and the output removes it
+  EXPECT_LT(obs.external_force_n().norm(), 0.3);             // ...and the output removes it
   EXPECT_GT(obs.force_offset_n().norm(), 0.7 * bias.norm());
 
   // A fixed offset from the settings is subtracted too.
@@ -244,13 +244,13 @@ TEST(PositionIntegralAction, IntegratesOnlyInsideTheBallAndIsClamped) {
 
 // On the full simulator: a constant external force is estimated within 5 % in under 2 s.
 TEST(DisturbanceObserverClosedLoop, ConstantForceIsEstimatedWithinFivePercentInTwoSeconds) {
-  const Scenario s = parse_scenario_yaml(R"(vehicle: ../vehicles/neo.yaml
+  const Scenario s =
+      parse_scenario_yaml(R"(vehicle: ../vehicles/neo.yaml
 duration_s: 6
 trajectory: {type: hover, position_m: [0, 0, 1]}
 disturbance: {force_n: [4.0, -3.0, 2.0]}
 )",
-                                         "force.yaml",
-                                         std::string(MAVMPC_SOURCE_DIR) + "/config/scenarios/");
+                          "force.yaml", std::string(MAVMPC_SOURCE_DIR) + "/config/scenarios/");
   auto pid = make_controller("pid", s);
   const RunResult r = run_closed_loop(s, *pid);
   ASSERT_FALSE(r.summary.crashed);
@@ -264,6 +264,41 @@ disturbance: {force_n: [4.0, -3.0, 2.0]}
   }
   EXPECT_GE(converged_at, 0.0);
   EXPECT_LT(converged_at, 2.0);
+}
+
+}  // namespace
+}  // namespace mavmpc
+
+namespace mavmpc {
+namespace {
+
+// Time steps come from the odometry stamps: jittered stamps and dropped messages (up to a few
+// consecutive ones) still give the force, because prediction and Q both scale with dt.
+TEST(DisturbanceObserver, JitterAndDroppedMessagesStillGiveTheForce) {
+  const VehicleParams v = neo_hexacopter();
+  DisturbanceObserver obs(v, DisturbanceObserverSettings{});
+  obs.set_command(AttitudeCommand{0, 0, 0, v.hover_thrust_n()});
+  DisturbanceObserver model(v, DisturbanceObserverSettings{});
+  model.set_command(AttitudeCommand{0, 0, 0, v.hover_thrust_n()});
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> jitter(-0.004, 0.004);
+  std::uniform_int_distribution<int> drop(0, 9);
+  State z = State::Zero();
+  const Vec3 force(3.0, -2.0, 1.0);
+  z.segment<3>(9) = force;
+  double t = 0.0;
+  int delivered = 0;
+  while (t < 6.0) {
+    const double dt = 0.01 + jitter(rng);
+    z = model.predict_mean(z, dt);
+    t += dt;
+    if (drop(rng) < 3) continue;  // 30 % of the messages never arrive
+    const ObserverStatus s = obs.update(odometry_of(z, t));
+    EXPECT_NE(s, ObserverStatus::kRejectedOutOfOrder);
+    ++delivered;
+  }
+  EXPECT_GT(delivered, 300);
+  EXPECT_LT((obs.external_force_n() - force).norm(), 0.05 * force.norm());
 }
 
 }  // namespace

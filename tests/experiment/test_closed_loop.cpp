@@ -164,9 +164,8 @@ TEST(ResultsIo, ResultsJsonHasEveryDocumentedKey) {
   s.duration_s = 4.0;
   const RunResult r = run_pid(s);
   const nlohmann::json j = nlohmann::json::parse(results_json(r));
-  for (const char* k : {"controller", "scenario", "rmse_m", "max_error_m", "step",
-                        "solve_time_us", "saturation_fraction", "solver_failures", "crashed",
-                        "duration_s"}) {
+  for (const char* k : {"controller", "scenario", "rmse_m", "max_error_m", "step", "solve_time_us",
+                        "saturation_fraction", "solver_failures", "crashed", "duration_s"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   for (const char* k : {"x", "y", "z", "xyz"}) EXPECT_TRUE(j["rmse_m"][k].is_number()) << k;

@@ -78,7 +78,8 @@ TEST_P(ClosedLoopMpc, HoversAndTracksTheAggressiveTrajectoryInWind) {
 }
 
 TEST_P(ClosedLoopMpc, HorizonAndStepAreRunTimeSettings) {
-  for (const char* settings : {"{horizon_steps: 10, dt_s: 0.15}", "{horizon_steps: 40, dt_s: 0.05}"}) {
+  for (const char* settings :
+       {"{horizon_steps: 10, dt_s: 0.15}", "{horizon_steps: 40, dt_s: 0.05}"}) {
     const Scenario s = from_text(std::string("duration_s: 8\nreference_preview: false\n") +
                                  "trajectory: {type: step, position_m: [0, 0, 1], "
                                  "amplitude_m: [1, 0, 0], step_time_s: 1}\n" +

@@ -71,8 +71,8 @@ TEST(Comparison, OneSeedOfEveryExperimentForEveryController) {
   const std::vector<ComparisonAggregate> agg = aggregate_runs(runs);
   ASSERT_EQ(agg.size(), runs.size());
   for (const ComparisonAggregate& a : agg) {
-    for (const MeanStd* m : {&a.rmse_x_m, &a.rmse_y_m, &a.rmse_z_m, &a.rmse_xyz_m,
-                             &a.max_error_m, &a.solve_mean_us, &a.solve_p99_us}) {
+    for (const MeanStd* m : {&a.rmse_x_m, &a.rmse_y_m, &a.rmse_z_m, &a.rmse_xyz_m, &a.max_error_m,
+                             &a.solve_mean_us, &a.solve_p99_us}) {
       EXPECT_TRUE(std::isfinite(m->mean)) << a.scenario << " " << a.controller;
     }
     if (a.scenario == "step_x") {
@@ -107,9 +107,9 @@ TEST(Comparison, OneSeedOfEveryExperimentForEveryController) {
   ASSERT_EQ(j["runs"].size(), runs.size());
   ASSERT_EQ(j["aggregates"].size(), agg.size());
   for (const auto& r : j["runs"]) {
-    for (const char* k : {"controller", "scenario", "rmse_m", "max_error_m", "step",
-                          "solve_time_us", "saturation_fraction", "solver_failures", "crashed",
-                          "duration_s"}) {
+    for (const char* k :
+         {"controller", "scenario", "rmse_m", "max_error_m", "step", "solve_time_us",
+          "saturation_fraction", "solver_failures", "crashed", "duration_s"}) {
       EXPECT_TRUE(r.contains(k)) << k;
     }
   }

@@ -119,7 +119,8 @@ TEST(Scenario, TyposAndBadValuesAreRejectedNamingTheKey) {
       {"duration_s: 5\ntrajectory: {type: hover, position_m: [0, 0, 1]}\n", {"vehicle"}},
       {"vehicle: ../vehicles/neo.yaml\ntrajectory: {type: hover, position_m: [0, 0, 1]}\n",
        {"duration_s", "missing"}},
-      {"vehicle: ../vehicles/nope.yaml\nduration_s: 1\ntrajectory: {type: hover, position_m: [0, 0, 1]}\n",
+      {"vehicle: ../vehicles/nope.yaml\nduration_s: 1\ntrajectory: {type: hover, position_m: [0, "
+       "0, 1]}\n",
        {"nope.yaml", "cannot open"}},
       {"vehicle: ../vehicles/neo.yaml\nduration_s: 1\ntrajectory: {type: hoover}\n",
        {"trajectory.type", "hoover"}},

@@ -10,27 +10,27 @@ namespace mavmpc {
 
 /// What happened in one controller update.
 enum class ControllerStatus {
-  kOk,                ///< solved (or, for PID, computed) normally
-  kIterationLimit,    ///< solver stopped at its iteration cap; the best iterate was used
-  kSolverFailed,      ///< solver failed; the fallback law produced the command
-  kInvalidInput,      ///< NaN/inf in the state, reference or force; a safe command was produced
-  kStaleState,        ///< no valid state recently; safe hover command
+  kOk,              ///< solved (or, for PID, computed) normally
+  kIterationLimit,  ///< solver stopped at its iteration cap; the best iterate was used
+  kSolverFailed,    ///< solver failed; the fallback law produced the command
+  kInvalidInput,    ///< NaN/inf in the state, reference or force; a safe command was produced
+  kStaleState,      ///< no valid state recently; safe hover command
 };
 const char* to_string(ControllerStatus s);
 
 /// Solver statistics passed up to the runner for logging.
 struct SolverInfo {
-  int iterations = 0;         ///< QP/SQP iterations this tick
-  double kkt_residual = 0.0;  ///< max KKT violation of the returned solution (0 if n/a)
-  double solve_time_us = 0.0; ///< wall time of the update [us], measured by the controller
+  int iterations = 0;             ///< QP/SQP iterations this tick
+  double kkt_residual = 0.0;      ///< max KKT violation of the returned solution (0 if n/a)
+  double solve_time_us = 0.0;     ///< wall time of the update [us], measured by the controller
   double feedback_time_us = 0.0;  ///< part of solve_time_us spent after the state arrived [us]
 };
 
 /// Everything a controller sees on one tick.
 struct ControllerInput {
-  VehicleState state;                      ///< estimated state (observer output)
+  VehicleState state;                           ///< estimated state (observer output)
   const ReferenceHorizon* reference = nullptr;  ///< N+1 points at the controller's prediction dt
-  Vec3 external_force_n = Vec3::Zero();    ///< estimated F_ext of eq. (3b), world frame [N]
+  Vec3 external_force_n = Vec3::Zero();         ///< estimated F_ext of eq. (3b), world frame [N]
 };
 
 /// A controller's answer: always finite and inside the vehicle limits, whatever the status.

@@ -28,11 +28,11 @@ struct AttitudeCommand {
 
 /// Rigid-body state of the vehicle as the plant knows it, or as odometry reports it.
 struct VehicleState {
-  double time_s = 0.0;                      ///< time stamp [s]
-  Vec3 position_m = Vec3::Zero();           ///< p, world frame [m]
-  Vec3 velocity_mps = Vec3::Zero();         ///< v, world frame [m/s]
-  Quat attitude = Quat::Identity();         ///< R_IB as a unit quaternion
-  Vec3 body_rate_radps = Vec3::Zero();      ///< omega, body frame [rad/s]
+  double time_s = 0.0;                  ///< time stamp [s]
+  Vec3 position_m = Vec3::Zero();       ///< p, world frame [m]
+  Vec3 velocity_mps = Vec3::Zero();     ///< v, world frame [m/s]
+  Quat attitude = Quat::Identity();     ///< R_IB as a unit quaternion
+  Vec3 body_rate_radps = Vec3::Zero();  ///< omega, body frame [rad/s]
 };
 
 /// Euler angles (ZYX convention) of a rotation.

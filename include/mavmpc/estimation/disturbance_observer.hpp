@@ -17,9 +17,9 @@ namespace mavmpc {
 /// odometry rate and robust to jitter and dropped messages.
 struct DisturbanceObserverSettings {
   // Measurement noise (match the odometry's noise; defaults match the simulated sensor).
-  double position_noise_m = 0.002;        ///< sigma of measured position [m]
-  double velocity_noise_mps = 0.01;       ///< sigma of measured velocity [m/s]
-  double attitude_noise_rad = 0.0035;     ///< sigma of measured roll, pitch, yaw [rad] (0.2 deg)
+  double position_noise_m = 0.002;     ///< sigma of measured position [m]
+  double velocity_noise_mps = 0.01;    ///< sigma of measured velocity [m/s]
+  double attitude_noise_rad = 0.0035;  ///< sigma of measured roll, pitch, yaw [rad] (0.2 deg)
   // Process noise (how much the model is trusted).
   double position_process_noise = 0.002;  ///< [m/sqrt(s)]
   double velocity_process_noise = 0.1;    ///< unmodelled acceleration [m/s^2/sqrt(Hz) = m/s^1.5]
@@ -41,12 +41,12 @@ struct DisturbanceObserverSettings {
 
 /// What happened to one odometry message.
 enum class ObserverStatus {
-  kOk,                     ///< predicted and updated
-  kInitialised,            ///< first message (or after a reset): state taken from it
-  kRestartedAfterGap,      ///< gap longer than max_gap_s: state re-taken, force kept
-  kRejectedNonFinite,      ///< NaN/inf in the message: ignored, filter untouched
-  kRejectedOutOfOrder,     ///< time stamp not after the last one: ignored, filter untouched
-  kCovarianceRepaired,     ///< updated, and the covariance had to be made symmetric PD again
+  kOk,                  ///< predicted and updated
+  kInitialised,         ///< first message (or after a reset): state taken from it
+  kRestartedAfterGap,   ///< gap longer than max_gap_s: state re-taken, force kept
+  kRejectedNonFinite,   ///< NaN/inf in the message: ignored, filter untouched
+  kRejectedOutOfOrder,  ///< time stamp not after the last one: ignored, filter untouched
+  kCovarianceRepaired,  ///< updated, and the covariance had to be made symmetric PD again
 };
 const char* to_string(ObserverStatus s);
 
@@ -124,9 +124,9 @@ class DisturbanceObserver {
 /// integrates only inside a ball around the reference and is clamped (anti-windup).
 struct IntegralActionSettings {
   bool enabled = false;
-  double gain_per_s2 = 0.5;   ///< k_i [1/s^2]: force per (kg m s) of integrated error
-  double ball_radius_m = 0.5; ///< integrate only while |p - p_ref| < radius [m]
-  double limit_n = 5.0;       ///< clamp of each component of the integral force [N]
+  double gain_per_s2 = 0.5;    ///< k_i [1/s^2]: force per (kg m s) of integrated error
+  double ball_radius_m = 0.5;  ///< integrate only while |p - p_ref| < radius [m]
+  double limit_n = 5.0;        ///< clamp of each component of the integral force [N]
 
   void validate(const std::string& where = "observer.integral") const;
 };

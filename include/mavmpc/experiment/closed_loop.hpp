@@ -14,36 +14,36 @@ namespace mavmpc {
 /// One outer-loop tick as logged in log.csv.
 struct TickRecord {
   double time_s = 0.0;
-  VehicleState truth;              ///< true plant state at the tick
-  VehicleState estimate;           ///< what the controller saw (odometry / observer output)
-  ReferencePoint reference;        ///< reference at the tick
+  VehicleState truth;        ///< true plant state at the tick
+  VehicleState estimate;     ///< what the controller saw (odometry / observer output)
+  ReferencePoint reference;  ///< reference at the tick
   Vec3 external_force_est_n = Vec3::Zero();  ///< F_ext given to the controller [N]
   /// The force the observer should see: what the plant adds to the controllers' model, i.e.
   /// the wind's share of the rotor drag plus any direct external force, world frame [N].
   Vec3 external_force_true_n = Vec3::Zero();
-  Vec3 wind_mps = Vec3::Zero();    ///< wind at the vehicle [m/s]
-  AttitudeCommand command;         ///< command sent
+  Vec3 wind_mps = Vec3::Zero();  ///< wind at the vehicle [m/s]
+  AttitudeCommand command;       ///< command sent
   ControllerStatus status = ControllerStatus::kOk;
   SolverInfo info;
   bool saturated = false;
-  bool odometry_fresh = true;      ///< a new odometry message arrived for this tick
+  bool odometry_fresh = true;  ///< a new odometry message arrived for this tick
 };
 
 /// The figures of one run (the results.json keys of DESIGN.md).
 struct RunSummary {
-  RmseResult rmse;                 ///< over [metrics_start_s, end] [m]
-  double max_error_m = 0.0;        ///< over the same window [m]
-  std::optional<StepMetrics> step; ///< step scenarios only
-  TimingStats solve_time_us;       ///< controller update time per tick [us]
+  RmseResult rmse;                  ///< over [metrics_start_s, end] [m]
+  double max_error_m = 0.0;         ///< over the same window [m]
+  std::optional<StepMetrics> step;  ///< step scenarios only
+  TimingStats solve_time_us;        ///< controller update time per tick [us]
   /// RMS of (estimated - true) F_ext over the metrics window, per axis and of the norm [N];
   /// NaN without an observer.
   RmseResult force_error_n;
   double saturation_fraction = 0.0;
-  int solver_failures = 0;         ///< ticks with kSolverFailed
-  int invalid_inputs = 0;          ///< ticks with kInvalidInput
+  int solver_failures = 0;  ///< ticks with kSolverFailed
+  int invalid_inputs = 0;   ///< ticks with kInvalidInput
   bool crashed = false;
-  std::string crash_reason;        ///< empty unless crashed
-  double duration_s = 0.0;         ///< simulated time actually flown [s]
+  std::string crash_reason;  ///< empty unless crashed
+  double duration_s = 0.0;   ///< simulated time actually flown [s]
   double reference_peak_speed_mps = 0.0;
   double reference_peak_acceleration_mps2 = 0.0;
 };

@@ -39,8 +39,8 @@ std::vector<RunResult> run_comparison(const std::vector<Scenario>& scenarios,
 struct MeanStd {
   double mean = 0.0;
   double std = 0.0;
-  int count = 0;     ///< finite values used
-  int missing = 0;   ///< non-finite values left out
+  int count = 0;    ///< finite values used
+  int missing = 0;  ///< non-finite values left out
 };
 MeanStd mean_std(const std::vector<double>& values);
 
@@ -55,7 +55,7 @@ struct ComparisonAggregate {
   MeanStd solve_mean_us, solve_p99_us, solve_max_us;
   MeanStd saturation_fraction, force_error_n;
   int solver_failures = 0;
-  double reference_peak_speed_mps = 0.0;          ///< of the scenario's reference
+  double reference_peak_speed_mps = 0.0;  ///< of the scenario's reference
   double reference_peak_acceleration_mps2 = 0.0;
 };
 

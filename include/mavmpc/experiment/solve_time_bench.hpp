@@ -13,8 +13,8 @@
 namespace mavmpc {
 
 struct SolveTimeCase {
-  std::string name;       ///< e.g. "10 m away, warm"
-  TimingStats update_us;  ///< wall time of update() [us]
+  std::string name;         ///< e.g. "10 m away, warm"
+  TimingStats update_us;    ///< wall time of update() [us]
   TimingStats feedback_us;  ///< the controller's own feedback-phase time [us] (0 if not split)
   double mean_iterations = 0.0;
 };

@@ -30,11 +30,11 @@ struct AttitudeLoopModel {
 
 /// Command limits (the set U of eq. 7 plus the yaw-rate limit).
 struct CommandLimits {
-  double roll_max_rad = kPi / 4;     ///< |phi_cmd| limit [rad] (Table 2: 45 deg)
-  double pitch_max_rad = kPi / 4;    ///< |theta_cmd| limit [rad] (Table 2: 45 deg)
+  double roll_max_rad = kPi / 4;        ///< |phi_cmd| limit [rad] (Table 2: 45 deg)
+  double pitch_max_rad = kPi / 4;       ///< |theta_cmd| limit [rad] (Table 2: 45 deg)
   double yaw_rate_max_radps = kPi / 2;  ///< |psi_dot_cmd| limit [rad/s]
-  double thrust_min_n = 13.5;        ///< T_cmd,min [N] (Table 2)
-  double thrust_max_n = 40.3;        ///< T_cmd,max [N] (Table 2)
+  double thrust_min_n = 13.5;           ///< T_cmd,min [N] (Table 2)
+  double thrust_max_n = 40.3;           ///< T_cmd,max [N] (Table 2)
 };
 
 /// Gains of the vehicle's own low-level attitude controller (the autopilot the outer loop talks
@@ -55,16 +55,16 @@ struct AttitudeControllerGains {
 /// Everything the simulator and the controllers need to know about one airframe.
 struct VehicleParams {
   std::string name = "unnamed";
-  double mass_kg = 3.42;                                       ///< m [kg]
+  double mass_kg = 3.42;                                         ///< m [kg]
   Mat3 inertia_kgm2 = Vec3(0.0609, 0.0688, 0.129).asDiagonal();  ///< J about the CoG [kg m^2]
   FrameLayout layout = FrameLayout::kHexaX;
-  double arm_length_m = 0.2895;          ///< hub distance from the CoG [m]
-  std::vector<RotorSpec> rotors;         ///< filled from layout and arm_length_m
-  double thrust_constant = 1.269e-5;     ///< k_n: F_i = k_n n_i^2 [N s^2/rad^2] (eq. 2a)
-  double moment_constant_m = 0.016754;   ///< k_m: M_i = k_m F_i [m] (eq. 2b)
-  double motor_time_constant_s = 0.0182; ///< first-order rotor-speed lag [s]
-  double rotor_speed_min_radps = 100.0;  ///< idle rotor speed [rad/s]
-  double rotor_speed_max_radps = 1047.2; ///< [rad/s]
+  double arm_length_m = 0.2895;           ///< hub distance from the CoG [m]
+  std::vector<RotorSpec> rotors;          ///< filled from layout and arm_length_m
+  double thrust_constant = 1.269e-5;      ///< k_n: F_i = k_n n_i^2 [N s^2/rad^2] (eq. 2a)
+  double moment_constant_m = 0.016754;    ///< k_m: M_i = k_m F_i [m] (eq. 2b)
+  double motor_time_constant_s = 0.0182;  ///< first-order rotor-speed lag [s]
+  double rotor_speed_min_radps = 100.0;   ///< idle rotor speed [rad/s]
+  double rotor_speed_max_radps = 1047.2;  ///< [rad/s]
   /// k_D of K_drag = diag(k_D, k_D, 0): F_aero = f_T K_drag R^T v_rel, per newton of thrust
   /// [N/(N m/s) = s/m] (eq. 3b, lumped blade flapping and induced drag).
   double rotor_drag_coefficient = 0.01;
@@ -86,7 +86,8 @@ struct VehicleParams {
 /// above starting at the front (first arm at +x for plus, at half the arm spacing for X).
 std::vector<RotorSpec> rotors_for_layout(FrameLayout layout, double arm_length_m);
 
-/// The NEO hexacopter of the paper (Table 2) with NEO-class geometry; equals config/vehicles/neo.yaml.
+/// The NEO hexacopter of the paper (Table 2) with NEO-class geometry; equals
+/// config/vehicles/neo.yaml.
 VehicleParams neo_hexacopter();
 
 /// Loads and validates a vehicle file. Throws ConfigError naming file, line, key, value, rule.

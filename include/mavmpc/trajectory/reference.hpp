@@ -13,7 +13,7 @@ struct ReferencePoint {
   Vec3 position_m = Vec3::Zero();
   Vec3 velocity_mps = Vec3::Zero();
   Vec3 acceleration_mps2 = Vec3::Zero();
-  double yaw_rad = 0.0;         ///< wrapped to (-pi, pi]
+  double yaw_rad = 0.0;  ///< wrapped to (-pi, pi]
   double yaw_rate_radps = 0.0;
 };
 

@@ -124,7 +124,7 @@ LinearMpc::LinearMpc(const VehicleParams& vehicle, const LinearMpcSettings& sett
     }
   }
   h_ = 0.5 * (h_ + h_.transpose()).eval();
-  if (!qp_.set_hessian(h_)) {
+  if (!qp_.set_hessian(h_, BoxQpSolver::HessianUse::kConstant)) {
     throw ConfigError("lmpc: condensed Hessian is not positive definite (check r_command)");
   }
 

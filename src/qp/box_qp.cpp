@@ -37,6 +37,8 @@ BoxQpSolver::BoxQpSolver(int n, const BoxQpSettings& settings) : n_(n), settings
   settings_.validate();
   h_ = Eigen::MatrixXd::Zero(n, n);
   hinv_ = Eigen::MatrixXd::Zero(n, n);
+  chol_ = Eigen::MatrixXd::Zero(n, n);
+  hinv_ready_.assign(static_cast<std::size_t>(n), 0);
   x_ = Eigen::VectorXd::Zero(n);
   y_ = Eigen::VectorXd::Zero(n);
   ug_ = Eigen::VectorXd::Zero(n);
@@ -49,7 +51,8 @@ BoxQpSolver::BoxQpSolver(int n, const BoxQpSettings& settings) : n_(n), settings
   state_.assign(static_cast<std::size_t>(n), BoundState::kFree);
 }
 
-bool BoxQpSolver::set_hessian(const Eigen::Ref<const Eigen::MatrixXd>& h) noexcept {
+bool BoxQpSolver::set_hessian(const Eigen::Ref<const Eigen::MatrixXd>& h, HessianUse use) noexcept {
+  full_inverse_ = false;
   hessian_ok_ = false;
   factor_valid_ = false;
   if (h.rows() != n_ || h.cols() != n_) return false;
@@ -61,26 +64,45 @@ bool BoxQpSolver::set_hessian(const Eigen::Ref<const Eigen::MatrixXd>& h) noexce
       h_(j, i) = v;
     }
   }
-  // Factor in place in l_ (free between solves), then H^-1 by two triangular solves.
-  l_ = h_;
-  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(l_);
+  // Factor once; columns of H^-1 follow lazily (hinv_column).
+  chol_ = h_;
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(chol_);
   if (llt.info() != Eigen::Success) return false;
-  const double min_pivot = l_.diagonal().minCoeff();
-  const double max_pivot = l_.diagonal().maxCoeff();
+  const double min_pivot = chol_.diagonal().minCoeff();
+  const double max_pivot = chol_.diagonal().maxCoeff();
   if (!(min_pivot > 1e-8 * max_pivot)) return false;  // condition number beyond ~1e16
-  hinv_.setIdentity();
-  llt.solveInPlace(hinv_);
-  // Symmetrise against rounding so (H^-1)_WW is exactly symmetric.
-  for (int j = 0; j < n_; ++j) {
-    for (int i = j + 1; i < n_; ++i) {
-      const double v = 0.5 * (hinv_(i, j) + hinv_(j, i));
-      hinv_(i, j) = v;
-      hinv_(j, i) = v;
+  std::fill(hinv_ready_.begin(), hinv_ready_.end(), 0);
+  if (use == HessianUse::kConstant) {
+    hinv_.setIdentity();
+    chol_.triangularView<Eigen::Lower>().solveInPlace(hinv_);
+    chol_.triangularView<Eigen::Lower>().adjoint().solveInPlace(hinv_);
+    for (int j = 0; j < n_; ++j) {  // exactly symmetric, so (H^-1)_WW is too
+      for (int i = j + 1; i < n_; ++i)
+        hinv_(i, j) = hinv_(j, i) = 0.5 * (hinv_(i, j) + hinv_(j, i));
     }
+    std::fill(hinv_ready_.begin(), hinv_ready_.end(), 1);
+    full_inverse_ = true;
+  }
+  // The warm start's bounds are the likely working set of the next solve: their columns are
+  // computed here, in the preparation, rather than during the (latency-critical) solve.
+  for (int i = 0; i < n_; ++i) {
+    if (state_[static_cast<std::size_t>(i)] != BoundState::kFree) hinv_column(i);
   }
   wlist_.clear();
   hessian_ok_ = true;
   return true;
+}
+
+const double* BoxQpSolver::hinv_column(int j) const noexcept {
+  if (hinv_ready_[static_cast<std::size_t>(j)] == 0) {
+    auto col = hinv_.col(j);
+    col.setZero();
+    col[j] = 1.0;
+    chol_.triangularView<Eigen::Lower>().solveInPlace(col);
+    chol_.triangularView<Eigen::Lower>().adjoint().solveInPlace(col);
+    hinv_ready_[static_cast<std::size_t>(j)] = 1;
+  }
+  return hinv_.col(j).data();
 }
 
 void BoxQpSolver::shift_warm_start(int block, int steps) noexcept {
@@ -108,11 +130,12 @@ double BoxQpSolver::bound_value(int var, const Eigen::Ref<const Eigen::VectorXd>
 bool BoxQpSolver::append_to_working_set(int var, BoundState side) noexcept {
   // New row of the Schur factor: L l = (H^-1)_{W,var}, pivot sqrt((H^-1)_{var,var} - l'l).
   const int m = static_cast<int>(wlist_.size());
-  for (int j = 0; j < m; ++j) tmp_[j] = hinv_(wlist_[static_cast<std::size_t>(j)], var);
+  const double* h_var = hinv_column(var);  // column var of H^-1 = row var (symmetric)
+  for (int j = 0; j < m; ++j) tmp_[j] = h_var[wlist_[static_cast<std::size_t>(j)]];
   if (m > 0) {
     l_.topLeftCorner(m, m).triangularView<Eigen::Lower>().solveInPlace(tmp_.head(m));
   }
-  const double diag = hinv_(var, var);
+  const double diag = h_var[var];
   const double d = diag - tmp_.head(m).squaredNorm();
   if (!(d > 1e-13 * diag)) return false;
   for (int j = 0; j < m; ++j) l_(m, j) = tmp_[j];
@@ -168,8 +191,10 @@ void BoxQpSolver::solve_subproblem(const Eigen::Ref<const Eigen::VectorXd>& lb,
     lm.triangularView<Eigen::Lower>().adjoint().solveInPlace(lam_.head(m));
   }
   xs_ = ug_;
-  for (int j = 0; j < m; ++j)
-    xs_.noalias() -= lam_[j] * hinv_.col(wlist_[static_cast<std::size_t>(j)]);
+  for (int j = 0; j < m; ++j) {
+    const int w = wlist_[static_cast<std::size_t>(j)];
+    xs_.noalias() -= lam_[j] * Eigen::Map<const Eigen::VectorXd>(hinv_column(w), n_);
+  }
   for (int j = 0; j < m; ++j) {
     const int var = wlist_[static_cast<std::size_t>(j)];
     xs_[var] = bound_value(var, lb, ub);
@@ -201,8 +226,16 @@ QpStatus BoxQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
   }
   const double dual_tol = settings_.tolerance * (1.0 + g_norm);
 
-  ug_.noalias() = hinv_ * g;
-  ug_ = -ug_;
+  // Unconstrained minimiser -H^-1 g: a product with the explicit inverse when there is one,
+  // else two triangular solves with the stored factor.
+  if (full_inverse_) {
+    ug_.noalias() = hinv_ * g;
+    ug_ = -ug_;
+  } else {
+    ug_ = -g;
+    chol_.triangularView<Eigen::Lower>().solveInPlace(ug_);
+    chol_.triangularView<Eigen::Lower>().adjoint().solveInPlace(ug_);
+  }
 
   // Initial working set: fixed variables always, plus the warm start's bounds. When the warm
   // start is the unshifted previous working set, its Schur factor is still valid and reused.

@@ -6,12 +6,13 @@
 /// Active-set method on the bounds: a few primal-dual active-set passes (add every violated
 /// bound, drop every wrong-signed multiplier at once), then a primal active-set loop (one bound
 /// per iteration, monotone, finite) if those have not converged. The Hessian is factorised once
-/// (set_hessian computes H^-1); every equality-constrained subproblem with working set W is then
-/// solved through the Schur complement S = (H^-1)_WW, whose Cholesky factor is updated by one
-/// row/column append (bound added) or a row/column deletion plus a rank-one update (bound dropped)
-/// per active-set change, O(|W|^2) each. Warm starts reuse the previous working set (optionally
-/// shifted by whole stages for receding-horizon use). All memory is allocated in the constructor;
-/// set_hessian() and solve() never allocate and never throw.
+/// (set_hessian: a Cholesky factor; the columns of H^-1 that the working set needs are computed
+/// from it on first use and cached); every equality-constrained subproblem with working set W
+/// is then solved through the Schur complement S = (H^-1)_WW, whose Cholesky factor is updated by
+/// one row/column append (bound added) or a row/column deletion plus a rank-one update (bound
+/// dropped) per active-set change, O(|W|^2) each. Warm starts reuse the previous working set
+/// (optionally shifted by whole stages for receding-horizon use). All memory is allocated in the
+/// constructor; set_hessian() and solve() never allocate and never throw.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -65,7 +66,14 @@ class BoxQpSolver {
   /// Stores and factorises H (n x n, symmetric positive definite; only the lower triangle is
   /// read). Returns false if H is not numerically positive definite or not finite; solve() then
   /// reports kNumericalFailure until a good H is set. Never allocates. Keeps the warm start.
-  bool set_hessian(const Eigen::Ref<const Eigen::MatrixXd>& h) noexcept;
+  bool set_hessian(const Eigen::Ref<const Eigen::MatrixXd>& h) noexcept {
+    return set_hessian(h, HessianUse::kChangesOften);
+  }
+  /// How H will be used: kChangesOften (NMPC: re-set every tick) computes only the Cholesky
+  /// factor and the working set's columns of H^-1; kConstant (LMPC: set once) computes the whole
+  /// H^-1, which makes every later solve cheaper (one matrix-vector product for -H^-1 g).
+  enum class HessianUse { kChangesOften, kConstant };
+  bool set_hessian(const Eigen::Ref<const Eigen::MatrixXd>& h, HessianUse use) noexcept;
   bool has_hessian() const { return hessian_ok_; }
 
   /// Solves the QP for the stored H. With warm_start the previous working set (see
@@ -113,7 +121,14 @@ class BoxQpSolver {
   int n_;
   BoxQpSettings settings_;
   Eigen::MatrixXd h_;     // H (lower and upper filled)
-  Eigen::MatrixXd hinv_;  // H^-1
+  Eigen::MatrixXd chol_;  // Cholesky factor L of H = L L' (lower triangle)
+  // Columns of H^-1, computed from chol_ only when a variable enters the working set (two
+  // triangular solves each) and cached until the next set_hessian: a re-factorisation then
+  // costs one Cholesky (n^3/3) instead of a full inverse (about 4 n^3/3).
+  mutable Eigen::MatrixXd hinv_;
+  mutable std::vector<char> hinv_ready_;
+  bool full_inverse_ = false;  // every column of hinv_ is ready
+  const double* hinv_column(int j) const noexcept;
   bool hessian_ok_ = false;
 
   // Workspace (mutable, reused every solve).

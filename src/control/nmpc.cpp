@@ -5,11 +5,19 @@
 #include <cmath>
 #include <limits>
 
+#include "control/mpc_common.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/model/linear_model.hpp"
 
 namespace mavmpc {
 namespace {
+
+using mpc_detail::finite_point;
+using mpc_detail::qp_settings;
+using mpc_detail::validated;
+using mpc_detail::yaw_settings;
+
+void check_vehicle(const VehicleParams& v) { mpc_detail::check_vehicle(v, "nmpc vehicle"); }
 
 using Clock = std::chrono::steady_clock;
 using Dyn = AttitudeLoopDynamics;
@@ -18,51 +26,6 @@ constexpr int kNu = Dyn::kInputSize;
 
 double elapsed_us(Clock::time_point since) {
   return std::chrono::duration<double, std::micro>(Clock::now() - since).count();
-}
-
-const NonlinearMpcSettings& validated(const NonlinearMpcSettings& s) {
-  s.validate();
-  return s;
-}
-
-BoxQpSettings qp_settings(const NonlinearMpcSettings& s) {
-  BoxQpSettings q;
-  q.max_iterations = s.qp_max_iterations;
-  q.tolerance = s.qp_tolerance;
-  return q;
-}
-
-YawControllerSettings yaw_settings(const NonlinearMpcSettings& s, const VehicleParams& v) {
-  YawControllerSettings y;
-  y.gain_per_s = s.yaw_gain_per_s;
-  y.rate_limit_radps = v.limits.yaw_rate_max_radps;
-  return y;
-}
-
-void check_vehicle(const VehicleParams& v) {
-  const std::string w = "nmpc vehicle";
-  require_in_range(w, "mass_kg", v.mass_kg, Range::positive());
-  require_in_range(w, "attitude_model.roll_gain", v.attitude_model.roll_gain, Range::positive());
-  require_in_range(w, "attitude_model.pitch_gain", v.attitude_model.pitch_gain, Range::positive());
-  require_in_range(w, "attitude_model.roll_time_constant_s", v.attitude_model.roll_time_constant_s,
-                   Range::positive());
-  require_in_range(w, "attitude_model.pitch_time_constant_s",
-                   v.attitude_model.pitch_time_constant_s, Range::positive());
-  require_in_range(w, "rotor_drag_coefficient", v.rotor_drag_coefficient, Range::non_negative());
-  require_in_range(w, "limits.roll_max_rad", v.limits.roll_max_rad, Range::open_closed(0, 1.5));
-  require_in_range(w, "limits.pitch_max_rad", v.limits.pitch_max_rad, Range::open_closed(0, 1.5));
-  require_in_range(w, "limits.yaw_rate_max_radps", v.limits.yaw_rate_max_radps, Range::positive());
-  // The hover thrust must lie strictly inside the thrust box, or hovering is infeasible.
-  const double hover = v.mass_kg * kGravity;
-  require_in_range(w, "limits.thrust_min_n", v.limits.thrust_min_n, Range{0.0, hover, true, false});
-  require_in_range(w, "limits.thrust_max_n", v.limits.thrust_max_n,
-                   Range{hover, 1e300, false, true});
-}
-
-bool finite_point(const ReferencePoint& p) {
-  return p.position_m.allFinite() && p.velocity_mps.allFinite() &&
-         p.acceleration_mps2.allFinite() && std::isfinite(p.yaw_rad) &&
-         std::isfinite(p.yaw_rate_radps);
 }
 
 // W9 = T' W8 T with T the map from the NMPC state (p, v, phi, theta, psi) to the hover model's

@@ -1,0 +1,65 @@
+#pragma once
+// Private: set-up helpers shared by the linear and the nonlinear MPC (same settings fields for
+// the QP and the yaw law, same vehicle requirements, same reference checks).
+#include <cmath>
+#include <string>
+
+#include "mavmpc/control/yaw_controller.hpp"
+#include "mavmpc/core/config_error.hpp"
+#include "mavmpc/model/vehicle_params.hpp"
+#include "mavmpc/qp/box_qp.hpp"
+#include "mavmpc/trajectory/reference.hpp"
+
+namespace mavmpc::mpc_detail {
+
+/// Validates the settings (throws ConfigError) and passes them on, for member initialisers.
+template <class Settings>
+const Settings& validated(const Settings& s) {
+  s.validate();
+  return s;
+}
+
+template <class Settings>
+BoxQpSettings qp_settings(const Settings& s) {
+  BoxQpSettings q;
+  q.max_iterations = s.qp_max_iterations;
+  q.tolerance = s.qp_tolerance;
+  return q;
+}
+
+template <class Settings>
+YawControllerSettings yaw_settings(const Settings& s, const VehicleParams& v) {
+  YawControllerSettings y;
+  y.gain_per_s = s.yaw_gain_per_s;
+  y.rate_limit_radps = v.limits.yaw_rate_max_radps;
+  return y;
+}
+
+inline bool finite_point(const ReferencePoint& p) {
+  return p.position_m.allFinite() && p.velocity_mps.allFinite() &&
+         p.acceleration_mps2.allFinite() && std::isfinite(p.yaw_rad) &&
+         std::isfinite(p.yaw_rate_radps);
+}
+
+/// What both MPCs need of a vehicle (where names the controller in the message).
+inline void check_vehicle(const VehicleParams& v, const std::string& where) {
+  const std::string& w = where;
+  require_in_range(w, "mass_kg", v.mass_kg, Range::positive());
+  require_in_range(w, "attitude_model.roll_gain", v.attitude_model.roll_gain, Range::positive());
+  require_in_range(w, "attitude_model.pitch_gain", v.attitude_model.pitch_gain, Range::positive());
+  require_in_range(w, "attitude_model.roll_time_constant_s", v.attitude_model.roll_time_constant_s,
+                   Range::positive());
+  require_in_range(w, "attitude_model.pitch_time_constant_s",
+                   v.attitude_model.pitch_time_constant_s, Range::positive());
+  require_in_range(w, "rotor_drag_coefficient", v.rotor_drag_coefficient, Range::non_negative());
+  require_in_range(w, "limits.roll_max_rad", v.limits.roll_max_rad, Range::open_closed(0, 1.5));
+  require_in_range(w, "limits.pitch_max_rad", v.limits.pitch_max_rad, Range::open_closed(0, 1.5));
+  require_in_range(w, "limits.yaw_rate_max_radps", v.limits.yaw_rate_max_radps, Range::positive());
+  // The hover thrust must lie strictly inside the thrust box, or hovering is infeasible.
+  const double hover = v.mass_kg * kGravity;
+  require_in_range(w, "limits.thrust_min_n", v.limits.thrust_min_n, Range{0.0, hover, true, false});
+  require_in_range(w, "limits.thrust_max_n", v.limits.thrust_max_n,
+                   Range{hover, 1e300, false, true});
+}
+
+}  // namespace mavmpc::mpc_detail

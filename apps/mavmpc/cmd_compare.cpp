@@ -119,8 +119,17 @@ void compare_command(const CompareOptions& o) {
   }
   const std::vector<ComparisonAggregate> aggregates = aggregate_runs(runs);
   write_text(out / "results.json", comparison_json(runs, aggregates) + "\n");
+  // The computation table needs runs that do not share the cores: one per controller, alone.
+  std::vector<RunResult> timing_runs;
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    if (scenarios[i].name != "aggressive_wind") continue;
+    for (const std::string& c : controllers) {
+      std::fprintf(stderr, "timing %s alone on %s\n", c.c_str(), scenarios[i].name.c_str());
+      timing_runs.push_back(run_comparison(scenarios, {{i, c, 1}}, 1).front());
+    }
+  }
   const std::string plots = make_plots(o, out, scenarios);
-  write_text(out / "report.md", comparison_report(aggregates, seeds, plots));
+  write_text(out / "report.md", comparison_report(aggregates, seeds, plots, timing_runs));
 
   int crashed = 0;
   for (const RunResult& r : runs) crashed += r.summary.crashed ? 1 : 0;

@@ -226,7 +226,8 @@ std::string comparison_json(const std::vector<RunResult>& runs,
 }
 
 std::string comparison_report(const std::vector<ComparisonAggregate>& a, int seeds,
-                              const std::string& plots_note) {
+                              const std::string& plots_note,
+                              const std::vector<RunResult>& timing_runs) {
   const PaperFigures paper;
   const std::vector<std::string> ctrls = controllers_of(a);
   std::ostringstream o;
@@ -292,17 +293,32 @@ std::string comparison_report(const std::vector<ComparisonAggregate>& a, int see
 
   // 4. Computation.
   o << "\n## 4. Computation during the aggressive trajectory (paper Fig. 9): solve time per "
-       "tick [µs]\n\n"
-    << "| source | controller | mean | p99 | max |\n|---|---|---|---|---|\n";
+       "tick [µs]\n\n";
+  if (timing_runs.empty()) {
+    o << "From the comparison's runs, which share the cores with each other: scheduling noise "
+         "inflates p99 and max.\n\n";
+  } else {
+    o << "From one run per controller made alone (seed 1), after the comparison, so that no "
+         "other simulation shares the cores; wall time of each update() on this machine.\n\n";
+  }
+  o << "| source | controller | mean | median | p99 | max |\n|---|---|---|---|---|---|\n";
   for (int c = 0; c < 2; ++c) {
     o << "| paper (3.1 GHz i7) | " << (c == 0 ? "LMPC" : "NMPC") << " | "
-      << num(paper.solve_mean_ms[c] * 1000, 0) << " | not given | not given |\n";
+      << num(paper.solve_mean_ms[c] * 1000, 0) << " | not given | not given | not given |\n";
   }
-  for (const std::string& c : ctrls) {
-    const ComparisonAggregate* x = find(a, "aggressive_wind", c);
-    if (x == nullptr) continue;
-    o << "| ours | " << upper(c) << " | " << fmt(x->solve_mean_us, 1, 1) << " | "
-      << fmt(x->solve_p99_us, 1, 1) << " | " << fmt(x->solve_max_us, 1, 0) << " |\n";
+  if (timing_runs.empty()) {
+    for (const std::string& c : ctrls) {
+      const ComparisonAggregate* x = find(a, "aggressive_wind", c);
+      if (x == nullptr) continue;
+      o << "| ours | " << upper(c) << " | " << fmt(x->solve_mean_us, 1, 1) << " | not kept | "
+        << fmt(x->solve_p99_us, 1, 1) << " | " << fmt(x->solve_max_us, 1, 0) << " |\n";
+    }
+  } else {
+    for (const RunResult& r : timing_runs) {
+      const TimingStats& t = r.summary.solve_time_us;
+      o << "| ours | " << upper(r.controller) << " | " << num(t.mean, 1) << " | " << num(t.p50, 1)
+        << " | " << num(t.p99, 1) << " | " << num(t.max, 0) << " |\n";
+    }
   }
 
   // Robustness line.
@@ -361,9 +377,9 @@ std::string comparison_report(const std::vector<ComparisonAggregate>& a, int see
   o << "- Computation: our solve times are microseconds where the paper's were milliseconds: "
        "a different processor, a warm-started active-set QP that reuses the factorisation "
        "between ticks (the LMPC's condensed Hessian is constant), and no middleware. The "
-       "comparison runs several simulations in parallel on a shared machine, so these "
-       "per-tick times include scheduling noise; `mavmpc bench` and `bench/` measure speed "
-       "properly.\n"
+       "table's figures come from runs made alone after the comparison (the comparison itself "
+       "runs several simulations at once); `mavmpc bench` and `bench/` measure more cases, "
+       "including the NMPC's feedback latency alone.\n"
     << "- The attitude loop is simulated by a cascaded attitude/rate controller tuned to match "
        "Table 2's first-order model; the real NEO's autopilot differs in its higher-order "
        "response, which the paper's MPCs (and ours) do not model.\n";

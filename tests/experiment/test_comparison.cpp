@@ -95,7 +95,12 @@ TEST(Comparison, OneSeedOfEveryExperimentForEveryController) {
     EXPECT_LT(find(agg, "step_x", c).rise_time_s.mean, 2.5) << c;
   }
 
-  const std::string report = comparison_report(agg, 1, "Plots were not requested.");
+  std::vector<RunResult> timing;
+  for (const RunResult& r : runs) {
+    if (r.scenario == "aggressive_wind") timing.push_back(r);
+  }
+  const std::string report = comparison_report(agg, 1, "Plots were not requested.", timing);
+  EXPECT_THAT(report, ::testing::HasSubstr("made alone"));
   for (const char* bad : {"nan", "inf", "n/a"}) {
     EXPECT_EQ(report.find(bad), std::string::npos) << bad;
   }

@@ -69,7 +69,11 @@ std::string comparison_json(const std::vector<RunResult>& runs,
 
 /// report.md: the paper's tables with a paper column and ours per controller, and an honest
 /// account of where and why the results differ. plots_note says what happened to the plots.
+/// timing_runs: runs of the aggressive trajectory made one at a time (no parallel runs sharing
+/// the cores), whose per-tick solve times fill the computation table; when empty, the table
+/// falls back to the parallel runs' figures and says so.
 std::string comparison_report(const std::vector<ComparisonAggregate>& aggregates, int seeds,
-                              const std::string& plots_note);
+                              const std::string& plots_note,
+                              const std::vector<RunResult>& timing_runs = {});
 
 }  // namespace mavmpc

@@ -31,16 +31,16 @@ double elapsed_us(Clock::time_point since) {
 // W9 = T' W8 T with T the map from the NMPC state (p, v, phi, theta, psi) to the hover model's
 // (p, v, phi_I, theta_I): the inverse of eq. (6) at the yaw psi, no dependence on psi itself.
 NonlinearMpc::StateMatrix rotate_weight(const HoverStateMatrix& w8, double yaw) {
-  Eigen::Matrix<double, kHoverStateSize, kNx> t =
-      Eigen::Matrix<double, kHoverStateSize, kNx>::Zero();
-  t.topLeftCorner<6, 6>().setIdentity();
+  // T = blkdiag(I_6, Rot, 0) with Rot = [c -s; s c] (eq. 6 inverted), so T' W8 T only touches the
+  // attitude rows and columns: done blockwise instead of as two dense 8 x 9 products.
   const double c = std::cos(yaw), s = std::sin(yaw);
-  t(6, Dyn::kRoll) = c;
-  t(6, Dyn::kPitch) = -s;
-  t(7, Dyn::kRoll) = s;
-  t(7, Dyn::kPitch) = c;
-  NonlinearMpc::StateMatrix w;
-  w.noalias() = t.transpose() * w8 * t;
+  Eigen::Matrix2d rot;
+  rot << c, -s, s, c;
+  NonlinearMpc::StateMatrix w = NonlinearMpc::StateMatrix::Zero();
+  w.topLeftCorner<6, 6>() = w8.topLeftCorner<6, 6>();
+  w.block<6, 2>(0, Dyn::kRoll).noalias() = w8.block<6, 2>(0, 6) * rot;
+  w.block<2, 6>(Dyn::kRoll, 0) = w.block<6, 2>(0, Dyn::kRoll).transpose();
+  w.block<2, 2>(Dyn::kRoll, Dyn::kRoll).noalias() = rot.transpose() * w8.block<2, 2>(6, 6) * rot;
   return 0.5 * (w + w.transpose());
 }
 
@@ -71,16 +71,6 @@ void at_times(const NonlinearMpc::StateMatrix& a, const Eigen::Matrix<double, kN
   out->row(7) += a(7, 7) * v.row(7);
   out->row(8) += v.row(8);
 }
-// Stage weight times a block: Q_k is diagonal on (p, v), a 2 x 2 block on (phi, theta), zero on
-// psi (rotate_weight of the diagonal hover weight).
-template <int C>
-void stage_weight_times(const NonlinearMpc::StateMatrix& q, const Eigen::Matrix<double, kNx, C>& g,
-                        Eigen::Matrix<double, kNx, C>* out) {
-  out->template topRows<6>() = q.diagonal().head<6>().asDiagonal() * g.template topRows<6>();
-  out->template middleRows<2>(6).noalias() = q.block<2, 2>(6, 6) * g.template middleRows<2>(6);
-  out->row(8).setZero();
-}
-
 }  // namespace
 
 void NonlinearMpcSettings::validate(const std::string& where) const {
@@ -159,7 +149,7 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
   dx_ = StateTrajectory::Zero(kNx, n_ + 1);
   xs_trial_ = StateTrajectory::Zero(kNx, n_ + 1);
   us_trial_ = InputTrajectory::Zero(kNu, n_);
-  gamma_ = Eigen::MatrixXd::Zero(kNx * n_, nv);
+  s_ = Eigen::Matrix<double, kNu, Eigen::Dynamic>::Zero(kNu, kNx * n_);
   h_ = Eigen::MatrixXd::Zero(nv, nv);
   g_ = Eigen::VectorXd::Zero(nv);
   lb_ = Eigen::VectorXd::Zero(nv);
@@ -182,34 +172,40 @@ void NonlinearMpc::fill_references(const ReferenceHorizon& ref, const Vec3& exte
                                    double yaw0, double yaw_rate) noexcept {
   // Feed-forward as for the linear MPC (eq. 10), but exact for the nonlinear model: the body
   // roll/pitch and the thrust T for which eq. (3b) gives the reference acceleration,
-  // T (R e_z - R K R' v) = a_ref + g e_z - F_ext/m, at the heading the model predicts,
+  // T (R e_z - R K R' v) = a_ref + g e_z - F_ext/m =: f0, at the heading the model predicts,
   // psi_k = psi_0 + k dt psi_dot_cmd (eq. 5c with the held yaw-rate command: exact, and equal to
   // the reference yaw once the heading has converged). The linear MPC likewise rotates with the
-  // vehicle's own yaw (eq. 6). The drag term is resolved by a fixed-point iteration. (x_ref,
-  // u_ref) is then an equilibrium of eq. (5).
+  // vehicle's own yaw (eq. 6). (x_ref, u_ref) is then an equilibrium of eq. (5).
+  // With K = diag(kd, kd, 0), R K R' = kd (I - z z') for the body axis z = R e_z, so the balance
+  // reads T (1 + kd z.v) z = f0 + T kd v =: w(T): z = w / |w|, and T solves the scalar equation
+  // g(T) = T (1 + kd w.v / |w|) - |w| = 0, whose slope g' = 1 + T kd^2 (|v|^2 - (w.v)^2/|w|^2)
+  // / |w| is at least 1: Newton converges in a few steps, without trigonometry.
   const double kd = vehicle_.rotor_drag_coefficient;
   const auto& att = vehicle_.attitude_model;
   for (int k = 0; k <= n_; ++k) {
     const ReferencePoint& pt = ref.points[static_cast<std::size_t>(k)];
     const Vec3 f0 = pt.acceleration_mps2 + kGravity * Vec3::UnitZ() - external_acceleration;
+    const Vec3& v = pt.velocity_mps;
+    double thrust = f0.norm();
+    Vec3 w = f0;
+    for (int it = 0; it < 30 && kd != 0.0; ++it) {
+      w = f0 + thrust * kd * v;
+      const double nw = w.norm();
+      if (!(nw > 1e-12)) break;
+      const double along = w.dot(v) / nw;
+      const double g = thrust * (1.0 + kd * along) - nw;
+      const double slope = 1.0 + thrust * kd * kd * (v.squaredNorm() - along * along) / nw;
+      const double step = g / slope;
+      thrust -= step;
+      if (std::abs(step) <= 1e-14 * (1.0 + thrust)) break;
+    }
+    if (kd != 0.0) w = f0 + thrust * kd * v;
     const double yaw = yaw0 + k * settings_.dt_s * yaw_rate;
     const double cy = std::cos(yaw), sy = std::sin(yaw);
-    Vec3 f = f0;
-    double phi = 0.0, theta = 0.0, thrust = 0.0;
-    for (int it = 0; it < 20; ++it) {
-      const double fxh = cy * f.x() + sy * f.y();  // f in the heading frame Rz(-psi) f
-      const double fyh = -sy * f.x() + cy * f.y();
-      theta = std::atan2(fxh, f.z());
-      phi = std::atan2(-fyh, std::hypot(fxh, f.z()));
-      thrust = f.norm();
-      if (kd == 0.0) break;
-      const Mat3 r = Dyn::rotation(phi, theta, yaw);
-      const Vec3 body_v = r.transpose() * pt.velocity_mps;
-      const Vec3 next = f0 + thrust * (r * Vec3(kd * body_v.x(), kd * body_v.y(), 0.0));
-      const bool done = (next - f).lpNorm<Eigen::Infinity>() <= 1e-13 * (1.0 + f.norm());
-      f = next;
-      if (done) break;
-    }
+    const double fxh = cy * w.x() + sy * w.y();  // body z direction in the heading frame
+    const double fyh = -sy * w.x() + cy * w.y();
+    const double theta = std::atan2(fxh, w.z());
+    const double phi = std::atan2(-fyh, std::hypot(fxh, w.z()));
     auto x = x_ref_.col(k);
     x.segment<3>(Dyn::kPosition) = pt.position_m;
     x.segment<3>(Dyn::kVelocity) = pt.velocity_mps;
@@ -285,37 +281,34 @@ bool NonlinearMpc::condense() noexcept {
   }
   q_[static_cast<std::size_t>(n_)] = rotate_weight(p_hover_, xs_(Dyn::kYaw, n_));
 
-  // Gamma_{k,j} = dx_k/du_j = A_k-1 ... A_j+1 B_j, stored at row block k-1 (k > j).
-  Eigen::Matrix<double, kNx, kNu> gk, gn;
-  for (int j = 0; j < n_; ++j) {
-    gk = b_[static_cast<std::size_t>(j)];
-    gamma_.block<kNx, kNu>(kNx * j, kNu * j) = gk;
-    for (int k = j + 1; k < n_; ++k) {
-      a_times(a_[static_cast<std::size_t>(k)], gk, &gn);
-      gk = gn;
-      gamma_.block<kNx, kNu>(kNx * k, kNu * j) = gk;
-    }
+  // Gauss-Newton Hessian H = Gamma' Qbar Gamma + Rbar, Gamma_k,j = dx_k/du_j. With the
+  // cost-to-go weights W_N = P, W_m = Q_m + A_m' W_m+1 A_m (O(N nx^3)) and S_m = B_m' W_m+1,
+  // every block on or below the diagonal is H_m,j = S_m Gamma_m+1,j (m >= j), with
+  // Gamma_m+1,j = A_m Gamma_m,j carried forward from Gamma_j+1,j = B_j: O(N^2 nx nu^2) in
+  // all, and no N nx x N nu sensitivity matrix to store.
+  StateMatrix w = q_[static_cast<std::size_t>(n_)];
+  StateMatrix wa_t, awa;
+  for (int m = n_ - 1; m >= 0; --m) {
+    const auto mu = static_cast<std::size_t>(m);
+    s_.block<kNu, kNx>(0, kNx * m).noalias() = b_[mu].transpose().lazyProduct(w);
+    if (m == 0) break;
+    at_times(a_[mu], w, &wa_t);                             // A' W
+    at_times(a_[mu], StateMatrix(wa_t.transpose()), &awa);  // A' (W A) = A' W A
+    w = q_[mu] + 0.5 * (awa + awa.transpose());
   }
-  // Gauss-Newton Hessian H = Gamma' Qbar Gamma + Rbar by one backward recursion per column
-  // block (O(N^2 nx^2 nu)): V_N = P Gamma_N,j, H_m,j = B_m' V_m+1, V_m = Q_m Gamma_m,j + A_m'
-  // V_m+1.
-  Eigen::Matrix<double, kNx, kNu> v, vn;
+  Eigen::Matrix<double, kNx, kNu> gk, gn;
   Eigen::Matrix3d blk;
   for (int j = 0; j < n_; ++j) {
-    v.noalias() =
-        q_[static_cast<std::size_t>(n_)] * gamma_.block<kNx, kNu>(kNx * (n_ - 1), kNu * j);
-    for (int m = n_ - 1; m > j; --m) {
-      const auto mu = static_cast<std::size_t>(m);
-      blk.noalias() = b_[mu].transpose() * v;
+    gk = b_[static_cast<std::size_t>(j)];
+    blk.noalias() = s_.block<kNu, kNx>(0, kNx * j).lazyProduct(gk);
+    h_.block<kNu, kNu>(kNu * j, kNu * j) = 0.5 * (blk + blk.transpose()) + r_;
+    for (int m = j + 1; m < n_; ++m) {
+      a_times(a_[static_cast<std::size_t>(m)], gk, &gn);
+      gk = gn;
+      blk.noalias() = s_.block<kNu, kNx>(0, kNx * m).lazyProduct(gk);
       h_.block<kNu, kNu>(kNu * m, kNu * j) = blk;
       h_.block<kNu, kNu>(kNu * j, kNu * m) = blk.transpose();
-      gk = gamma_.block<kNx, kNu>(kNx * (m - 1), kNu * j);
-      stage_weight_times(q_[mu], gk, &gn);
-      at_times(a_[mu], v, &vn);
-      v = vn + gn;
     }
-    blk.noalias() = b_[static_cast<std::size_t>(j)].transpose() * v;
-    h_.block<kNu, kNu>(kNu * j, kNu * j) = 0.5 * (blk + blk.transpose()) + r_;
   }
   // Input-rate weight: sum_k |u_k - u_k-1|^2_Rdelta, u_-1 fixed (as in the linear MPC).
   for (int k = 0; k < n_; ++k) {

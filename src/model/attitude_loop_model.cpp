@@ -49,15 +49,19 @@ AttitudeLoopDynamics::State AttitudeLoopDynamics::derivative(const State& x, con
   const Parameters& p = parameters_;
   const double phi = x(kRoll), theta = x(kPitch), psi = x(kYaw);
   const double thrust = u(kThrust);
-  const Mat3 rx = rot_x(phi), ry = rot_y(theta), rz = rot_z(psi);
-  const Mat3 r = rz * ry * rx;
+  const double cf = std::cos(phi), sf = std::sin(phi);
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double cp = std::cos(psi), sp = std::sin(psi);
+  Mat3 r;  // R_z(psi) R_y(theta) R_x(phi), written out (this runs 80 times per NMPC tick)
+  r << cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf,  //
+      sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf,   //
+      -st, ct * sf, ct * cf;
   const Vec3 kd(p.rotor_drag_coefficient, p.rotor_drag_coefficient, 0.0);
   const Vec3 v_rel = x.segment<3>(kVelocity) - p.wind_velocity_mps;
   const Vec3 body_v = r.transpose() * v_rel;
   const Vec3 e_z = Vec3::UnitZ();
   // Specific force per unit T: R e_z - R K R^T v_rel (eq. 3b).
   const Vec3 per_thrust = r.col(2) - r * kd.cwiseProduct(body_v);
-
   State f;
   f.segment<3>(kPosition) = x.segment<3>(kVelocity);  // eq. (3a)
   f.segment<3>(kVelocity) =
@@ -72,9 +76,14 @@ AttitudeLoopDynamics::State AttitudeLoopDynamics::derivative(const State& x, con
     a.block<3, 3>(kPosition, kVelocity).setIdentity();
     // d/dv of -T R K R^T v.
     a.block<3, 3>(kVelocity, kVelocity) = -thrust * r * kd.asDiagonal() * r.transpose();
-    // d/d(angle) of T (R e_z - R K R^T v_rel) for each Euler angle, with dR from the factors.
-    const Mat3 dr[3] = {rz * ry * skew(Vec3::UnitX()) * rx, rz * skew(Vec3::UnitY()) * ry * rx,
-                        skew(Vec3::UnitZ()) * r};
+    // d/d(angle) of T (R e_z - R K R^T v_rel) for each Euler angle, with dR/dphi = R [e_x]x,
+    // dR/dtheta = R_z [e_y]x R_y R_x and dR/dpsi = [e_z]x R written out.
+    Mat3 dr[3];
+    dr[0] << 0.0, r(0, 2), -r(0, 1), 0.0, r(1, 2), -r(1, 1), 0.0, r(2, 2), -r(2, 1);
+    dr[1] << -cp * st, cp * ct * sf, cp * ct * cf,  //
+        -sp * st, sp * ct * sf, sp * ct * cf,       //
+        -ct, -st * sf, -st * cf;
+    dr[2] << -r(1, 0), -r(1, 1), -r(1, 2), r(0, 0), r(0, 1), r(0, 2), 0.0, 0.0, 0.0;
     const int cols[3] = {kRoll, kPitch, kYaw};
     for (int k = 0; k < 3; ++k) {
       const Mat3& d = dr[k];

@@ -17,6 +17,8 @@ namespace mavmpc {
 namespace {
 
 using nmpc_test::hover_reference;
+using nmpc_test::random_problem;
+using nmpc_test::RandomProblem;
 using nmpc_test::state_from_model;
 using nmpc_test::test_vehicle;
 
@@ -123,6 +125,60 @@ TEST(NonlinearMpc, AttitudeWeightIsRotatedToThePredictedYaw) {
   EXPECT_NEAR(q(6, 7), (30.0 - 5.0) * cy * sy, 1e-12);
 }
 
+// The condensed Hessian against an independent dense construction Gamma' Qbar Gamma + Rbar +
+// D' Rdelta D from the shooting Jacobians at the prepared iterate (the condensing is recursive).
+TEST(NonlinearMpc, CondensedHessianIsTheDenseGaussNewtonHessian) {
+  NonlinearMpcSettings s;
+  s.horizon_steps = 12;
+  s.q_attitude = Eigen::Vector2d(5.0, 30.0);
+  s.r_delta_command = Vec3(3.0, 1.0, 0.5);
+  const VehicleParams v = test_vehicle();
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 3; ++trial) {
+    NonlinearMpc c(v, s);
+    const RandomProblem p = random_problem(rng, s.horizon_steps, s.dt_s, 3.0);
+    ControllerInput in;
+    in.reference = &p.reference;
+    in.state = state_from_model(p.x0, 0.0);
+    in.external_force_n = p.force_n;
+    c.update(in);  // feedback, then prepare(): h_ belongs to the shifted iterate
+    c.update(in);
+    const int n = s.horizon_steps, nx = NonlinearMpc::kNx, nu = NonlinearMpc::kNu;
+    const auto& xs = c.planned_states();
+    const auto& us = c.planned_inputs();
+    Eigen::MatrixXd gamma = Eigen::MatrixXd::Zero(nx * n, nu * n);  // row block k-1: dx_k/dU
+    Eigen::MatrixXd ak_prev = Eigen::MatrixXd::Zero(nx, nu * n);
+    for (int k = 0; k < n; ++k) {
+      NonlinearMpc::State xn;
+      NonlinearMpc::StateMatrix a;
+      NonlinearMpc::InputMatrix b;
+      ASSERT_TRUE(c.integrator().integrate(c.model(), xs.col(k), us.col(k), &xn, &a, &b));
+      Eigen::MatrixXd row = a * ak_prev;
+      row.block(0, nu * k, nx, nu) += b;
+      gamma.block(nx * k, 0, nx, nu * n) = row;
+      ak_prev = row;
+    }
+    Eigen::MatrixXd qbar = Eigen::MatrixXd::Zero(nx * n, nx * n);
+    for (int k = 1; k < n; ++k)
+      qbar.block(nx * (k - 1), nx * (k - 1), nx, nx) = c.stage_state_weight(k);
+    qbar.block(nx * (n - 1), nx * (n - 1), nx, nx) = c.terminal_weight();
+    Eigen::MatrixXd d = Eigen::MatrixXd::Identity(nu * n, nu * n);  // u_k - u_k-1 (u_-1 fixed)
+    for (int k = 1; k < n; ++k)
+      d.block(nu * k, nu * (k - 1), nu, nu) = -Eigen::Matrix3d::Identity();
+    Eigen::MatrixXd rbar = Eigen::MatrixXd::Zero(nu * n, nu * n);
+    Eigen::MatrixXd rdbar = Eigen::MatrixXd::Zero(nu * n, nu * n);
+    for (int k = 0; k < n; ++k) {
+      rbar.block(nu * k, nu * k, nu, nu) = c.input_weight();
+      rdbar.block(nu * k, nu * k, nu, nu) = c.input_rate_weight();
+    }
+    const Eigen::MatrixXd h_ref =
+        gamma.transpose() * qbar * gamma + rbar + d.transpose() * rdbar * d;
+    const double scale = h_ref.cwiseAbs().maxCoeff();
+    EXPECT_LT((c.condensed_hessian() - h_ref).cwiseAbs().maxCoeff(), 1e-10 * scale)
+        << "trial " << trial;
+  }
+}
+
 TEST(NonlinearMpc, HoversAtTheReferenceWithTheHoverCommand) {
   const VehicleParams v = test_vehicle();
   NonlinearMpc c(v, NonlinearMpcSettings{});
@@ -150,7 +206,7 @@ TEST(NonlinearMpc, ReferenceFeedForwardIsAnEquilibriumOfTheModel) {
   NonlinearMpc c(v, NonlinearMpcSettings{});
   ReferenceHorizon ref = hover_reference(20, 0.1, Vec3::Zero(), 0.7);
   for (auto& pt : ref.points) {
-    pt.velocity_mps = Vec3(2.0, -1.0, 0.5);
+    pt.velocity_mps = Vec3(6.0, -3.0, 1.5);  // fast: a large drag term
     pt.acceleration_mps2 = Vec3(1.5, 2.0, -0.5);
   }
   ControllerInput in;
@@ -162,7 +218,7 @@ TEST(NonlinearMpc, ReferenceFeedForwardIsAnEquilibriumOfTheModel) {
   m.set_yaw_rate(0.0);
   const NonlinearMpc::State f =
       m.derivative(c.state_reference().col(3), c.input_reference().col(3));
-  EXPECT_LT((f.segment<3>(3) - ref.points[3].acceleration_mps2).norm(), 1e-6);
+  EXPECT_LT((f.segment<3>(3) - ref.points[3].acceleration_mps2).norm(), 1e-11);
   EXPECT_NEAR(f(6), 0.0, 1e-12);
   EXPECT_NEAR(f(7), 0.0, 1e-12);
 }

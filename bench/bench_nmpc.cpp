@@ -5,7 +5,11 @@
 // std::chrono and the median and p99 are reported as counters (p50_us, p99_us), because the
 // benchmark's own statistics are means over iterations.
 //
-// Run: build/nmpc/bench/mavmpc_bench --benchmark_filter=Nmpc
+// BM_NmpcClosedLoopAggressive runs the shipped aggressive_wind scenario (paper Fig. 7-8: the
+// polynomial trajectory in an 11 m/s turbulent wind) on the full simulator with the observer,
+// and reports the controller's own per-tick timings of that run.
+//
+// Run: build/release/bench/mavmpc_bench --benchmark_filter=Nmpc
 
 #include <benchmark/benchmark.h>
 
@@ -14,6 +18,8 @@
 #include <vector>
 
 #include "mavmpc/control/nmpc.hpp"
+#include "mavmpc/experiment/closed_loop.hpp"
+#include "mavmpc/experiment/scenario.hpp"
 #include "mavmpc/sim/attitude_loop_plant.hpp"
 #include "mavmpc/trajectory/circle_trajectory.hpp"
 
@@ -170,6 +176,31 @@ BENCHMARK(BM_NmpcClosedLoopCircle)
     ->Iterations(3000)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
+
+// The full closed loop of the shipped aggressive scenario (simulator, wind, odometry noise,
+// observer): one benchmark iteration is one whole run; the counters are per tick.
+void BM_NmpcClosedLoopAggressive(benchmark::State& state) {
+  const Scenario scenario =
+      load_scenario_file(MAVMPC_SOURCE_DIR "/config/scenarios/aggressive_wind.yaml");
+  NonlinearMpc c(scenario.vehicle, scenario.nmpc);
+  std::vector<double> fb, prep, total;
+  int failures = 0;
+  for (auto _ : state) {
+    const RunResult run = run_closed_loop(scenario, c);
+    for (const TickRecord& t : run.ticks) {
+      if (t.status != ControllerStatus::kOk) ++failures;
+      fb.push_back(t.info.feedback_time_us);
+      prep.push_back(t.info.solve_time_us - t.info.feedback_time_us);
+      total.push_back(t.info.solve_time_us);
+    }
+    state.counters["rmse_cm"] = 100.0 * run.summary.rmse.xyz;
+  }
+  report(state, total, "tick_");
+  report(state, fb, "feedback_");
+  report(state, prep, "prepare_");
+  state.counters["not_ok"] = failures;
+}
+BENCHMARK(BM_NmpcClosedLoopAggressive)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace mavmpc

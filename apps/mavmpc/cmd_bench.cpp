@@ -23,13 +23,16 @@ void bench_command(const BenchOptions& o) {
   std::printf("%s update() wall time, N = %d, dt = %.3f s, %d calls per static case\n",
               controller->name().c_str(), controller->horizon_steps(), controller->horizon_dt_s(),
               o.repetitions);
-  std::printf("%-34s %9s %9s %9s %9s %11s %7s\n", "case", "mean[us]", "p50[us]", "p99[us]",
-              "max[us]", "fb p50[us]", "iters");
+  std::printf("%-34s %9s %9s %9s %9s | %9s %9s | %9s %9s | %7s\n", "case", "mean[us]", "p50[us]",
+              "p99[us]", "max[us]", "fb p50", "fb p99", "prep p50", "prep p99", "iters");
   for (const SolveTimeCase& c : cases) {
-    std::printf("%-34s %9.2f %9.2f %9.2f %9.1f %11.2f %7.2f\n", c.name.c_str(), c.update_us.mean,
-                c.update_us.p50, c.update_us.p99, c.update_us.max, c.feedback_us.p50,
+    std::printf("%-34s %9.2f %9.2f %9.2f %9.1f | %9.2f %9.2f | %9.2f %9.2f | %7.2f\n",
+                c.name.c_str(), c.update_us.mean, c.update_us.p50, c.update_us.p99, c.update_us.max,
+                c.feedback_us.p50, c.feedback_us.p99, c.preparation_us.p50, c.preparation_us.p99,
                 c.mean_iterations);
   }
+  std::printf(
+      "update = feedback (state in -> command out) + preparation (for the next tick) [us].\n");
   std::printf("max is dominated by the operating system on a shared machine; read p50 and p99.\n");
 }
 

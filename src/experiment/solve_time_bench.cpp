@@ -1,10 +1,32 @@
 #include "mavmpc/experiment/solve_time_bench.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <utility>
 
 #include "mavmpc/experiment/closed_loop.hpp"
 
 namespace mavmpc {
+namespace {
+
+// The statistics of one case from per-call update and feedback times; the preparation is the
+// rest of the update (for controllers without a split it equals the update).
+SolveTimeCase make_case(std::string name, const std::vector<double>& update_us,
+                        const std::vector<double>& feedback_us, double iterations) {
+  std::vector<double> preparation_us(update_us.size());
+  for (std::size_t i = 0; i < update_us.size(); ++i) {
+    preparation_us[i] = std::max(update_us[i] - feedback_us[i], 0.0);
+  }
+  SolveTimeCase c;
+  c.name = std::move(name);
+  c.update_us = timing_stats(update_us);
+  c.feedback_us = timing_stats(feedback_us);
+  c.preparation_us = timing_stats(std::move(preparation_us));
+  c.mean_iterations = iterations / static_cast<double>(std::max<std::size_t>(update_us.size(), 1));
+  return c;
+}
+
+}  // namespace
 
 SolveTimeCase time_static_case(Controller& controller, const std::string& name,
                                const Vec3& offset_m, bool warm, int repetitions) {
@@ -29,12 +51,7 @@ SolveTimeCase time_static_case(Controller& controller, const std::string& name,
     feedback_us.push_back(out.info.feedback_time_us);
     iterations += out.info.iterations;
   }
-  SolveTimeCase c;
-  c.name = name;
-  c.update_us = timing_stats(update_us);
-  c.feedback_us = timing_stats(feedback_us);
-  c.mean_iterations = iterations / std::max(repetitions, 1);
-  return c;
+  return make_case(name, update_us, feedback_us, iterations);
 }
 
 std::vector<SolveTimeCase> time_controller(Controller& controller, const Scenario& scenario,
@@ -57,12 +74,7 @@ std::vector<SolveTimeCase> time_controller(Controller& controller, const Scenari
     feedback_us.push_back(t.info.feedback_time_us);
     iterations += t.info.iterations;
   }
-  SolveTimeCase c;
-  c.name = "closed loop: " + scenario.name;
-  c.update_us = timing_stats(update_us);
-  c.feedback_us = timing_stats(feedback_us);
-  c.mean_iterations = iterations / std::max<std::size_t>(run.ticks.size(), 1);
-  cases.push_back(c);
+  cases.push_back(make_case("closed loop: " + scenario.name, update_us, feedback_us, iterations));
   return cases;
 }
 

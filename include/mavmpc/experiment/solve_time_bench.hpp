@@ -16,6 +16,8 @@ struct SolveTimeCase {
   std::string name;         ///< e.g. "10 m away, warm"
   TimingStats update_us;    ///< wall time of update() [us]
   TimingStats feedback_us;  ///< the controller's own feedback-phase time [us] (0 if not split)
+  /// update() minus its feedback phase: the preparation for the next tick [us]
+  TimingStats preparation_us;
   double mean_iterations = 0.0;
 };
 

@@ -33,6 +33,9 @@ target_include_directories(mavmpc
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mavmpc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(mavmpc PRIVATE ${MAVMPC_WARNINGS})
+# The library never reads errno after a math call: sqrt becomes one instruction (the Cholesky
+# of the NMPC's QP takes 60 per tick) and sin/cos skip the error path.
+target_compile_options(mavmpc PRIVATE -fno-math-errno)
 set_target_properties(mavmpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(MAVMPC_BUILD_APPS)

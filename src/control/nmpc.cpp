@@ -44,32 +44,34 @@ NonlinearMpc::StateMatrix rotate_weight(const HoverStateMatrix& w8, double yaw) 
   return 0.5 * (w + w.transpose());
 }
 
-// Products with the shooting Jacobian A_k = dx_k+1/dx_k of the attitude-loop model, which has an
-// exact pattern (the position enters nothing, the roll and pitch responses of eq. (5) are
-// decoupled, the yaw integrates a held rate): A = [I X; 0 Y; 0 D] with X, Y 3 x 6 and D = rows
-// (a_66 e_6, a_77 e_7, e_8) (exactly for RK4, to rounding for GL4). Half the work of the dense
-// 9 x 9 product.
+// The inputs never reach the yaw (eq. 5c integrates the held yaw-rate command), so every
+// sensitivity dx_k/du_j has a zero psi row and the condensed Hessian needs only the leading
+// states (p, v, phi, theta) of A_k, B_k and Q_k. On those, A_k has an exact pattern (the position
+// enters nothing, the roll and pitch responses of eq. (5) are decoupled): A = [I X; 0 Y; 0 D]
+// with X, Y 3 x 5 and D = (a_66 e_6, a_77 e_7) (exactly for RK4, to rounding for GL4), so its
+// products cost a third of dense 9 x 9 ones.
+constexpr int kNr = kNx - 1;  // states reachable from the inputs
+using ReachableMatrix = Eigen::Matrix<double, kNr, kNr>;
+
 template <int C>
-void a_times(const NonlinearMpc::StateMatrix& a, const Eigen::Matrix<double, kNx, C>& g,
-             Eigen::Matrix<double, kNx, C>* out) {
+void a_times(const NonlinearMpc::StateMatrix& a, const Eigen::Matrix<double, kNr, C>& g,
+             Eigen::Matrix<double, kNr, C>* out) {
   out->template topRows<3>() = g.template topRows<3>();
-  out->template topRows<3>().noalias() += a.block<3, 6>(0, 3) * g.template bottomRows<6>();
-  out->template middleRows<3>(3).noalias() = a.block<3, 6>(3, 3) * g.template bottomRows<6>();
+  out->template topRows<3>().noalias() += a.block<3, 5>(0, 3) * g.template bottomRows<5>();
+  out->template middleRows<3>(3).noalias() = a.block<3, 5>(3, 3) * g.template bottomRows<5>();
   out->row(6) = a(6, 6) * g.row(6);
   out->row(7) = a(7, 7) * g.row(7);
-  out->row(8) = g.row(8);
 }
 template <int C>
-void at_times(const NonlinearMpc::StateMatrix& a, const Eigen::Matrix<double, kNx, C>& v,
-              Eigen::Matrix<double, kNx, C>* out) {
+void at_times(const NonlinearMpc::StateMatrix& a, const Eigen::Matrix<double, kNr, C>& v,
+              Eigen::Matrix<double, kNr, C>* out) {
   out->template topRows<3>() = v.template topRows<3>();
-  out->template bottomRows<6>().noalias() =
-      a.block<3, 6>(0, 3).transpose() * v.template topRows<3>();
-  out->template bottomRows<6>().noalias() +=
-      a.block<3, 6>(3, 3).transpose() * v.template middleRows<3>(3);
+  out->template bottomRows<5>().noalias() =
+      a.block<3, 5>(0, 3).transpose() * v.template topRows<3>();
+  out->template bottomRows<5>().noalias() +=
+      a.block<3, 5>(3, 3).transpose() * v.template middleRows<3>(3);
   out->row(6) += a(6, 6) * v.row(6);
   out->row(7) += a(7, 7) * v.row(7);
-  out->row(8) += v.row(8);
 }
 }  // namespace
 
@@ -149,7 +151,7 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
   dx_ = StateTrajectory::Zero(kNx, n_ + 1);
   xs_trial_ = StateTrajectory::Zero(kNx, n_ + 1);
   us_trial_ = InputTrajectory::Zero(kNu, n_);
-  s_ = Eigen::Matrix<double, kNu, Eigen::Dynamic>::Zero(kNu, kNx * n_);
+  s_ = Eigen::Matrix<double, kNu, Eigen::Dynamic>::Zero(kNu, kNr * n_);
   h_ = Eigen::MatrixXd::Zero(nv, nv);
   g_ = Eigen::VectorXd::Zero(nv);
   lb_ = Eigen::VectorXd::Zero(nv);
@@ -286,26 +288,27 @@ bool NonlinearMpc::condense() noexcept {
   // every block on or below the diagonal is H_m,j = S_m Gamma_m+1,j (m >= j), with
   // Gamma_m+1,j = A_m Gamma_m,j carried forward from Gamma_j+1,j = B_j: O(N^2 nx nu^2) in
   // all, and no N nx x N nu sensitivity matrix to store.
-  StateMatrix w = q_[static_cast<std::size_t>(n_)];
-  StateMatrix wa_t, awa;
+  ReachableMatrix w = q_[static_cast<std::size_t>(n_)].topLeftCorner<kNr, kNr>();
+  ReachableMatrix wa_t, awa;
   for (int m = n_ - 1; m >= 0; --m) {
     const auto mu = static_cast<std::size_t>(m);
-    s_.block<kNu, kNx>(0, kNx * m).noalias() = b_[mu].transpose().lazyProduct(w);
+    s_.block<kNu, kNr>(0, kNr * m).noalias() =
+        b_[mu].topRows<kNr>().transpose().lazyProduct(w);  // small: no GEMM kernel
     if (m == 0) break;
-    at_times(a_[mu], w, &wa_t);                             // A' W
-    at_times(a_[mu], StateMatrix(wa_t.transpose()), &awa);  // A' (W A) = A' W A
-    w = q_[mu] + 0.5 * (awa + awa.transpose());
+    at_times(a_[mu], w, &wa_t);                                 // A' W
+    at_times(a_[mu], ReachableMatrix(wa_t.transpose()), &awa);  // A' (W A) = A' W A
+    w = q_[mu].topLeftCorner<kNr, kNr>() + 0.5 * (awa + awa.transpose());
   }
-  Eigen::Matrix<double, kNx, kNu> gk, gn;
+  Eigen::Matrix<double, kNr, kNu> gk, gn;
   Eigen::Matrix3d blk;
   for (int j = 0; j < n_; ++j) {
-    gk = b_[static_cast<std::size_t>(j)];
-    blk.noalias() = s_.block<kNu, kNx>(0, kNx * j).lazyProduct(gk);
+    gk = b_[static_cast<std::size_t>(j)].topRows<kNr>();
+    blk.noalias() = s_.block<kNu, kNr>(0, kNr * j).lazyProduct(gk);
     h_.block<kNu, kNu>(kNu * j, kNu * j) = 0.5 * (blk + blk.transpose()) + r_;
     for (int m = j + 1; m < n_; ++m) {
       a_times(a_[static_cast<std::size_t>(m)], gk, &gn);
       gk = gn;
-      blk.noalias() = s_.block<kNu, kNx>(0, kNx * m).lazyProduct(gk);
+      blk.noalias() = s_.block<kNu, kNr>(0, kNr * m).lazyProduct(gk);
       h_.block<kNu, kNu>(kNu * m, kNu * j) = blk;
       h_.block<kNu, kNu>(kNu * j, kNu * m) = blk.transpose();
     }

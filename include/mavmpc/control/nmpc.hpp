@@ -188,10 +188,11 @@ class NonlinearMpc final : public Controller {
   StateTrajectory xs_trial_;  // line-search candidates (converged mode)
   InputTrajectory us_trial_;
   double merit_penalty_ = 0.0;
-  Eigen::Matrix<double, kNu, Eigen::Dynamic> s_;  // S_m = B_m' W_m+1 (3 x 9N) of condense()
-  Eigen::MatrixXd h_;                             // condensed Hessian (3N x 3N)
-  Eigen::VectorXd g_;                             // condensed gradient
-  Eigen::VectorXd lb_;                            // QP bounds on the input step
+  Eigen::Matrix<double, kNu, Eigen::Dynamic>
+      s_;               // S_m = B_m' W_m+1 (3 x 8N, yaw dropped) of condense()
+  Eigen::MatrixXd h_;   // condensed Hessian (3N x 3N)
+  Eigen::VectorXd g_;   // condensed gradient
+  Eigen::VectorXd lb_;  // QP bounds on the input step
   Eigen::VectorXd ub_;
   BoxQpSolver qp_;
   Input u_prev_ = Input::Zero();

@@ -127,7 +127,9 @@ class BoxQpSolver {
   // costs one Cholesky (n^3/3) instead of a full inverse (about 4 n^3/3).
   mutable Eigen::MatrixXd hinv_;
   mutable std::vector<char> hinv_ready_;
-  bool full_inverse_ = false;  // every column of hinv_ is ready
+  Eigen::MatrixXd rhs_;         // scratch: unit right-hand sides of the warm-start columns
+  std::vector<int> rhs_index_;  // scratch: their variables
+  bool full_inverse_ = false;   // every column of hinv_ is ready
   const double* hinv_column(int j) const noexcept;
   bool hessian_ok_ = false;
 

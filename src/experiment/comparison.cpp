@@ -352,10 +352,14 @@ std::string comparison_report(const std::vector<ComparisonAggregate>& a, int see
       if (n != nullptr && n->rise_time_s.count > 0) {
         o << ", the nonlinear MPC in " << num(n->rise_time_s.mean, 2) << " s (paper 1.0 s); "
           << (n->rise_time_s.mean < l->rise_time_s.mean
-                  ? "As in the paper the NMPC is faster: it exploits the coupling of thrust and "
+                  ? "as in the paper the NMPC is faster: it exploits the coupling of thrust and "
                     "lateral motion (see the thrust plot) that the linear model's eq. (9) "
                     "compensation hides"
-                  : "unlike the paper, the NMPC is not faster here");
+                  : "unlike the paper, the NMPC is not faster here. With the same cost, both "
+                    "saturate the tilt command at the start and both reach T_max (the LMPC "
+                    "through its tilt compensation), so the weights set the rise, not the model; "
+                    "scripts/step_sweep.py shows the two within about 1 % over step sizes and "
+                    "tunings (docs/nmpc.md)");
       }
       o << ". The paper does not give the step size; ours is 2 m, and the step is a set-point "
            "change the controllers do not see in advance (no preview).\n";

@@ -14,6 +14,8 @@ const char* to_string(ControllerStatus s) {
       return "invalid_input";
     case ControllerStatus::kStaleState:
       return "stale_state";
+    case ControllerStatus::kDeadline:
+      return "deadline";
   }
   return "unknown";
 }

@@ -298,6 +298,7 @@ ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
   }
   if (!warm) warm_start_time_s_ = t;
 
+  mpc_detail::arm_qp_deadline(settings_, t_start, &qp_);
   QpStatus status = qp_.solve(g_, lb_, ub_, warm);
   if (force_qp_failure_) status = QpStatus::kNumericalFailure;
   last_qp_status_ = status;
@@ -309,8 +310,9 @@ ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
                       qp_.solution().allFinite();
   if (usable) {
     u_applied_ = u0;
-    out.status =
-        status == QpStatus::kOptimal ? ControllerStatus::kOk : ControllerStatus::kIterationLimit;
+    out.status = status == QpStatus::kOptimal  ? ControllerStatus::kOk
+                 : qp_.info().deadline_reached ? ControllerStatus::kDeadline
+                                               : ControllerStatus::kIterationLimit;
     const auto& ws = qp_.working_set();
     for (int i = 0; i < kHoverInputSize; ++i) {
       if (ws[static_cast<std::size_t>(i)] != BoundState::kFree) out.saturated = true;

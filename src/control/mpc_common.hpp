@@ -1,6 +1,7 @@
 #pragma once
 // Private: set-up helpers shared by the linear and the nonlinear MPC (same settings fields for
 // the QP and the yaw law, same vehicle requirements, same reference checks).
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -55,6 +56,29 @@ void validate_horizon_and_weights(const Settings& s, const std::string& where) {
                      Range::non_negative());
   }
   require_in_range(where, "yaw_gain_per_s", s.yaw_gain_per_s, Range::closed(0.0, 100.0));
+  if (s.deadline_us) require_in_range(where, "deadline_us", *s.deadline_us, Range::closed(0, 1e6));
+}
+
+/// The end of this tick's time budget (settings.deadline_us after start), if there is one.
+template <class Settings>
+bool tick_deadline(const Settings& s, std::chrono::steady_clock::time_point start,
+                   std::chrono::steady_clock::time_point* deadline) noexcept {
+  if (!s.deadline_us) return false;
+  *deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double, std::micro>(*s.deadline_us));
+  return true;
+}
+
+/// Arms the QP's deadline for this tick, or clears it when the settings have none.
+template <class Settings>
+void arm_qp_deadline(const Settings& s, std::chrono::steady_clock::time_point start,
+                     BoxQpSolver* qp) noexcept {
+  std::chrono::steady_clock::time_point deadline;
+  if (tick_deadline(s, start, &deadline)) {
+    qp->set_deadline(deadline);
+  } else {
+    qp->clear_deadline();
+  }
 }
 
 inline bool finite_point(const ReferencePoint& p) {

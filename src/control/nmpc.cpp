@@ -108,6 +108,7 @@ NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc) 
   s.yaw_gain_per_s = lmpc.yaw_gain_per_s;
   s.qp_max_iterations = lmpc.qp_max_iterations;
   s.qp_tolerance = lmpc.qp_tolerance;
+  s.deadline_us = lmpc.deadline_us;
   return s;
 }
 
@@ -394,6 +395,7 @@ bool NonlinearMpc::solve_qp(const State& x0, bool warm, ControllerOutput* out) n
     return false;
   }
   if (status == QpStatus::kIterationLimit) out->status = ControllerStatus::kIterationLimit;
+  if (qp_.info().deadline_reached) out->status = ControllerStatus::kDeadline;
 
   // SQP step: dx_k+1 = A_k dx_k + B_k du_k + c_k from dx_0 = x0 - x_bar_0.
   State d = dx_.col(0);
@@ -620,7 +622,15 @@ ControllerOutput NonlinearMpc::feedback(const ControllerInput& input) noexcept {
   const int max_iter = settings_.sqp_iterations;
   bool solved = false;
   merit_penalty_ = 0.0;
+  // Time budget: the QP stops at its deadline; no new SQP iteration starts after it.
+  Clock::time_point deadline;
+  const bool has_deadline = mpc_detail::tick_deadline(settings_, t_start, &deadline);
+  mpc_detail::arm_qp_deadline(settings_, t_start, &qp_);
   for (int it = 0; it < max_iter; ++it) {
+    if (it > 0 && has_deadline && Clock::now() >= deadline) {
+      out.status = ControllerStatus::kDeadline;
+      break;
+    }
     if (it > 0 || !prepared_) {
       set_parameters();
       if (!prepare_now()) break;

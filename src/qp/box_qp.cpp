@@ -290,7 +290,9 @@ QpStatus BoxQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
       info_.iterations += passes - 1;
       return finish(QpStatus::kOptimal, g, lb, ub);
     }
-    if (passes > kMaxPrimalDualPasses || info_.iterations + passes > settings_.max_iterations) {
+    const bool stop = passes > kMaxPrimalDualPasses ||
+                      info_.iterations + passes > settings_.max_iterations || out_of_time();
+    if (stop) {
       // Keep the additions only (the primal phase needs x_W at its bounds, which holds).
       n_drop = 0;
     }
@@ -307,9 +309,7 @@ QpStatus BoxQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
       if (!append_to_working_set(i, side)) return finish(QpStatus::kNumericalFailure, g, lb, ub);
       ++info_.working_set_changes;
     }
-    if (passes > kMaxPrimalDualPasses || info_.iterations + passes > settings_.max_iterations) {
-      break;
-    }
+    if (stop) break;
   }
   info_.iterations += passes - 1;  // the first subproblem solve is the starting point
   for (int i = 0; i < n_; ++i) {
@@ -317,7 +317,7 @@ QpStatus BoxQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
     x_[i] = s == BoundState::kFree ? std::clamp(xs_[i], lb[i], ub[i]) : bound_value(i, lb, ub);
   }
 
-  while (info_.iterations < settings_.max_iterations) {
+  while (info_.iterations < settings_.max_iterations && !out_of_time()) {
     solve_subproblem(lb, ub);
     ++info_.iterations;
     // Longest step towards the subproblem solution that stays in the box.
@@ -377,6 +377,12 @@ QpStatus BoxQpSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& g,
     ++info_.working_set_changes;
   }
   return finish(QpStatus::kIterationLimit, g, lb, ub);
+}
+
+bool BoxQpSolver::out_of_time() noexcept {
+  if (!has_deadline_ || std::chrono::steady_clock::now() < deadline_) return false;
+  info_.deadline_reached = true;
+  return true;
 }
 
 QpStatus BoxQpSolver::finish(QpStatus status, const Eigen::Ref<const Eigen::VectorXd>& g,

@@ -15,6 +15,7 @@ enum class ControllerStatus {
   kSolverFailed,    ///< solver failed; the fallback law produced the command
   kInvalidInput,    ///< NaN/inf in the state, reference or force; a safe command was produced
   kStaleState,      ///< no valid state recently; safe hover command
+  kDeadline,        ///< the per-tick time budget ran out; the best command so far was used
 };
 const char* to_string(ControllerStatus s);
 
@@ -31,6 +32,10 @@ struct ControllerInput {
   VehicleState state;                           ///< estimated state (observer output)
   const ReferenceHorizon* reference = nullptr;  ///< N+1 points at the controller's prediction dt
   Vec3 external_force_n = Vec3::Zero();         ///< estimated F_ext of eq. (3b), world frame [N]
+  /// Age of the latest valid state at this tick [s]: the tick time minus the time the state
+  /// refers to (so it includes the odometry latency). 0 when the caller does not track it; a
+  /// StaleStateWatchdog around the controller acts on it.
+  double state_age_s = 0.0;
 };
 
 /// A controller's answer: always finite and inside the vehicle limits, whatever the status.

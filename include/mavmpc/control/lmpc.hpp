@@ -8,6 +8,7 @@
 /// recursion and warm-starts the active-set solver from the previous tick's working set.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "mavmpc/control/controller.hpp"
@@ -40,6 +41,10 @@ struct LinearMpcSettings {
   double yaw_gain_per_s = 2.0;  ///< P gain of the yaw-rate law [1/s], in [0, 100]
   int qp_max_iterations = 100;  ///< cap on active-set iterations per update [-], in [0, 10000]
   double qp_tolerance = 1e-10;  ///< relative multiplier-sign tolerance of the QP [-], in (0, 1e-3]
+  /// Optional per-tick time budget [us], in [0, 1e6] (YAML `controller.deadline_us`): once it has
+  /// passed the QP stops at its next iteration boundary and the best feasible input so far is
+  /// used, with status kDeadline. The first subproblem solve always runs, so 0 means "one step".
+  std::optional<double> deadline_us;
 
   /// Throws ConfigError "<where>: '<field>' = <value>: must be <range>".
   void validate(const std::string& where = "lmpc") const;

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/StdVector>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,12 @@ struct NonlinearMpcSettings {
   double sqp_step_tolerance = 1e-10;  ///< max-norm of the SQP step (x and u) [-], in (0, 1]
   int qp_max_iterations = 100;        ///< cap on active-set iterations per QP [-], in [0, 10000]
   double qp_tolerance = 1e-10;  ///< relative multiplier-sign tolerance of the QP [-], in (0, 1e-3]
+  /// Optional time budget of the feedback phase [us], in [0, 1e6] (YAML `controller.deadline_us`,
+  /// shared with the linear MPC): once it has passed, the QP stops at its next iteration
+  /// boundary and no further SQP iteration starts; the iterate so far gives the command, with
+  /// status kDeadline. The first QP step always runs, so 0 means "one step". The preparation for
+  /// the next tick (after the command is out) is not counted.
+  std::optional<double> deadline_us;
 
   /// Throws ConfigError "<where>: '<field>' = <value>: must be <range>".
   void validate(const std::string& where = "nmpc") const;

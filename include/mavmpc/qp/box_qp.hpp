@@ -15,6 +15,7 @@
 /// constructor; set_hessian() and solve() never allocate and never throw.
 
 #include <Eigen/Core>
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -49,6 +50,9 @@ struct BoxQpInfo {
   int working_set_changes = 0;  ///< bounds added plus bounds dropped
   int active_bounds = 0;        ///< size of the final working set
   double kkt_residual = 0.0;    ///< max violation of stationarity/feasibility/sign/complementarity
+  /// The solve stopped early because the deadline of set_deadline() had passed (the status is
+  /// then kIterationLimit, with the same guarantee: a feasible, maybe suboptimal point).
+  bool deadline_reached = false;
 };
 
 /// Where a variable sits in the working set.
@@ -98,6 +102,14 @@ class BoxQpSolver {
   /// Forgets the warm start (the next warm solve starts cold).
   void reset_warm_start() noexcept;
 
+  /// Wall-clock deadline for the following solves: once it has passed, solve() stops at the
+  /// next iteration boundary as at the iteration cap (the first subproblem solve always runs).
+  void set_deadline(std::chrono::steady_clock::time_point deadline) noexcept {
+    deadline_ = deadline;
+    has_deadline_ = true;
+  }
+  void clear_deadline() noexcept { has_deadline_ = false; }
+
   /// KKT residual of (x, y) for the stored H: max of |H x + g + y|_inf, bound violation, wrong
   /// multiplier signs and complementarity |y_i| * distance to the bound. Never allocates.
   double kkt_residual(const Eigen::Ref<const Eigen::VectorXd>& g,
@@ -130,6 +142,9 @@ class BoxQpSolver {
   bool full_inverse_ = false;  // every column of hinv_ is ready
   const double* hinv_column(int j) const noexcept;
   bool hessian_ok_ = false;
+  bool out_of_time() noexcept;  // deadline set and passed (records it in info_)
+  std::chrono::steady_clock::time_point deadline_{};
+  bool has_deadline_ = false;
 
   // Workspace (mutable, reused every solve).
   Eigen::VectorXd x_;              // current iterate / solution

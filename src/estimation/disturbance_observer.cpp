@@ -11,6 +11,10 @@ namespace mavmpc {
 namespace {
 
 constexpr double kMaxSubstepS = 0.01;
+// The outlier gate is armed only after this many updates since (re)initialisation: until then
+// the covariance does not describe the filter's real uncertainty, and a filter restarted from a
+// bad message must be able to leave it.
+constexpr int kGateWarmupUpdates = 5;
 
 }  // namespace
 
@@ -26,6 +30,8 @@ const char* to_string(ObserverStatus s) {
       return "rejected_non_finite";
     case ObserverStatus::kRejectedOutOfOrder:
       return "rejected_out_of_order";
+    case ObserverStatus::kRejectedOutlier:
+      return "rejected_outlier";
     case ObserverStatus::kCovarianceRepaired:
       return "covariance_repaired";
   }
@@ -44,6 +50,9 @@ void DisturbanceObserverSettings::validate(const std::string& where) const {
   require_in_range(where, "max_force_n", max_force_n, Range::positive());
   require_in_range(where, "max_gap_s", max_gap_s, Range::positive());
   require_in_range(where, "calibration_duration_s", calibration_duration_s, Range::non_negative());
+  require_in_range(where, "outlier_gate_sigma", outlier_gate_sigma, Range::non_negative());
+  require_in_range(where, "outlier_max_consecutive", outlier_max_consecutive,
+                   Range::closed(1, 1000));
   for (int i = 0; i < 3; ++i) {
     require_in_range(where, "force_offset_n", force_offset_n(i), Range::any());
   }
@@ -83,6 +92,8 @@ void DisturbanceObserver::reset() noexcept {
   calibration_samples_ = 0;
   calibrating_ = false;
   repairs_ = 0;
+  outliers_rejected_ = 0;
+  consecutive_outliers_ = 0;
 }
 
 void DisturbanceObserver::set_command(const AttitudeCommand& command) noexcept {
@@ -171,6 +182,7 @@ void DisturbanceObserver::initialise_from(const Measurement& m, double time_s,
   }
   time_s_ = time_s;
   initialised_ = true;
+  updates_since_init_ = 0;
 }
 
 bool DisturbanceObserver::repair_covariance() noexcept {
@@ -238,6 +250,26 @@ ObserverStatus DisturbanceObserver::update(const VehicleState& odometry) noexcep
       p_pred.topLeftCorner<kMeasurementSize, kMeasurementSize>() + r_;
   const Eigen::LLT<Eigen::Matrix<double, kMeasurementSize, kMeasurementSize>> llt(s);
   if (llt.info() != Eigen::Success) return ObserverStatus::kRejectedNonFinite;
+
+  // Innovation gate on the position (a spike from a motion-capture mix-up, a multipath jump):
+  // an outlier leaves the filter untouched, unless too many arrive in a row (then the filter,
+  // not the data, is wrong and restarts from the data).
+  if (settings_.outlier_gate_sigma > 0.0 && updates_since_init_ >= kGateWarmupUpdates) {
+    const Eigen::LLT<Mat3> llt_p(s.topLeftCorner<3, 3>());
+    const Vec3 nu = innovation.head<3>();
+    const double d2 = nu.dot(llt_p.solve(nu));
+    const double gate = settings_.outlier_gate_sigma;
+    if (llt_p.info() == Eigen::Success && d2 > gate * gate) {
+      if (++consecutive_outliers_ <= settings_.outlier_max_consecutive) {
+        ++outliers_rejected_;
+        return ObserverStatus::kRejectedOutlier;
+      }
+      consecutive_outliers_ = 0;
+      initialise_from(m, odometry.time_s, true);
+      return ObserverStatus::kRestartedAfterGap;
+    }
+  }
+  consecutive_outliers_ = 0;
   const Eigen::Matrix<double, kStateSize, kMeasurementSize> k =
       llt.solve(p_hz.transpose()).transpose();
   z_pred += k * innovation;
@@ -246,6 +278,7 @@ ObserverStatus DisturbanceObserver::update(const VehicleState& odometry) noexcep
   Covariance ikh = Covariance::Identity();
   ikh.leftCols<kMeasurementSize>() -= k;
   p_ = ikh * p_pred * ikh.transpose() + k * r_ * k.transpose();
+  ++updates_since_init_;
   z_ = z_pred;
   z_.segment<3>(kForce) = z_.segment<3>(kForce)
                               .cwiseMax(-settings_.max_force_n * 2.0)

@@ -28,6 +28,15 @@ struct DisturbanceObserverSettings {
   double initial_force_std_n = 5.0;       ///< prior sigma of F_ext [N]
   double max_force_n = 50.0;              ///< clamp of each component of the estimate [N]
   double max_gap_s = 0.5;                 ///< odometry gap after which the filter restarts [s]
+  /// Innovation gate on the position: a message whose position innovation has a Mahalanobis
+  /// distance sqrt(nu' S^-1 nu) above this (S = H P H' + R over the three position axes) is an
+  /// outlier and ignored [sigma], >= 0; 0 disables the gate. The gate is armed 5 updates after
+  /// the filter (re)initialises. 10 sigma never fires on the model's
+  /// own errors (millimetres per 10 ms), while a 1 m spike on 2 mm noise is hundreds of sigma.
+  double outlier_gate_sigma = 10.0;
+  /// After this many outliers in a row the data, not the filter, is believed: the next message
+  /// re-initialises the state from the measurement (force kept) [-], in [1, 1000].
+  int outlier_max_consecutive = 10;
   /// Force calibration: over the first calibration_duration_s of data the raw estimate is
   /// averaged and then subtracted from every later output (removes a constant bias such as a
   /// thrust-constant error measured at take-off). 0 disables it.
@@ -43,9 +52,11 @@ struct DisturbanceObserverSettings {
 enum class ObserverStatus {
   kOk,                  ///< predicted and updated
   kInitialised,         ///< first message (or after a reset): state taken from it
-  kRestartedAfterGap,   ///< gap longer than max_gap_s: state re-taken, force kept
+  kRestartedAfterGap,   ///< gap longer than max_gap_s, or outlier_max_consecutive outliers in a
+                        ///< row: state re-taken from the message, force kept
   kRejectedNonFinite,   ///< NaN/inf in the message: ignored, filter untouched
   kRejectedOutOfOrder,  ///< time stamp not after the last one: ignored, filter untouched
+  kRejectedOutlier,     ///< position innovation beyond the gate: ignored, filter untouched
   kCovarianceRepaired,  ///< updated, and the covariance had to be made symmetric PD again
 };
 const char* to_string(ObserverStatus s);
@@ -84,6 +95,8 @@ class DisturbanceObserver {
   double time_s() const { return time_s_; }
   /// Number of covariance repairs so far.
   int repairs() const { return repairs_; }
+  /// Number of messages rejected by the outlier gate so far.
+  int outliers_rejected() const { return outliers_rejected_; }
 
   // The filter's model, exposed so tests can check that the covariance propagation matches the
   // mean propagation (a defect of the paper's public release).
@@ -117,6 +130,9 @@ class DisturbanceObserver {
   bool initialised_ = false;
   double time_s_ = 0.0;
   int repairs_ = 0;
+  int outliers_rejected_ = 0;
+  int consecutive_outliers_ = 0;
+  int updates_since_init_ = 0;
 };
 
 /// Optional integral action on the position error, as practitioners add to remove a residual

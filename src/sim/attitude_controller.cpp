@@ -1,5 +1,7 @@
 #include "mavmpc/sim/attitude_controller.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -42,7 +44,46 @@ AttitudeController::AttitudeController(const VehicleParams& vehicle)
       period_s_(1.0 / vehicle.attitude_controller.rate_hz),
       max_thrust_n_(vehicle.max_rotor_thrust_n()),
       n_sq_min_(vehicle.rotor_speed_min_radps * vehicle.rotor_speed_min_radps),
-      n_sq_max_(vehicle.rotor_speed_max_radps * vehicle.rotor_speed_max_radps) {}
+      n_sq_max_(vehicle.rotor_speed_max_radps * vehicle.rotor_speed_max_radps) {
+  lost_ = RotorVector::Zero(allocation_.rotor_count());
+}
+
+bool AttitudeController::set_rotor_lost(int rotor_index, bool lost) {
+  const int n = allocation_.rotor_count();
+  if (rotor_index < 0 || rotor_index >= n) return false;
+  RotorVector mask = lost_;
+  mask(rotor_index) = lost ? 1.0 : 0.0;
+  if (mask.sum() == 0.0) {
+    lost_ = mask;
+    degraded_ = false;
+    return true;
+  }
+  using RotorMatrix =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRotors, kMaxRotors>;
+  RotorMatrix healthy = RotorMatrix::Zero(n, n);
+  for (int i = 0; i < n; ++i) healthy(i, i) = 1.0 - mask(i);
+  const AllocationMatrix a = allocation_.matrix() * healthy;  // lost columns zeroed
+  const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxRotors> a3 = a.topRows<3>();
+  const Mat3 m = a3 * a3.transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(m);  // ascending eigenvalues
+  if (!(eig.eigenvalues()(0) > 1e-9 * eig.eigenvalues()(2))) return false;
+  // Least-norm thrust/roll/pitch allocation over the healthy rotors.
+  const Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxRotors, 3> p3 =
+      a3.transpose() * m.inverse();
+  // Pure yaw: the yaw row projected onto the null space of the first three rows (healthy rotors
+  // only), scaled to unit yaw torque.
+  const RotorMatrix null_proj = healthy * (RotorMatrix::Identity(n, n) - p3 * a3) * healthy;
+  const RotorVector v = null_proj * a.row(3).transpose();
+  const double yaw_gain = a.row(3).transpose().dot(v);
+  degraded_inverse_.resize(n, 4);
+  degraded_inverse_.leftCols<3>() = p3;
+  degraded_inverse_.col(3) =
+      yaw_gain > 1e-9 * a.row(3).squaredNorm() ? RotorVector(v / yaw_gain) : RotorVector::Zero(n);
+  yaw_row_ = a.row(3);
+  lost_ = mask;
+  degraded_ = true;
+  return true;
+}
 
 void AttitudeController::reset() {
   previous_rate_.setZero();
@@ -87,10 +128,16 @@ bool AttitudeController::update(const AttitudeCommand& command_in, const Quat& a
 }
 
 bool AttitudeController::allocate(const Wrench& wrench, RotorVector* rotor_speed_command) const {
-  const InverseAllocationMatrix& inv = allocation_.inverse();
-  const RotorVector thrust_part = inv.col(0) * wrench(0);
+  const InverseAllocationMatrix& inv = degraded_ ? degraded_inverse_ : allocation_.inverse();
+  RotorVector thrust_part = inv.col(0) * wrench(0);
   const RotorVector tilt_part = inv.col(1) * wrench(1) + inv.col(2) * wrench(2);
-  const RotorVector yaw_part = inv.col(3) * wrench(3);
+  RotorVector yaw_part = inv.col(3) * wrench(3);
+  if (degraded_) {
+    // The thrust/roll/pitch part makes some yaw torque of its own; the yaw column corrects it
+    // towards the demand. Lost rotors sit at idle, which every limit check accepts.
+    yaw_part = inv.col(3) * (wrench(3) - yaw_row_.transpose().dot(thrust_part + tilt_part));
+    thrust_part += n_sq_min_ * lost_;
+  }
   RotorVector n_sq = thrust_part + tilt_part + yaw_part;
   bool saturated = false;
   if (!within(n_sq, n_sq_min_, n_sq_max_)) {

@@ -102,6 +102,12 @@ void MultirotorSim::set_rotor_efficiency(int rotor_index, double efficiency) {
   efficiency_(rotor_index) = std::isfinite(efficiency) ? std::clamp(efficiency, 0.0, 1.0) : 0.0;
 }
 
+bool MultirotorSim::fail_rotor(int rotor_index, bool detected) {
+  if (rotor_index < 0 || rotor_index >= efficiency_.size()) return false;
+  efficiency_(rotor_index) = 0.0;
+  return !detected || controller_.set_rotor_lost(rotor_index, true);
+}
+
 VehicleState MultirotorSim::state() const {
   VehicleState s;
   s.time_s = time_s_;

@@ -9,6 +9,8 @@ namespace mavmpc {
 void OdometrySettings::validate(const std::string& where) const {
   require_in_range(where, "rate_hz", rate_hz, Range::open_closed(0.0, 10000.0));
   require_in_range(where, "latency_s", latency_s, Range::closed(0.0, 1.0));
+  require_in_range(where, "latency_jitter_s", latency_jitter_s,
+                   Range::closed(0.0, 1.0 - latency_s));
   require_in_range(where, "position_noise_m", position_noise_m, Range::non_negative());
   require_in_range(where, "velocity_noise_mps", velocity_noise_mps, Range::non_negative());
   require_in_range(where, "attitude_noise_rad", attitude_noise_rad, Range::non_negative());
@@ -27,7 +29,9 @@ OdometrySensor::OdometrySensor(const OdometrySettings& settings, double plant_st
   settings_.validate();
   require_in_range("sensor", "plant_step_s", plant_step_s, Range::open_closed(0.0, 1.0));
   // Enough history to look back latency_s plus one step for interpolation, with margin.
-  const auto capacity = static_cast<std::size_t>(std::ceil(settings_.latency_s / plant_step_s)) + 3;
+  const auto capacity = static_cast<std::size_t>(std::ceil(
+                            (settings_.latency_s + settings_.latency_jitter_s) / plant_step_s)) +
+                        3;
   history_.assign(capacity, VehicleState{});
   reset(seed);
 }
@@ -35,6 +39,7 @@ OdometrySensor::OdometrySensor(const OdometrySettings& settings, double plant_st
 void OdometrySensor::reset(std::uint64_t seed) {
   rng_.seed(seed);
   normal_.reset();
+  uniform_.reset();
   head_ = 0;
   count_ = 0;
   samples_ = 0;
@@ -84,8 +89,10 @@ bool OdometrySensor::update(const VehicleState& truth, VehicleState* measurement
   ++samples_;
 
   const OdometrySettings& c = settings_;
-  VehicleState m = delayed(truth.time_s - c.latency_s);
-  m.time_s = truth.time_s - c.latency_s;
+  const double latency =
+      c.latency_s + (c.latency_jitter_s > 0.0 ? c.latency_jitter_s * uniform_(rng_) : 0.0);
+  VehicleState m = delayed(truth.time_s - latency);
+  m.time_s = truth.time_s - latency;
   m.position_m += c.position_bias_m + noise(c.position_noise_m);
   m.velocity_mps += c.velocity_bias_mps + noise(c.velocity_noise_mps);
   const Vec3 rot = c.attitude_bias_rad + noise(c.attitude_noise_rad);

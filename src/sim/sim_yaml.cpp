@@ -30,6 +30,7 @@ OdometrySettings sensor_from_yaml(const detail::YamlMap& m) {
   OdometrySettings s;
   s.rate_hz = m.number_or("rate_hz", s.rate_hz, Range::open_closed(0.0, 10000.0));
   s.latency_s = m.number_or("latency_s", s.latency_s, Range::closed(0.0, 1.0));
+  s.latency_jitter_s = m.number_or("latency_jitter_s", s.latency_jitter_s, Range::closed(0.0, 1.0));
   s.position_noise_m = m.number_or("position_noise_m", s.position_noise_m, Range::non_negative());
   s.velocity_noise_mps =
       m.number_or("velocity_noise_mps", s.velocity_noise_mps, Range::non_negative());

@@ -40,6 +40,18 @@ class AttitudeController {
   /// if it saturated.
   bool allocate(const Wrench& wrench, RotorVector* rotor_speed_command_radps) const;
 
+  /// Rotor-failure handling: marks rotor i lost (or healthy again) and re-solves the allocation
+  /// over the remaining rotors with thrust, roll and pitch ahead of yaw: the least-norm n^2 for
+  /// [T; tau_x; tau_y] over the healthy rotors, plus a pure-yaw direction in the null space of
+  /// those three rows that corrects the yaw torque as far as the rotor limits allow (on a
+  /// hexacopter with one rotor lost the opposite rotor must stay near idle at hover, so yaw
+  /// authority is partial; on a quadrotor there is none). A lost rotor is commanded to idle.
+  /// Returns false (and changes nothing) for an invalid index or if the remaining rotors cannot
+  /// produce thrust, roll and pitch torque independently. Not real-time: called on the event.
+  bool set_rotor_lost(int rotor_index, bool lost);
+  /// True while some rotor is marked lost.
+  bool degraded() const { return degraded_; }
+
   double period_s() const { return period_s_; }
   const Allocation& allocation() const { return allocation_; }
   /// Desired body rate of the last tick [rad/s].
@@ -54,6 +66,11 @@ class AttitudeController {
   double max_thrust_n_;
   double n_sq_min_;
   double n_sq_max_;
+  // Degraded allocation (some rotor lost): columns T, tau_x, tau_y, pure yaw; see set_rotor_lost.
+  bool degraded_ = false;
+  RotorVector lost_;  // 1 for a lost rotor, else 0
+  InverseAllocationMatrix degraded_inverse_;
+  Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxRotors> yaw_row_;
   Vec3 previous_rate_ = Vec3::Zero();
   bool has_previous_rate_ = false;
   Vec3 desired_body_rate_ = Vec3::Zero();

@@ -64,6 +64,11 @@ class MultirotorSim : public Plant {
   /// Rotor-failure hook: efficiency in [0, 1] multiplies rotor i's thrust and moment (1 =
   /// healthy, 0 = lost). Out-of-range values are clamped; an invalid index is ignored.
   void set_rotor_efficiency(int rotor_index, double efficiency);
+  /// Loss of rotor i as the autopilot handles it: efficiency 0 (no thrust, no moment) and,
+  /// if detected (detected = true), the attitude controller's allocation re-solved over the
+  /// remaining rotors (AttitudeController::set_rotor_lost). Returns false for an invalid index
+  /// or a geometry the remaining rotors cannot control (the efficiency is still set to 0).
+  bool fail_rotor(int rotor_index, bool detected = true);
   /// Hover rotor speeds of this vehicle [rad/s].
   RotorVector hover_rotor_speeds() const;
 

@@ -13,10 +13,14 @@ namespace mavmpc {
 
 /// Odometry settings. Defaults resemble motion capture fused by an EKF. YAML keys in brackets.
 struct OdometrySettings {
-  double rate_hz = 100.0;           ///< output rate [Hz], in (0, 10000] (`rate_hz`)
-  double latency_s = 0.005;         ///< reported state is the true one latency_s ago [s], in [0, 1]
-                                    ///< (`latency_s`)
-  double position_noise_m = 0.002;  ///< sigma per axis [m], >= 0 (`position_noise_m`)
+  double rate_hz = 100.0;    ///< output rate [Hz], in (0, 10000] (`rate_hz`)
+  double latency_s = 0.005;  ///< reported state is the true one latency_s ago [s], in [0, 1]
+                             ///< (`latency_s`)
+  /// Latency jitter: each message's latency is latency_s + U(0, latency_jitter_s) [s], in [0, 1]
+  /// with latency_s + latency_jitter_s <= 1 (`latency_jitter_s`). Stamps may then go backwards
+  /// when the jitter exceeds the period, as with a real transport.
+  double latency_jitter_s = 0.0;
+  double position_noise_m = 0.002;   ///< sigma per axis [m], >= 0 (`position_noise_m`)
   double velocity_noise_mps = 0.01;  ///< sigma per axis [m/s], >= 0 (`velocity_noise_mps`)
   /// sigma per axis of the small body-frame rotation error [rad] (0.2 deg), >= 0
   /// (`attitude_noise_rad`).
@@ -68,6 +72,7 @@ class OdometrySensor {
   std::int64_t samples_ = 0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
 };
 
 }  // namespace mavmpc

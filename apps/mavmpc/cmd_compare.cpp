@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/experiment/comparison.hpp"
 #include "mavmpc/experiment/controller_factory.hpp"
+#include "mavmpc/experiment/fault_campaign.hpp"
 #include "mavmpc/experiment/results_io.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 
@@ -29,6 +31,8 @@ struct CompareOptions {
   int jobs = 0;
   bool quick = false;
   bool no_plots = false;
+  bool faults = false;
+  std::string faults_dir = "config/faults";
 };
 
 const std::vector<std::string> kExperiments = {"hover_no_wind", "hover_wind", "step_x",
@@ -77,7 +81,76 @@ std::string make_plots(const CompareOptions& o, const fs::path& out,
   return "PNG plots in plots/:\n\n" + list;
 }
 
+// `compare --faults`: every fault scenario for every controller, judged and tabulated.
+void fault_campaign_command(const CompareOptions& o) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(o.faults_dir)) {
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw ConfigError(o.faults_dir + ": no fault scenario files (*.yaml)");
+  std::vector<Scenario> scenarios;
+  for (const fs::path& f : files) scenarios.push_back(load_scenario_file(f.string()));
+  const std::vector<std::string> controllers =
+      o.controllers.empty() ? controller_names() : o.controllers;
+  const int threads =
+      o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const std::vector<ComparisonJob> jobs = comparison_jobs(scenarios.size(), controllers, 1);
+
+  const fs::path out(o.out);
+  std::error_code ec;
+  fs::create_directories(out / "runs", ec);
+  if (ec) throw ConfigError(o.out + ": cannot create output directory: " + ec.message());
+  std::fprintf(stderr,
+               "mavmpc compare --faults: %zu runs (%zu scenarios x %zu controllers) on %d "
+               "threads\n",
+               jobs.size(), scenarios.size(), controllers.size(), threads);
+  const std::vector<RunResult> runs =
+      run_comparison(scenarios, jobs, threads, [](int done, int total, const RunResult& r) {
+        std::fprintf(stderr, "\r[%3d/%3d] done %-26s %-5s      ", done, total, r.scenario.c_str(),
+                     r.controller.c_str());
+        std::fflush(stderr);
+      });
+  std::fprintf(stderr, "\n");
+
+  std::vector<FaultRunAssessment> assessments;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RunResult& r = runs[i];
+    assessments.push_back(assess_fault_run(scenarios[jobs[i].scenario_index], r));
+    const fs::path dir = out / "runs" / r.scenario / r.controller;
+    fs::create_directories(dir, ec);
+    std::ofstream log(dir / "log.csv");
+    if (!log) throw ConfigError((dir / "log.csv").string() + ": cannot write file");
+    write_log_csv(log, r);
+    write_text(dir / "results.json", results_json(r) + "\n");
+  }
+  write_text(out / "faults.md", fault_campaign_markdown(scenarios, assessments));
+  write_text(out / "faults.json", fault_campaign_json(assessments) + "\n");
+
+  int unexpected = 0;
+  for (const FaultRunAssessment& a : assessments) {
+    std::printf(
+        "%-26s %-5s %-9s max error %8.3f m  recovery %s%s\n", a.scenario.c_str(),
+        a.controller.c_str(), to_string(a.outcome), a.max_error_m,
+        std::isfinite(a.recovery_time_s)
+            ? (std::to_string(a.recovery_time_s).substr(0, 5) + " s").c_str()
+            : "none   ",
+        a.as_expected ? "" : ((a.known_issue ? "  " : "  NOT AS EXPECTED: ") + a.note).c_str());
+    unexpected += a.as_expected || a.known_issue ? 0 : 1;
+  }
+  std::printf("table: %s\nresults: %s\n", (out / "faults.md").c_str(),
+              (out / "faults.json").c_str());
+  if (unexpected > 0) {
+    std::printf("%d of %zu runs not as expected (see faults.md)\n", unexpected, assessments.size());
+    set_exit_code(1);
+  }
+}
+
 void compare_command(const CompareOptions& o) {
+  if (o.faults) {
+    fault_campaign_command(o);
+    return;
+  }
   std::vector<Scenario> scenarios;
   for (const std::string& name : kExperiments) {
     scenarios.push_back(load_scenario_file((fs::path(o.config_dir) / (name + ".yaml")).string()));
@@ -160,6 +233,11 @@ void add_compare_command(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   c->add_option("--plot-script", opts->plot_script, "The matplotlib script that draws the plots");
   c->add_flag("--no-plots", opts->no_plots, "Do not draw plots");
+  c->add_flag("--faults", opts->faults,
+              "Run the fault campaign instead (every scenario in --faults-dir for every "
+              "controller) and write faults.md and faults.json");
+  c->add_option("--faults-dir", opts->faults_dir, "Folder with the fault scenario files")
+      ->check(CLI::ExistingDirectory);
   c->callback([opts]() { compare_command(*opts); });
 }
 

@@ -14,6 +14,7 @@ namespace {
 
 // Independent random streams for the wind and the sensor from the one scenario seed.
 constexpr std::uint64_t kSensorSeedSalt = 0x9E3779B97F4A7C15ull;
+constexpr std::uint64_t kFaultSeedSalt = 0xC2B2AE3D27D4EB4Full;
 
 double tilt_rad(const VehicleState& s) {
   const Vec3 body_z = s.attitude * Vec3::UnitZ();
@@ -54,15 +55,24 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
   initial.attitude = quaternion_from_euler({0.0, 0.0, start.yaw_rad});
   plant.reset(initial);
   plant.set_external_force(scenario.external_force_n);
-  DisturbanceObserver observer(scenario.vehicle, scenario.observer);
-  PositionIntegralAction integral(scenario.vehicle.mass_kg, scenario.integral_action);
+  // The observer shares the controllers' (possibly wrong) model; the plant keeps the true one.
+  const VehicleParams model = model_vehicle(scenario.vehicle, scenario.faults);
+  DisturbanceObserver observer(model, scenario.observer);
+  PositionIntegralAction integral(model.mass_kg, scenario.integral_action);
   const double tick_s = 1.0 / scenario.control_rate_hz;
   OdometrySensor sensor(scenario.sensor, plant.step_s(), scenario.seed ^ kSensorSeedSalt);
+  OdometryFaultInjector odometry_faults(scenario.faults, scenario.seed ^ kFaultSeedSalt);
+  const std::optional<RotorFailure> rotor_failure = scenario.faults.rotor_failure;
+  bool rotor_failed = false;
+  bool rotor_failure_detected = false;
   controller.reset();
 
   VehicleState odometry = plant.state();
   sensor.update(plant.state(), &odometry);
   bool fresh = true;
+  // What the controller gets: the latest message the observer accepted (all finite messages
+  // without an observer), with its age.
+  VehicleState accepted = odometry;
   observer.set_command(AttitudeCommand{0.0, 0.0, 0.0, scenario.vehicle.hover_thrust_n()});
 
   ReferenceHorizon horizon(std::max(controller.horizon_steps(), 0), controller.horizon_dt_s());
@@ -74,8 +84,16 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
   for (long k = 0; k < ticks; ++k) {
     TickRecord rec;
     rec.time_s = plant.time_s();
+    if (rotor_failure && !rotor_failed && rec.time_s >= rotor_failure->time_s - 1e-9) {
+      plant.fail_rotor(rotor_failure->rotor_index, false);
+      rotor_failed = true;
+    }
+    if (rotor_failure && !rotor_failure_detected &&
+        rec.time_s >= rotor_failure->time_s + rotor_failure->detection_delay_s - 1e-9) {
+      plant.fail_rotor(rotor_failure->rotor_index, true);
+      rotor_failure_detected = true;
+    }
     rec.truth = plant.state();
-    rec.estimate = odometry;
     rec.odometry_fresh = fresh;
     rec.wind_mps = plant.wind_velocity();
     if (scenario.reference_preview) {
@@ -86,17 +104,27 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
     }
     rec.reference = horizon.now();
     rec.external_force_true_n = true_disturbance_n(plant, scenario.external_force_n);
-    if (scenario.observer_enabled) {
-      if (fresh) observer.update(odometry);
-      rec.external_force_est_n = observer.external_force_n();
+    if (fresh) {
+      bool ok = is_finite(odometry);
+      if (scenario.observer_enabled) {
+        const ObserverStatus st = observer.update(odometry);
+        ok = st != ObserverStatus::kRejectedNonFinite && st != ObserverStatus::kRejectedOutlier &&
+             st != ObserverStatus::kRejectedOutOfOrder;
+        rec.odometry_outlier = st == ObserverStatus::kRejectedOutlier;
+      }
+      if (ok) accepted = odometry;
+      rec.odometry_rejected = !ok;
     }
+    rec.estimate = accepted;
+    if (scenario.observer_enabled) rec.external_force_est_n = observer.external_force_n();
     if (scenario.integral_action.enabled) {
       rec.external_force_est_n +=
           integral.update(odometry.position_m - rec.reference.position_m, tick_s);
     }
 
     ControllerInput input;
-    input.state = odometry;
+    input.state = accepted;
+    input.state_age_s = rec.time_s - accepted.time_s;
     input.reference = &horizon;
     input.external_force_n = rec.external_force_est_n;
     const auto t0 = std::chrono::steady_clock::now();
@@ -121,7 +149,12 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
     fresh = false;
     for (int i = 0; i < steps_per_tick; ++i) {
       plant.step();
-      if (sensor.update(plant.state(), &odometry)) fresh = true;
+      VehicleState message;
+      if (sensor.update(plant.state(), &message) &&
+          odometry_faults.deliver(plant.time_s(), &message)) {
+        odometry = message;
+        fresh = true;
+      }
     }
 
     const VehicleState now = plant.state();
@@ -132,6 +165,10 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
     } else if (tilt_rad(now) > scenario.safety.max_tilt_rad) {
       std::snprintf(reason, sizeof(reason), "flipped: tilt %.0f deg at t = %.2f s",
                     tilt_rad(now) * 180.0 / kPi, plant.time_s());
+    } else if (scenario.safety.min_altitude_m &&
+               now.position_m.z() < *scenario.safety.min_altitude_m) {
+      std::snprintf(reason, sizeof(reason), "hit the ground (z = %.2f m) at t = %.2f s",
+                    now.position_m.z(), plant.time_s());
     } else {
       const double err =
           (now.position_m - scenario.trajectory->sample(plant.time_s()).position_m).norm();
@@ -172,6 +209,11 @@ RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ti
     sat[i] = r.saturated;
     if (r.status == ControllerStatus::kSolverFailed) ++s.solver_failures;
     if (r.status == ControllerStatus::kInvalidInput) ++s.invalid_inputs;
+    if (r.status == ControllerStatus::kStaleState) ++s.stale_state_ticks;
+    if (r.status == ControllerStatus::kDeadline) ++s.deadline_misses;
+    if (r.status == ControllerStatus::kIterationLimit) ++s.iteration_limits;
+    if (r.odometry_rejected) ++s.odometry_rejected;
+    if (r.odometry_outlier) ++s.odometry_outliers;
   }
   const double t_end = n > 0 ? t.back() : 0.0;
   s.rmse = rmse(t, ex, ey, ez, scenario.metrics_start_s, t_end);

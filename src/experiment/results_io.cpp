@@ -85,6 +85,11 @@ std::string results_json(const RunResult& run, int indent) {
   j["saturation_fraction"] = num(s.saturation_fraction);
   j["solver_failures"] = s.solver_failures;
   j["invalid_inputs"] = s.invalid_inputs;
+  j["stale_state_ticks"] = s.stale_state_ticks;
+  j["deadline_misses"] = s.deadline_misses;
+  j["iteration_limits"] = s.iteration_limits;
+  j["odometry_rejected"] = s.odometry_rejected;
+  j["odometry_outliers"] = s.odometry_outliers;
   j["crashed"] = s.crashed;
   j["crash_reason"] = s.crash_reason;
   j["duration_s"] = num(s.duration_s);

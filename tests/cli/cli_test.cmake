@@ -1,4 +1,5 @@
-# End-to-end checks of the mavmpc command line: run, compare --quick, bench, sysid and the
+# End-to-end checks of the mavmpc command line: run, compare --quick, compare --faults, bench,
+# sysid and the
 # errors for bad input. Invoked by CTest with -DMAVMPC=<binary> -DSOURCE_DIR -DWORK_DIR.
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
@@ -42,6 +43,19 @@ expect_contains("unknown key 'duraton_s'")
 expect_run(2 ${MAVMPC} run --scenario config/scenarios/step_x.yaml --controller mpc
            --out ${WORK_DIR}/x)
 expect_contains("unknown controller 'mpc'")
+
+# compare --faults: the campaign over config/faults for every controller; every run as expected
+# or a documented known issue (exit 0), faults.md and faults.json written.
+expect_run(0 ${MAVMPC} compare --faults --out ${WORK_DIR}/faults)
+expect_contains("table: ")
+expect_file(${WORK_DIR}/faults/faults.md)
+expect_file(${WORK_DIR}/faults/faults.json)
+expect_file(${WORK_DIR}/faults/runs/rotor_loss_hexa/nmpc/log.csv)
+file(READ ${WORK_DIR}/faults/faults.md faults_md)
+string(FIND "${faults_md}" "| rotor_loss_hexa | nmpc |" has_row)
+if(has_row EQUAL -1)
+  message(FATAL_ERROR "faults.md lacks the rotor-loss row:\n${faults_md}")
+endif()
 
 # compare --quick: report, results, logs and plots (or a note that plots were skipped).
 expect_run(0 ${MAVMPC} compare --quick --out ${WORK_DIR}/compare)

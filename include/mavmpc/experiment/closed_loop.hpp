@@ -27,6 +27,9 @@ struct TickRecord {
   SolverInfo info;
   bool saturated = false;
   bool odometry_fresh = true;  ///< a new odometry message arrived for this tick
+  bool odometry_rejected =
+      false;                      ///< it was rejected (observer: non-finite, out of order, outlier)
+  bool odometry_outlier = false;  ///< it was rejected by the observer's outlier gate
 };
 
 /// The figures of one run (the results.json keys of DESIGN.md).
@@ -39,8 +42,13 @@ struct RunSummary {
   /// NaN without an observer.
   RmseResult force_error_n;
   double saturation_fraction = 0.0;
-  int solver_failures = 0;  ///< ticks with kSolverFailed
-  int invalid_inputs = 0;   ///< ticks with kInvalidInput
+  int solver_failures = 0;    ///< ticks with kSolverFailed
+  int invalid_inputs = 0;     ///< ticks with kInvalidInput
+  int stale_state_ticks = 0;  ///< ticks with kStaleState (the watchdog held a safe hover)
+  int deadline_misses = 0;    ///< ticks with kDeadline (the time budget cut the solver short)
+  int iteration_limits = 0;   ///< ticks with kIterationLimit
+  int odometry_rejected = 0;  ///< odometry messages not passed to the controller
+  int odometry_outliers = 0;  ///< of those, rejected by the observer's outlier gate
   bool crashed = false;
   std::string crash_reason;  ///< empty unless crashed
   double duration_s = 0.0;   ///< simulated time actually flown [s]
@@ -57,8 +65,10 @@ struct RunResult {
 };
 
 /// Runs the scenario with the given controller from the trajectory's start point (at rest, in
-/// hover). Never throws once the scenario is valid; a vehicle that leaves the safety limits or
-/// produces a non-finite state ends the run with crashed = true.
+/// hover), with the scenario's faults injected. The controller gets the latest odometry message
+/// the observer accepted (every finite one without an observer) and its age
+/// (ControllerInput::state_age_s). Never throws once the scenario is valid; a vehicle that leaves
+/// the safety limits or produces a non-finite state ends the run with crashed = true.
 RunResult run_closed_loop(const Scenario& scenario, Controller& controller);
 
 /// Recomputes the summary from the ticks (used by run_closed_loop; exposed for tests).

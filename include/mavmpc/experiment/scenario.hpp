@@ -10,7 +10,9 @@
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/control/nmpc.hpp"
 #include "mavmpc/control/pid_controller.hpp"
+#include "mavmpc/control/stale_state_watchdog.hpp"
 #include "mavmpc/estimation/disturbance_observer.hpp"
+#include "mavmpc/experiment/faults.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
 #include "mavmpc/sim/sim_settings.hpp"
@@ -23,6 +25,9 @@ namespace mavmpc {
 struct SafetyLimits {
   double max_position_error_m = 10.0;  ///< distance from the reference [m]
   double max_tilt_rad = 1.4;           ///< angle of body z from world z [rad] (80 deg: flipped)
+  /// Optional ground: the vehicle crashes below this height [m] (`safety.min_altitude_m`); unset,
+  /// the simulated world has no ground.
+  std::optional<double> min_altitude_m;
 
   void validate(const std::string& where) const;
 };
@@ -65,6 +70,12 @@ struct Scenario {
   IntegralActionSettings integral_action;  ///< optional, off by default
   /// A constant force applied directly to the plant, world frame [N] (`disturbance: force_n`).
   Vec3 external_force_n = Vec3::Zero();
+  /// Every controller runs behind a stale-state watchdog (`controller.stale_state_timeout_s`).
+  /// The per-tick time budget is `controller.deadline_us` (in lmpc and nmpc settings).
+  StaleStateWatchdogSettings watchdog;
+  /// Injected faults (`faults:`); the sensor latency and jitter, the fault gusts and the
+  /// reference jump are already folded into sensor, wind and trajectory when the file is loaded.
+  FaultSettings faults;
 
   /// Throws ConfigError naming the field, value and rule.
   void validate() const;

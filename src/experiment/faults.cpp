@@ -1,0 +1,145 @@
+#include "mavmpc/experiment/faults.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mavmpc/core/config_error.hpp"
+
+namespace mavmpc {
+namespace {
+
+// The base reference, shifted by a constant offset from the jump time on.
+class JumpTrajectory final : public Trajectory {
+ public:
+  JumpTrajectory(std::shared_ptr<const Trajectory> base, const ReferenceJump& jump)
+      : base_(std::move(base)), jump_(jump) {}
+  ReferencePoint sample(double t) const override {
+    ReferencePoint p = base_->sample(t);
+    if (t >= jump_.time_s) p.position_m += jump_.offset_m;
+    p.time_s = t;
+    return p;
+  }
+  double duration_s() const override { return base_->duration_s(); }
+
+ private:
+  std::shared_ptr<const Trajectory> base_;
+  ReferenceJump jump_;
+};
+
+}  // namespace
+
+const char* to_string(FaultOutcome o) {
+  switch (o) {
+    case FaultOutcome::kSurvived:
+      return "survived";
+    case FaultOutcome::kDegraded:
+      return "degraded";
+    case FaultOutcome::kCrashed:
+      return "crashed";
+  }
+  return "unknown";
+}
+
+bool FaultSettings::any() const {
+  return drop_probability > 0.0 || !gaps.empty() || extra_latency_s > 0.0 ||
+         latency_jitter_s > 0.0 || !outliers.empty() || model_mass_scale != 1.0 ||
+         model_time_constant_scale != 1.0 || model_gain_scale != 1.0 || rotor_failure ||
+         reference_jump || last_gust_end_s > 0.0;
+}
+
+double FaultSettings::recovery_from_s() const {
+  if (assessment.recovery_from_s) return *assessment.recovery_from_s;
+  double t = last_gust_end_s;
+  for (const OdometryGap& g : gaps) t = std::max(t, g.start_s + g.duration_s);
+  for (const OdometryOutlier& o : outliers) t = std::max(t, o.time_s);
+  if (rotor_failure) t = std::max(t, rotor_failure->time_s);
+  if (reference_jump) t = std::max(t, reference_jump->time_s);
+  return t;
+}
+
+void FaultSettings::validate(const std::string& where, int rotor_count) const {
+  const std::string w = where + ": faults";
+  require_in_range(w, "odometry.drop_probability", drop_probability, {0.0, 1.0, true, false});
+  for (std::size_t i = 0; i < gaps.size(); ++i) {
+    const std::string k = "odometry.gaps[" + std::to_string(i) + "].";
+    require_in_range(w, k + "start_s", gaps[i].start_s, Range::non_negative());
+    require_in_range(w, k + "duration_s", gaps[i].duration_s, Range::open_closed(0.0, 1e4));
+  }
+  require_in_range(w, "odometry.extra_latency_s", extra_latency_s, Range::closed(0.0, 1.0));
+  require_in_range(w, "odometry.latency_jitter_s", latency_jitter_s, Range::closed(0.0, 1.0));
+  for (std::size_t i = 0; i < outliers.size(); ++i) {
+    const std::string k = "odometry.outliers[" + std::to_string(i) + "].";
+    require_in_range(w, k + "time_s", outliers[i].time_s, Range::non_negative());
+    for (int a = 0; a < 3; ++a) {
+      require_in_range(w, k + "offset_m", outliers[i].offset_m(a), Range::closed(-1e3, 1e3));
+    }
+  }
+  require_in_range(w, "model.mass_scale", model_mass_scale, Range::closed(0.5, 2.0));
+  require_in_range(w, "model.time_constant_scale", model_time_constant_scale,
+                   Range::closed(0.5, 2.0));
+  require_in_range(w, "model.gain_scale", model_gain_scale, Range::closed(0.5, 2.0));
+  if (rotor_failure) {
+    require_in_range(w, "rotor_failure.time_s", rotor_failure->time_s, Range::non_negative());
+    require_in_range(w, "rotor_failure.rotor", rotor_failure->rotor_index,
+                     Range::closed(0, rotor_count - 1));
+    require_in_range(w, "rotor_failure.detection_delay_s", rotor_failure->detection_delay_s,
+                     Range::closed(0.0, 10.0));
+  }
+  if (reference_jump) {
+    require_in_range(w, "reference_jump.time_s", reference_jump->time_s, Range::non_negative());
+    for (int a = 0; a < 3; ++a) {
+      require_in_range(w, "reference_jump.offset_m", reference_jump->offset_m(a),
+                       Range::closed(-1e3, 1e3));
+    }
+  }
+  require_in_range(w, "assessment.max_error_m", assessment.max_error_m, Range::positive());
+  require_in_range(w, "assessment.recovery_band_m", assessment.recovery_band_m, Range::positive());
+  if (assessment.recovery_from_s) {
+    require_in_range(w, "assessment.recovery_from_s", *assessment.recovery_from_s,
+                     Range::non_negative());
+  }
+  if (expected_outcomes.empty()) throw ConfigError(w + ": 'expect.outcomes' must not be empty");
+}
+
+VehicleParams model_vehicle(const VehicleParams& plant, const FaultSettings& faults) {
+  VehicleParams v = plant;
+  v.mass_kg *= faults.model_mass_scale;
+  v.attitude_model.roll_time_constant_s *= faults.model_time_constant_scale;
+  v.attitude_model.pitch_time_constant_s *= faults.model_time_constant_scale;
+  v.attitude_model.roll_gain *= faults.model_gain_scale;
+  v.attitude_model.pitch_gain *= faults.model_gain_scale;
+  return v;
+}
+
+std::shared_ptr<const Trajectory> with_reference_fault(std::shared_ptr<const Trajectory> base,
+                                                       const FaultSettings& faults) {
+  if (!faults.reference_jump || !base) return base;
+  return std::make_shared<JumpTrajectory>(std::move(base), *faults.reference_jump);
+}
+
+OdometryFaultInjector::OdometryFaultInjector(const FaultSettings& faults, std::uint64_t seed)
+    : faults_(faults), outlier_done_(faults.outliers.size(), false), rng_(seed) {}
+
+bool OdometryFaultInjector::deliver(double now_s, VehicleState* message) {
+  for (const OdometryGap& g : faults_.gaps) {
+    if (now_s >= g.start_s && now_s < g.start_s + g.duration_s) {
+      ++dropped_;
+      return false;
+    }
+  }
+  // Draw only when asked, so a scenario without random drops keeps its random streams.
+  if (faults_.drop_probability > 0.0 && uniform_(rng_) < faults_.drop_probability) {
+    ++dropped_;
+    return false;
+  }
+  for (std::size_t i = 0; i < faults_.outliers.size(); ++i) {
+    if (!outlier_done_[i] && now_s >= faults_.outliers[i].time_s) {
+      message->position_m += faults_.outliers[i].offset_m;
+      outlier_done_[i] = true;
+      ++outliers_injected_;
+    }
+  }
+  return true;
+}
+
+}  // namespace mavmpc

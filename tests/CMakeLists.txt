@@ -4,8 +4,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 include(GoogleTest)
 
-# Shared test helpers (the allocation counter interposes malloc only in programs that use it).
-add_library(mavmpc_test_support STATIC support/allocation_counter.cpp)
+# Shared test helpers (the allocation and I/O counters interpose malloc and the C library's I/O
+# functions only in programs that use them).
+add_library(mavmpc_test_support STATIC support/allocation_counter.cpp support/io_counter.cpp)
 target_include_directories(mavmpc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(mavmpc_test_support PRIVATE ${MAVMPC_WARNINGS})
 

@@ -121,106 +121,81 @@ TEST(Faults, InjectorDropsInGapsAndOffsetsOneMessagePerOutlier) {
 
 // Every shipped fault scenario for every controller: the program never fails, every command of
 // every tick is finite and inside the limits, and each run ends as its scenario file expects (or
-// as a documented known issue).
-class FaultCampaign : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    std::vector<std::string> files;
-    for (const auto& e : std::filesystem::directory_iterator(kFaults)) {
-      if (e.path().extension() == ".yaml") files.push_back(e.path().string());
-    }
-    std::sort(files.begin(), files.end());
-    for (const std::string& f : files) scenarios_.push_back(load_scenario_file(f));
-    jobs_ = comparison_jobs(scenarios_.size(), controller_names(), 1);
-    runs_ = run_comparison(scenarios_, jobs_, 2);
-    for (std::size_t i = 0; i < runs_.size(); ++i) {
-      assessments_.push_back(assess_fault_run(scenarios_[jobs_[i].scenario_index], runs_[i]));
-    }
+// as a documented known issue). One test, so CTest runs the campaign (about 5 s) once.
+TEST(FaultCampaign, EveryFaultForEveryController) {
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(kFaults)) {
+    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
   }
-  static const FaultRunAssessment& find(const std::string& scenario, const std::string& c) {
-    for (const FaultRunAssessment& a : assessments_) {
-      if (a.scenario == scenario && a.controller == c) return a;
-    }
-    throw std::runtime_error("no run " + scenario + "/" + c);
+  std::sort(files.begin(), files.end());
+  std::vector<Scenario> scenarios;
+  for (const std::string& f : files) scenarios.push_back(load_scenario_file(f));
+  const std::vector<ComparisonJob> jobs = comparison_jobs(scenarios.size(), controller_names(), 1);
+  const std::vector<RunResult> runs = run_comparison(scenarios, jobs, 2);
+  std::vector<FaultRunAssessment> assessments;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    assessments.push_back(assess_fault_run(scenarios[jobs[i].scenario_index], runs[i]));
   }
-  static const RunResult& run(const std::string& scenario, const std::string& c) {
-    for (const RunResult& r : runs_) {
+  auto run = [&runs](const std::string& scenario, const std::string& c) -> const RunResult& {
+    for (const RunResult& r : runs) {
       if (r.scenario == scenario && r.controller == c) return r;
     }
     throw std::runtime_error("no run " + scenario + "/" + c);
+  };
+  auto find = [&](const std::string& scenario, const std::string& c) {
+    const RunResult* p = &run(scenario, c);
+    return assessments[static_cast<std::size_t>(p - runs.data())];
+  };
+
+  // One scenario per fault of the issue.
+  EXPECT_GE(scenarios.size(), 13u);
+  ASSERT_EQ(runs.size(), 3 * scenarios.size());
+
+  // Every command of every run finite and inside the limits; every run as expected.
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    SCOPED_TRACE(runs[i].scenario + "/" + runs[i].controller);
+    test::expect_commands_within_limits(runs[i], scenarios[jobs[i].scenario_index].vehicle);
+    EXPECT_FALSE(runs[i].ticks.empty());
+    const FaultRunAssessment& a = assessments[i];
+    EXPECT_TRUE(a.as_expected || a.known_issue) << to_string(a.outcome) << ": " << a.note;
   }
-  static inline std::vector<Scenario> scenarios_;
-  static inline std::vector<ComparisonJob> jobs_;
-  static inline std::vector<RunResult> runs_;
-  static inline std::vector<FaultRunAssessment> assessments_;
-};
 
-TEST_F(FaultCampaign, ShipsOneScenarioPerFault) {
-  EXPECT_GE(scenarios_.size(), 13u);
-  EXPECT_EQ(runs_.size(), 3 * scenarios_.size());
-}
-
-TEST_F(FaultCampaign, EveryCommandOfEveryRunIsFiniteAndInsideTheLimits) {
-  for (std::size_t i = 0; i < runs_.size(); ++i) {
-    SCOPED_TRACE(runs_[i].scenario + "/" + runs_[i].controller);
-    test::expect_commands_within_limits(runs_[i], scenarios_[jobs_[i].scenario_index].vehicle);
-    EXPECT_FALSE(runs_[i].ticks.empty());
-  }
-}
-
-TEST_F(FaultCampaign, EveryRunEndsAsItsScenarioExpects) {
-  for (const FaultRunAssessment& a : assessments_) {
-    EXPECT_TRUE(a.as_expected || a.known_issue)
-        << a.scenario << "/" << a.controller << ": " << to_string(a.outcome) << ": " << a.note;
-  }
-}
-
-TEST_F(FaultCampaign, HexacopterNeverCrashesOnRotorLoss) {
   for (const std::string& c : controller_names()) {
-    EXPECT_NE(find("rotor_loss_hexa", c).outcome, FaultOutcome::kCrashed) << c;
-  }
-}
+    SCOPED_TRACE(c);
+    // A hexacopter survives the loss of a rotor.
+    EXPECT_NE(find("rotor_loss_hexa", c).outcome, FaultOutcome::kCrashed);
 
-TEST_F(FaultCampaign, GapTriggersTheWatchdogWhichThenLetsGo) {
-  for (const std::string& c : controller_names()) {
-    const RunResult& r = run("odometry_gap_0p5s", c);
-    // Stale from 0.2 s into the gap to its end (plus the tick the data needs to arrive).
-    EXPECT_GE(r.summary.stale_state_ticks, 28) << c;
-    EXPECT_LE(r.summary.stale_state_ticks, 33) << c;
+    // The 0.5 s gap: stale from 0.2 s into it to its end, then the controller runs again.
+    const RunResult& gap = run("odometry_gap_0p5s", c);
+    EXPECT_GE(gap.summary.stale_state_ticks, 28);
+    EXPECT_LE(gap.summary.stale_state_ticks, 33);
     bool after_gap_ok = false;
-    for (const TickRecord& t : r.ticks) {
+    for (const TickRecord& t : gap.ticks) {
       if (t.time_s > 5.0 && t.time_s < 5.18) {
-        EXPECT_NE(t.status, ControllerStatus::kStaleState);
+        EXPECT_NE(t.status, ControllerStatus::kStaleState) << t.time_s;
       }
       if (t.time_s > 5.25 && t.time_s < 5.45) {
-        EXPECT_EQ(t.status, ControllerStatus::kStaleState) << c << " " << t.time_s;
+        EXPECT_EQ(t.status, ControllerStatus::kStaleState) << t.time_s;
       }
-      if (t.time_s > 5.6 && t.status == ControllerStatus::kOk) after_gap_ok = true;
       if (t.time_s > 5.6) {
-        EXPECT_NE(t.status, ControllerStatus::kStaleState) << c << t.time_s;
+        EXPECT_NE(t.status, ControllerStatus::kStaleState) << t.time_s;
+        after_gap_ok = after_gap_ok || t.status == ControllerStatus::kOk;
       }
     }
-    EXPECT_TRUE(after_gap_ok) << c;
-    EXPECT_TRUE(std::isfinite(find("odometry_gap_0p5s", c).recovery_time_s)) << c;
-  }
-}
+    EXPECT_TRUE(after_gap_ok);
+    EXPECT_TRUE(std::isfinite(find("odometry_gap_0p5s", c).recovery_time_s));
 
-TEST_F(FaultCampaign, OutlierIsRejectedAndNeverReachesTheController) {
-  for (const std::string& c : controller_names()) {
-    const RunResult& r = run("odometry_outlier_1m", c);
-    EXPECT_EQ(r.summary.odometry_outliers, 1) << c;
-    for (const TickRecord& t : r.ticks) {
-      EXPECT_LT((t.estimate.position_m - t.truth.position_m).norm(), 0.05) << c << t.time_s;
+    // The outlier is rejected and never reaches the controller.
+    const RunResult& outlier = run("odometry_outlier_1m", c);
+    EXPECT_EQ(outlier.summary.odometry_outliers, 1);
+    for (const TickRecord& t : outlier.ticks) {
+      EXPECT_LT((t.estimate.position_m - t.truth.position_m).norm(), 0.05) << t.time_s;
     }
-  }
-}
 
-TEST_F(FaultCampaign, TrajectoryEndHoldsTheFinalPoint) {
-  for (const std::string& c : controller_names()) {
-    const RunResult& r = run("trajectory_end", c);
-    const TickRecord& last = r.ticks.back();
-    EXPECT_EQ(last.reference.velocity_mps, Vec3::Zero());
-    EXPECT_LT((last.truth.position_m - Vec3(5, 0, 2)).norm(), 0.05) << c;
+    // After the trajectory's end the final point is held.
+    const RunResult& end = run("trajectory_end", c);
+    EXPECT_EQ(end.ticks.back().reference.velocity_mps, Vec3::Zero());
+    EXPECT_LT((end.ticks.back().truth.position_m - Vec3(5, 0, 2)).norm(), 0.05);
   }
 }
 

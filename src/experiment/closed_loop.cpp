@@ -119,7 +119,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
     if (scenario.observer_enabled) rec.external_force_est_n = observer.external_force_n();
     if (scenario.integral_action.enabled) {
       rec.external_force_est_n +=
-          integral.update(odometry.position_m - rec.reference.position_m, tick_s);
+          integral.update(accepted.position_m - rec.reference.position_m, tick_s);
     }
 
     ControllerInput input;

@@ -1,5 +1,5 @@
 # Fault campaign (docs/faults.md): the set point jumps 20 m.
-description: "The hover set point jumps 20 m in x at t = 3 s, unannounced (no preview). Expected: degrades gracefully: the commands saturate at their limits (never beyond), the vehicle flies over without flipping and settles at the new point."
+description: "The hover set point jumps 20 m in x at t = 3 s, unannounced (no preview). Expected: the reference governor hands the controllers a set point at most 3 m ahead (status reference_limited), so tilt and thrust do not saturate together and the vehicle keeps its altitude; it flies over and settles at the new point."
 vehicle: ../vehicles/neo.yaml
 duration_s: 16
 seed: 1
@@ -18,11 +18,5 @@ faults:
     max_error_m: 20.5   # the jump itself, plus at most 0.5 m of transient beyond it
     recovery_band_m: 0.2
   expect:
-    outcomes: [survived, degraded]
-    known_issues:
-      - controller: lmpc
-        outcome: crashed
-        note: "no vertical priority: pitch saturates at 45 deg with the thrust at its limit (1.2 x hover on the NEO), the tilted thrust cannot carry the weight and the vehicle sinks 2 m into the ground; the linear model does not see the loss of lift"
-      - controller: nmpc
-        outcome: crashed
-        note: "same altitude loss, faster; the RTI's roll command also jumps between its bounds every tick while saturated"
+    outcomes: [survived]
+    events: [reference_limited]

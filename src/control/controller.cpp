@@ -16,6 +16,8 @@ const char* to_string(ControllerStatus s) {
       return "stale_state";
     case ControllerStatus::kDeadline:
       return "deadline";
+    case ControllerStatus::kReferenceLimited:
+      return "reference_limited";
   }
   return "unknown";
 }

@@ -212,6 +212,7 @@ RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ti
     if (r.status == ControllerStatus::kStaleState) ++s.stale_state_ticks;
     if (r.status == ControllerStatus::kDeadline) ++s.deadline_misses;
     if (r.status == ControllerStatus::kIterationLimit) ++s.iteration_limits;
+    if (r.status == ControllerStatus::kReferenceLimited) ++s.reference_limited_ticks;
     if (r.odometry_rejected) ++s.odometry_rejected;
     if (r.odometry_outlier) ++s.odometry_outliers;
   }

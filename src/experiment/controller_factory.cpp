@@ -3,6 +3,7 @@
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/control/nmpc.hpp"
 #include "mavmpc/control/pid_controller.hpp"
+#include "mavmpc/control/reference_governor.hpp"
 #include "mavmpc/control/stale_state_watchdog.hpp"
 #include "mavmpc/core/config_error.hpp"
 
@@ -23,9 +24,10 @@ std::unique_ptr<Controller> make_bare_controller(const std::string& name,
 }
 
 std::unique_ptr<Controller> make_controller(const std::string& name, const Scenario& scenario) {
-  return std::make_unique<StaleStateWatchdog>(make_bare_controller(name, scenario),
-                                              model_vehicle(scenario.vehicle, scenario.faults),
-                                              scenario.watchdog);
+  const VehicleParams model = model_vehicle(scenario.vehicle, scenario.faults);
+  auto governed = std::make_unique<ReferenceGovernor>(make_bare_controller(name, scenario), model,
+                                                      scenario.reference_governor);
+  return std::make_unique<StaleStateWatchdog>(std::move(governed), model, scenario.watchdog);
 }
 
 }  // namespace mavmpc

@@ -40,10 +40,13 @@ FaultRunAssessment assess_fault_run(const Scenario& scenario, const RunResult& r
   a.recovery_from_s = f.recovery_from_s();
 
   const RunSummary& s = run.summary;
-  const std::pair<const char*, int> counts[] = {
-      {"stale_state", s.stale_state_ticks},    {"deadline", s.deadline_misses},
-      {"invalid_input", s.invalid_inputs},     {"solver_failed", s.solver_failures},
-      {"iteration_limit", s.iteration_limits}, {"odometry_outlier", s.odometry_outliers}};
+  const std::pair<const char*, int> counts[] = {{"stale_state", s.stale_state_ticks},
+                                                {"deadline", s.deadline_misses},
+                                                {"invalid_input", s.invalid_inputs},
+                                                {"solver_failed", s.solver_failures},
+                                                {"iteration_limit", s.iteration_limits},
+                                                {"odometry_outlier", s.odometry_outliers},
+                                                {"reference_limited", s.reference_limited_ticks}};
   for (const auto& c : counts) {
     if (c.second > 0) a.events[c.first] = c.second;
   }

@@ -88,6 +88,7 @@ std::string results_json(const RunResult& run, int indent) {
   j["stale_state_ticks"] = s.stale_state_ticks;
   j["deadline_misses"] = s.deadline_misses;
   j["iteration_limits"] = s.iteration_limits;
+  j["reference_limited_ticks"] = s.reference_limited_ticks;
   j["odometry_rejected"] = s.odometry_rejected;
   j["odometry_outliers"] = s.odometry_outliers;
   j["crashed"] = s.crashed;

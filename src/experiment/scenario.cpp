@@ -31,6 +31,7 @@ void Scenario::validate() const {
   observer.validate(source + ": observer");
   integral_action.validate(source + ": observer.integral");
   watchdog.validate(source + ": controller");
+  reference_governor.validate(source + ": controller.reference_governor");
   faults.validate(source, static_cast<int>(vehicle.rotors.size()));
   require_in_range(source, "duration_s", duration_s, Range::positive());
   require_in_range(source, "control_rate_hz", control_rate_hz, Range::closed(1.0, sim.rate_hz));
@@ -250,9 +251,9 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
     }
     if (em.has("events")) {
       const YAML::Node list = em.raw("events");
-      const std::vector<std::string> allowed = {"stale_state",     "deadline",
-                                                "invalid_input",   "solver_failed",
-                                                "iteration_limit", "odometry_outlier"};
+      const std::vector<std::string> allowed = {
+          "stale_state",     "deadline",         "invalid_input",    "solver_failed",
+          "iteration_limit", "odometry_outlier", "reference_limited"};
       if (!list.IsSequence()) em.fail("events", "must be a list");
       for (const YAML::Node& n : list) {
         const std::string e = n.IsScalar() ? n.Scalar() : "";
@@ -341,6 +342,16 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
     }
     s.watchdog.timeout_s =
         cm.number_or("stale_state_timeout_s", s.watchdog.timeout_s, Range::open_closed(0.0, 10.0));
+    if (cm.has("reference_governor")) {
+      const detail::YamlMap gm = cm.map("reference_governor");
+      ReferenceGovernorSettings& g = s.reference_governor;
+      g.enabled = gm.boolean_or("enabled", g.enabled);
+      g.max_position_error_m = gm.number_or("max_position_error_m", g.max_position_error_m,
+                                            Range::open_closed(0.0, 1000.0));
+      g.infeasible_thrust_ratio = gm.number_or("infeasible_thrust_ratio", g.infeasible_thrust_ratio,
+                                               Range::closed(1.0, 100.0));
+      gm.finish();
+    }
     cm.finish();
   }
   m.finish();

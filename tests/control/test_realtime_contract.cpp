@@ -14,6 +14,7 @@
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/control/nmpc.hpp"
 #include "mavmpc/control/pid_controller.hpp"
+#include "mavmpc/control/reference_governor.hpp"
 #include "mavmpc/control/stale_state_watchdog.hpp"
 #include "mavmpc/estimation/disturbance_observer.hpp"
 #include "support/allocation_counter.hpp"
@@ -34,6 +35,8 @@ static_assert(
     noexcept(std::declval<NonlinearMpc&>().update(std::declval<const ControllerInput&>())));
 static_assert(
     noexcept(std::declval<StaleStateWatchdog&>().update(std::declval<const ControllerInput&>())));
+static_assert(
+    noexcept(std::declval<ReferenceGovernor&>().update(std::declval<const ControllerInput&>())));
 static_assert(
     noexcept(std::declval<DisturbanceObserver&>().update(std::declval<const VehicleState&>())));
 static_assert(noexcept(
@@ -170,6 +173,16 @@ TEST_P(RealtimeContract, BareController) {
 TEST_P(RealtimeContract, BehindTheWatchdog) {
   const VehicleParams v = lmpc_test::test_vehicle();
   StaleStateWatchdog w(make(GetParam(), v), v, StaleStateWatchdogSettings{});
+  expect_realtime_contract(w, v);
+}
+
+// As make_controller builds them: the watchdog around the reference governor around the
+// controller (the 1000 m reference of the sequence makes the governor act).
+TEST_P(RealtimeContract, BehindTheGovernorAndTheWatchdog) {
+  const VehicleParams v = lmpc_test::test_vehicle();
+  StaleStateWatchdog w(
+      std::make_unique<ReferenceGovernor>(make(GetParam(), v), v, ReferenceGovernorSettings{}), v,
+      StaleStateWatchdogSettings{});
   expect_realtime_contract(w, v);
 }
 

@@ -2,6 +2,7 @@
 // config/faults/ with its expected outcome for every controller.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -94,6 +95,21 @@ TEST(Faults, SectionIsStrict) {
   EXPECT_NE(error_of("controller: {deadline_us: -1}").find("deadline_us"), std::string::npos);
   EXPECT_NE(error_of("controller: {stale_state_timeout_s: 0}").find("stale_state_timeout_s"),
             std::string::npos);
+  EXPECT_NE(error_of("controller: {reference_governor: {max_position_error_m: 0}}")
+                .find("max_position_error_m"),
+            std::string::npos);
+  EXPECT_NE(error_of("controller: {reference_governor: {infeasible_thrust_ratio: 0.9}}")
+                .find("infeasible_thrust_ratio"),
+            std::string::npos);
+  EXPECT_NE(error_of("controller: {reference_governor: {max_error: 2}}").find("max_error"),
+            std::string::npos);
+  const Scenario g = parse(
+      "controller: {reference_governor: {enabled: false, max_position_error_m: 5, "
+      "infeasible_thrust_ratio: 2}}");
+  EXPECT_FALSE(g.reference_governor.enabled);
+  EXPECT_EQ(g.reference_governor.max_position_error_m, 5.0);
+  EXPECT_EQ(g.reference_governor.infeasible_thrust_ratio, 2.0);
+  EXPECT_TRUE(parse("").reference_governor.enabled);
 }
 
 TEST(Faults, InjectorDropsInGapsAndOffsetsOneMessagePerOutlier) {
@@ -190,6 +206,25 @@ TEST(FaultCampaign, EveryFaultForEveryController) {
     EXPECT_EQ(outlier.summary.odometry_outliers, 1);
     for (const TickRecord& t : outlier.ticks) {
       EXPECT_LT((t.estimate.position_m - t.truth.position_m).norm(), 0.05) << t.time_s;
+    }
+
+    // The 20 m jump: the governor limits the set point, the vehicle keeps its altitude (2 m)
+    // and arrives; the infeasible circle: detected, the position where it was seen is held.
+    const RunResult& jump = run("reference_jump_20m", c);
+    EXPECT_EQ(find("reference_jump_20m", c).outcome, FaultOutcome::kSurvived);
+    EXPECT_GT(jump.summary.reference_limited_ticks, 100);
+    double lowest = 1e9;
+    for (const TickRecord& t : jump.ticks) lowest = std::min(lowest, t.truth.position_m.z());
+    EXPECT_GT(lowest, 1.5);
+    EXPECT_LT((jump.ticks.back().truth.position_m - Vec3(20, 0, 2)).norm(), 0.2);
+    const RunResult& circle = run("reference_infeasible", c);
+    EXPECT_FALSE(find("reference_infeasible", c).known_issue);
+    EXPECT_GT(circle.summary.reference_limited_ticks, 900);
+    const auto held = std::find_if(circle.ticks.begin(), circle.ticks.end(),
+                                   [](const TickRecord& t) { return t.time_s >= 1.0; });
+    ASSERT_NE(held, circle.ticks.end());
+    for (auto t = held; t != circle.ticks.end(); ++t) {
+      EXPECT_LT((t->truth.position_m - held->truth.position_m).norm(), 0.5) << t->time_s;
     }
 
     // After the trajectory's end the final point is held.

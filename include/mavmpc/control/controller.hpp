@@ -16,6 +16,8 @@ enum class ControllerStatus {
   kInvalidInput,    ///< NaN/inf in the state, reference or force; a safe command was produced
   kStaleState,      ///< no valid state recently; safe hover command
   kDeadline,        ///< the per-tick time budget ran out; the best command so far was used
+  /// the reference was out of reach and a governed one was tracked (ReferenceGovernor)
+  kReferenceLimited,
 };
 const char* to_string(ControllerStatus s);
 

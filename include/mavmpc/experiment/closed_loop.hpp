@@ -42,13 +42,14 @@ struct RunSummary {
   /// NaN without an observer.
   RmseResult force_error_n;
   double saturation_fraction = 0.0;
-  int solver_failures = 0;    ///< ticks with kSolverFailed
-  int invalid_inputs = 0;     ///< ticks with kInvalidInput
-  int stale_state_ticks = 0;  ///< ticks with kStaleState (the watchdog held a safe hover)
-  int deadline_misses = 0;    ///< ticks with kDeadline (the time budget cut the solver short)
-  int iteration_limits = 0;   ///< ticks with kIterationLimit
-  int odometry_rejected = 0;  ///< odometry messages not passed to the controller
-  int odometry_outliers = 0;  ///< of those, rejected by the observer's outlier gate
+  int solver_failures = 0;          ///< ticks with kSolverFailed
+  int invalid_inputs = 0;           ///< ticks with kInvalidInput
+  int stale_state_ticks = 0;        ///< ticks with kStaleState (the watchdog held a safe hover)
+  int deadline_misses = 0;          ///< ticks with kDeadline (the time budget cut the solver short)
+  int iteration_limits = 0;         ///< ticks with kIterationLimit
+  int reference_limited_ticks = 0;  ///< ticks with kReferenceLimited (the governor acted)
+  int odometry_rejected = 0;        ///< odometry messages not passed to the controller
+  int odometry_outliers = 0;        ///< of those, rejected by the observer's outlier gate
   bool crashed = false;
   std::string crash_reason;  ///< empty unless crashed
   double duration_s = 0.0;   ///< simulated time actually flown [s]

@@ -10,6 +10,7 @@
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/control/nmpc.hpp"
 #include "mavmpc/control/pid_controller.hpp"
+#include "mavmpc/control/reference_governor.hpp"
 #include "mavmpc/control/stale_state_watchdog.hpp"
 #include "mavmpc/estimation/disturbance_observer.hpp"
 #include "mavmpc/experiment/faults.hpp"
@@ -73,6 +74,8 @@ struct Scenario {
   /// Every controller runs behind a stale-state watchdog (`controller.stale_state_timeout_s`).
   /// The per-tick time budget is `controller.deadline_us` (in lmpc and nmpc settings).
   StaleStateWatchdogSettings watchdog;
+  /// Every controller sees the reference through a governor (`controller.reference_governor`).
+  ReferenceGovernorSettings reference_governor;
   /// Injected faults (`faults:`); the sensor latency and jitter, the fault gusts and the
   /// reference jump are already folded into sensor, wind and trajectory when the file is loaded.
   FaultSettings faults;

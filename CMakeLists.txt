@@ -14,6 +14,7 @@ option(MAVMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MAVMPC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MAVMPC_BUILD_APPS "Build the mavmpc command-line program" ON)
 option(MAVMPC_WERROR "Treat compiler warnings as errors" OFF)
+option(MAVMPC_FUZZ "Build the libFuzzer targets of the file loaders (clang only; see fuzz/)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -37,6 +38,11 @@ set_target_properties(mavmpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(MAVMPC_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+
+# The fuzz entry (fuzz/fuzz_entry.cpp) is shared by the libFuzzer targets and the regression test.
+if(MAVMPC_BUILD_TESTS OR MAVMPC_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(MAVMPC_BUILD_TESTS)

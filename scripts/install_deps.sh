@@ -13,6 +13,8 @@ packages=(
   libgtest-dev libgmock-dev   # tests
   libbenchmark-dev       # benchmarks
   coinor-libipopt-dev    # test-only oracle for the optimal-control problems
+  clang libclang-rt-14-dev  # fuzzers (scripts/fuzz.sh): clang 14 with libFuzzer, ASan and UBSan
+  llvm                   # llvm-symbolizer: file and line in sanitizer reports
   python3 python3-matplotlib  # plots (optional at run time; the report says when skipped)
 )
 

@@ -1,0 +1,163 @@
+#include "fuzz_entry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <sstream>
+#include <typeinfo>
+
+#include "mavmpc/core/config_error.hpp"
+#include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/model/vehicle_params.hpp"
+#include "mavmpc/sysid/attitude_log.hpp"
+#include "mavmpc/trajectory/csv_trajectory.hpp"
+
+namespace mavmpc::fuzz {
+namespace {
+
+bool finite(const Vec3& v) { return v.allFinite(); }
+
+// Empty if every field of the reference is finite, else which one is not.
+std::string check_reference(const ReferencePoint& r, double t) {
+  std::ostringstream why;
+  if (!finite(r.position_m)) why << "position";
+  if (!finite(r.velocity_mps)) why << " velocity";
+  if (!finite(r.acceleration_mps2)) why << " acceleration";
+  if (!std::isfinite(r.yaw_rad)) why << " yaw";
+  if (!std::isfinite(r.yaw_rate_radps)) why << " yaw_rate";
+  if (why.str().empty()) return "";
+  return "the loaded trajectory samples to a non-finite " + why.str() +
+         " at t = " + format_number(t);
+}
+
+// Samples the trajectory at its start, its end and a fixed number of times in between (and
+// beyond its end); every sample must be finite. Bounded work whatever the trajectory.
+std::string check_trajectory(const Trajectory& traj, double t_first, double t_last) {
+  if (!std::isfinite(t_first)) return "trajectory start time is not finite";
+  if (!(t_last >= t_first)) return "trajectory ends before it starts";
+  constexpr int kSamples = 64;
+  for (int k = -1; k <= kSamples + 1; ++k) {
+    const double t = t_first + (t_last - t_first) * (static_cast<double>(k) / kSamples);
+    if (!std::isfinite(t)) continue;  // an endless trajectory: t_last is infinite
+    const std::string p = check_reference(traj.sample(t), t);
+    if (!p.empty()) return p;
+  }
+  return "";
+}
+
+std::string check_vehicle(const VehicleParams& v) {
+  try {
+    v.validate("reloaded vehicle");
+  } catch (const ConfigError& e) {
+    return std::string("the loaded vehicle does not pass its own validation: ") + e.what();
+  }
+  if (!std::isfinite(v.hover_thrust_n()) || !std::isfinite(v.max_rotor_thrust_n())) {
+    return "the loaded vehicle has a non-finite hover or rotor thrust";
+  }
+  if (!v.inertia_kgm2.inverse().allFinite())
+    return "the loaded vehicle's inertia is not invertible";
+  for (const RotorSpec& r : v.rotors) {
+    if (!finite(r.position_m)) return "the loaded vehicle has a non-finite rotor position";
+  }
+  return "";
+}
+
+std::string check_scenario(const Scenario& s) {
+  try {
+    s.validate();
+  } catch (const ConfigError& e) {
+    return std::string("the loaded scenario does not pass its own validation: ") + e.what();
+  }
+  const std::string v = check_vehicle(s.vehicle);
+  if (!v.empty()) return v;
+  // A run of the scenario allocates one log entry per control tick: the count must be sane.
+  const double ticks = s.duration_s * s.control_rate_hz;
+  if (!(ticks >= 1.0 && ticks <= 1e9)) {
+    return "the loaded scenario has " + format_number(ticks) + " control ticks";
+  }
+  return check_trajectory(*s.trajectory, 0.0, std::min(s.duration_s, s.trajectory->duration_s()));
+}
+
+std::string check_log(const AttitudeLog& log) {
+  try {
+    log.validate();
+  } catch (const ConfigError& e) {
+    return std::string("the loaded log does not pass its own validation: ") + e.what();
+  }
+  return "";
+}
+
+std::string load(Target target, const std::string& text) {
+  const std::string source = source_name(target);
+  switch (target) {
+    case Target::kVehicleYaml:
+      return check_vehicle(parse_vehicle_yaml(text, source));
+    case Target::kScenarioYaml:
+      return check_scenario(parse_scenario_yaml(text, source, MAVMPC_FUZZ_SCENARIO_DIR));
+    case Target::kTrajectoryCsv: {
+      const CsvTrajectory traj = CsvTrajectory::from_text(text, source);
+      return check_trajectory(traj, traj.start_time_s(), traj.duration_s());
+    }
+    case Target::kSysidLog:
+      return check_log(parse_attitude_log_csv(text, source));
+  }
+  return "unknown target";
+}
+
+}  // namespace
+
+const std::vector<Target>& all_targets() {
+  static const std::vector<Target> targets = {Target::kVehicleYaml, Target::kScenarioYaml,
+                                              Target::kTrajectoryCsv, Target::kSysidLog};
+  return targets;
+}
+
+const char* target_name(Target target) {
+  switch (target) {
+    case Target::kVehicleYaml:
+      return "vehicle_yaml";
+    case Target::kScenarioYaml:
+      return "scenario_yaml";
+    case Target::kTrajectoryCsv:
+      return "trajectory_csv";
+    case Target::kSysidLog:
+      return "sysid_log";
+  }
+  return "unknown";
+}
+
+std::optional<Target> target_from_name(const std::string& name) {
+  for (Target t : all_targets()) {
+    if (name == target_name(t)) return t;
+  }
+  return std::nullopt;
+}
+
+const char* source_name(Target target) {
+  return (target == Target::kVehicleYaml || target == Target::kScenarioYaml) ? "fuzz_input.yaml"
+                                                                             : "fuzz_input.csv";
+}
+
+Outcome run_one(Target target, const std::string& text) {
+  Outcome out;
+  try {
+    out.problem = load(target, text);
+    out.loaded = out.problem.empty();
+  } catch (const ConfigError& e) {
+    out.error = e.what();
+    if (out.error.empty()) {
+      out.problem = "ConfigError with an empty message";
+    } else if (out.error.find(source_name(target)) == std::string::npos) {
+      out.problem = "ConfigError not naming the source '" + std::string(source_name(target)) +
+                    "': " + out.error;
+    }
+  } catch (const std::exception& e) {
+    out.problem =
+        std::string("exception other than ConfigError (") + typeid(e).name() + "): " + e.what();
+  } catch (...) {
+    out.problem = "exception of unknown type (not ConfigError)";
+  }
+  return out;
+}
+
+}  // namespace mavmpc::fuzz

@@ -45,6 +45,13 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+// A key of the mapping as text. YAML allows any node as a key (`? [a, b]: 1`, `? : 1`); mavmpc
+// files only use words, so anything else is an error naming the line, not a yaml-cpp exception.
+std::string key_text(const YAML::Node& key, const std::string& source) {
+  if (key.IsScalar()) return key.Scalar();
+  throw ConfigError(source + line_of(key) + ": a key must be a word, found " + kind_of(key));
+}
+
 }  // namespace
 
 YamlMap::YamlMap(const YAML::Node& node, std::string source, std::string path)
@@ -98,7 +105,7 @@ bool YamlMap::has(const std::string& key) const {
 
 std::vector<std::string> YamlMap::keys() const {
   std::vector<std::string> out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) out.push_back(key_text(kv.first, source_));
   return out;
 }
 
@@ -108,7 +115,7 @@ YAML::Node YamlMap::get(const std::string& key) const {
   if (!n.IsDefined() || n.IsNull()) {
     std::string hint;
     for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = key_text(kv.first, source_);
       if (k != key && edit_distance(k, key) <= 2) {
         hint = "; found unknown key '" + k + "' on line " +
                std::to_string(kv.first.Mark().line + 1) + ": a typo?";
@@ -265,7 +272,7 @@ YAML::Node YamlMap::raw(const std::string& key) const { return get(key); }
 
 void YamlMap::finish() const {
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = key_text(kv.first, source_);
     if (used_->count(k) == 0) {
       std::string allowed;
       for (const auto& u : *used_) allowed += (allowed.empty() ? "" : ", ") + u;

@@ -144,7 +144,12 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
   if (!m.has("vehicle")) m.fail("vehicle", "is missing: give a vehicle file or an inline mapping");
   const YAML::Node vn = m.raw("vehicle");
   if (vn.IsScalar()) {
-    s.vehicle = load_vehicle_file(resolve(base_dir, vn.Scalar()));
+    // An error inside the vehicle file names that file; say which scenario asked for it.
+    try {
+      s.vehicle = load_vehicle_file(resolve(base_dir, vn.Scalar()));
+    } catch (const ConfigError& e) {
+      m.fail("vehicle", "= '" + vn.Scalar() + "': " + e.what());
+    }
   } else {
     s.vehicle = vehicle_from_map(m.map("vehicle"));
   }

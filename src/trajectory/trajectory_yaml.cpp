@@ -84,7 +84,11 @@ std::unique_ptr<Trajectory> build(const detail::YamlMap& map, const std::string&
     const bool absolute = !file.empty() && file[0] == '/';
     const std::string path = (absolute || base_dir.empty()) ? file : base_dir + "/" + file;
     map.finish();  // before reading the file, so a typo is reported first
-    return std::make_unique<CsvTrajectory>(path);
+    try {
+      return std::make_unique<CsvTrajectory>(path);
+    } catch (const ConfigError& e) {  // names the CSV file; say which file asked for it
+      map.fail("file", "= '" + file + "': " + e.what());
+    }
   }
   // polynomial
   std::vector<Waypoint> waypoints;

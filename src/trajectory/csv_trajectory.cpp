@@ -80,6 +80,13 @@ void spline_derivatives(const std::vector<double>& t, const std::vector<double>&
   curvature = m;
 }
 
+// Cells beyond this magnitude (1e6 km, 30 years) are refused, and rows closer than a microsecond:
+// together they keep the interpolation and its derivatives finite (no overflow to inf or NaN).
+constexpr double kMaxCsvMagnitude = 1e9;
+constexpr double kMinCsvRowSpacing = 1e-6;
+// Bound on a polynomial coefficient: then value, slope / h and curvature / h^2 stay finite.
+constexpr double kMaxCoefficient = 1e250;
+
 }  // namespace
 
 CsvTrajectory::CsvTrajectory(const std::string& path) {
@@ -108,6 +115,7 @@ void CsvTrajectory::parse(const std::string& text, const std::string& source) {
   std::array<bool, kNumColumns> present{};
   int header_line = 0;
   std::vector<std::array<double, kNumColumns>> rows;
+  std::vector<int> row_lines;  // file line of each row
   while (std::getline(in, line)) {
     ++line_no;
     const std::string content = trim(line);
@@ -155,13 +163,24 @@ void CsvTrajectory::parse(const std::string& text, const std::string& source) {
       if (!std::isfinite(v)) {
         fail(line_no, std::string("column '") + name + "': '" + cell + "' is not finite");
       }
+      if (std::abs(v) > kMaxCsvMagnitude) {
+        fail(line_no, std::string("column '") + name + "': " + format_number(v) +
+                          ": must be in [-" + format_number(kMaxCsvMagnitude) + ", " +
+                          format_number(kMaxCsvMagnitude) + "]");
+      }
       row[column_of_cell[c]] = v;
     }
     if (!rows.empty() && !(row[kT] > rows.back()[kT])) {
       fail(line_no, "time t = " + format_number(row[kT]) + " does not increase (previous row t = " +
                         format_number(rows.back()[kT]) + ")");
     }
+    if (!rows.empty() && row[kT] - rows.back()[kT] < kMinCsvRowSpacing) {
+      fail(line_no, "time t = " + format_number(row[kT]) + " is less than " +
+                        format_number(kMinCsvRowSpacing) +
+                        " s after the previous row (t = " + format_number(rows.back()[kT]) + ")");
+    }
     rows.push_back(row);
+    row_lines.push_back(line_no);
   }
   line_no = std::max(line_no, 1);
   if (header_line == 0) fail(line_no, "no header line (expected e.g. 't,x,y,z')");
@@ -211,6 +230,16 @@ void CsvTrajectory::parse(const std::string& text, const std::string& source) {
       c[3] = 10.0 * dp - 6.0 * v0 - 4.0 * v1 - 1.5 * a0 + 0.5 * a1;
       c[4] = -15.0 * dp + 8.0 * v0 + 7.0 * v1 + 1.5 * a0 - a1;
       c[5] = 6.0 * dp - 3.0 * v0 - 3.0 * v1 - 0.5 * a0 + 0.5 * a1;
+      // With bounded cells and row spacing this holds except for an ill-conditioned spline
+      // (wildly uneven spacing); sample() must stay finite, so refuse rather than give NaN.
+      for (int j = 0; j < 6; ++j) {
+        if (!(std::abs(c[j]) <= kMaxCoefficient)) {
+          fail(row_lines[i + 1], "the interpolation of '" + std::string(kColumnNames[pos_col[ch]]) +
+                                     "' between t = " + format_number(times_[i]) +
+                                     " and t = " + format_number(times_[i + 1]) +
+                                     " overflows (rows too unevenly spaced in time)");
+        }
+      }
     }
   }
 }

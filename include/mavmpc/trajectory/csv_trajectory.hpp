@@ -13,7 +13,8 @@ namespace mavmpc {
 /// Format: the first non-empty line is a header naming the columns, comma separated, any
 /// order: required `t`, `x`, `y`, `z`; optional `vx`, `vy`, `vz`, `ax`, `ay`, `az`, `yaw`,
 /// `yaw_rate` (SI units: s, m, m/s, m/s^2, rad, rad/s). Then one row per sample with strictly
-/// increasing t and finite numbers. Empty lines and lines starting with '#' are skipped.
+/// increasing t (rows at least 1e-6 s apart) and finite numbers of magnitude at most 1e9 (so
+/// the interpolation cannot overflow). Empty lines and lines starting with '#' are skipped.
 ///
 /// Interpolation: per channel a quintic Hermite piece between rows that matches value, first
 /// and second derivative at both rows. Derivatives that are not in the file are taken from a
@@ -28,8 +29,8 @@ class CsvTrajectory : public Trajectory {
  public:
   /// Reads a file. Throws ConfigError "<path>:<line>: <problem>" for a file that cannot be
   /// read, a bad header (unknown, duplicate or missing required column), a cell that is not
-  /// a finite number, a row with the wrong number of cells, non-increasing time, or fewer
-  /// than 2 rows.
+  /// a finite number (or is larger than 1e9 in magnitude), a row with the wrong number of
+  /// cells, non-increasing time (or rows less than 1e-6 s apart), or fewer than 2 rows.
   explicit CsvTrajectory(const std::string& path);
   /// Parses CSV text; source names it in error messages.
   static CsvTrajectory from_text(const std::string& text, const std::string& source);

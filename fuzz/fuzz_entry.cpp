@@ -70,9 +70,9 @@ std::string check_scenario(const Scenario& s) {
   }
   const std::string v = check_vehicle(s.vehicle);
   if (!v.empty()) return v;
-  // A run of the scenario allocates one log entry per control tick: the count must be sane.
+  // A run of the scenario logs every control tick: the count must be within the documented bound.
   const double ticks = s.duration_s * s.control_rate_hz;
-  if (!(ticks >= 1.0 && ticks <= 1e9)) {
+  if (!(ticks >= 1.0 && ticks <= kMaxScenarioControlTicks)) {
     return "the loaded scenario has " + format_number(ticks) + " control ticks";
   }
   return check_trajectory(*s.trajectory, 0.0, std::min(s.duration_s, s.trajectory->duration_s()));

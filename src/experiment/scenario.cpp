@@ -36,6 +36,15 @@ void Scenario::validate() const {
     throw ConfigError(source + ": 'control_rate_hz' = " + format_number(control_rate_hz) +
                       ": must divide the simulation rate " + format_number(sim.rate_hz) + " Hz");
   }
+  // A run logs every control tick (and sizes the log up front): an absurd duration must be
+  // refused here, not end in a failed allocation or a run that never ends.
+  const double ticks = duration_s * control_rate_hz;
+  if (ticks > kMaxScenarioControlTicks) {
+    throw ConfigError(source + ": 'duration_s' = " + format_number(duration_s) + " at " +
+                      format_number(control_rate_hz) + " Hz is " + format_number(ticks) +
+                      " control ticks: must be at most " + format_number(kMaxScenarioControlTicks) +
+                      " (every tick is logged)");
+  }
   require_in_range(source, "metrics.start_s", metrics_start_s, {0.0, duration_s, true, false});
   if (!trajectory) throw ConfigError(source + ": no trajectory");
 }

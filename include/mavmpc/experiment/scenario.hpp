@@ -35,6 +35,10 @@ struct StepSpec {
   double to_m = 1.0;         ///< set point after the step [m]
 };
 
+/// Most control ticks (duration_s x control_rate_hz) a scenario may have: each is logged, so a run
+/// of 1e6 ticks (2.8 h at 100 Hz) already needs several hundred MB.
+constexpr double kMaxScenarioControlTicks = 1e6;
+
 struct Scenario {
   std::string name;         ///< file stem unless `name:` is given
   std::string description;  ///< one line for reports
@@ -66,7 +70,8 @@ struct Scenario {
   /// A constant force applied directly to the plant, world frame [N] (`disturbance: force_n`).
   Vec3 external_force_n = Vec3::Zero();
 
-  /// Throws ConfigError naming the field, value and rule.
+  /// Throws ConfigError naming the field, value and rule (also for more than
+  /// kMaxScenarioControlTicks control ticks).
   void validate() const;
 };
 

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+
+#include "core/text_file.hpp"
 
 namespace mavmpc::detail {
 namespace {
@@ -78,11 +78,7 @@ YamlMap YamlMap::parse(const std::string& text, const std::string& source) {
 }
 
 YamlMap YamlMap::load_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path);
+  return parse(read_text_file(path, "file"), path);
 }
 
 std::string YamlMap::full_key(const std::string& key) const {

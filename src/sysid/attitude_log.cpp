@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/text_file.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/core/types.hpp"
 
@@ -168,11 +169,7 @@ AttitudeLog parse_attitude_log_csv(const std::string& text, const std::string& s
 }
 
 AttitudeLog load_attitude_log_csv(const std::string& path, const AttitudeLogColumns& columns) {
-  std::ifstream f(path);
-  if (!f) throw ConfigError(path + ": cannot open log file");
-  std::ostringstream text;
-  text << f.rdbuf();
-  return parse_attitude_log_csv(text.str(), path, columns);
+  return parse_attitude_log_csv(detail::read_text_file(path, "log file"), path, columns);
 }
 
 }  // namespace mavmpc

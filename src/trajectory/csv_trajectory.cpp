@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/text_file.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "trajectory/poly_eval.hpp"
 
@@ -90,11 +91,7 @@ constexpr double kMaxCoefficient = 1e250;
 }  // namespace
 
 CsvTrajectory::CsvTrajectory(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open CSV trajectory file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  parse(ss.str(), path);
+  parse(detail::read_text_file(path, "CSV trajectory file"), path);
 }
 
 CsvTrajectory CsvTrajectory::from_text(const std::string& text, const std::string& source) {

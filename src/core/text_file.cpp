@@ -1,0 +1,33 @@
+#include "core/text_file.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "mavmpc/core/config_error.hpp"
+
+namespace mavmpc::detail {
+
+std::string read_text_file(const std::string& path, const std::string& what) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw ConfigError(path + ": cannot open " + what);
+  if (!fs::is_regular_file(st)) {
+    throw ConfigError(path + ": cannot open " + what + ": not a regular file");
+  }
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw ConfigError(path + ": cannot open " + what + ": " + ec.message());
+  if (size > kMaxTextFileBytes) {
+    throw ConfigError(path + ": cannot open " + what + ": " + std::to_string(size) +
+                      " bytes, more than the " + std::to_string(kMaxTextFileBytes >> 20) +
+                      " MiB an input file may have");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open " + what);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace mavmpc::detail

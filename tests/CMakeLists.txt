@@ -35,6 +35,9 @@ foreach(part IN LISTS MAVMPC_TEST_PARTS)
                        DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${part})
 endforeach()
 
+# The fuzzers' corpus replayed through their own entry (fuzz/fuzz_entry.cpp), in every build.
+target_link_libraries(mavmpc_test_fuzz_regression PRIVATE mavmpc_fuzz_entry)
+
 # Install the library into a scratch prefix and build a separate consumer project against it.
 add_test(NAME consumer.find_package
          COMMAND ${CMAKE_COMMAND}

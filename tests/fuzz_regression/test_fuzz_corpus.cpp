@@ -83,7 +83,8 @@ TEST_P(FuzzCorpus, EveryRegressionInputLoadsOrGivesAConfigError) {
   const Target t = GetParam();
   const fs::path dir = kSource / "tests" / "data" / "fuzz" / fuzz::target_name(t);
   const std::vector<fs::path> inputs = files_in(dir);
-  ASSERT_FALSE(inputs.empty()) << dir << " holds no regression inputs";
+  // A target whose fuzzer has never broken its loader (so far: sysid_log) has nothing to replay.
+  if (inputs.empty()) GTEST_SKIP() << dir << " holds no regression inputs";
   for (const fs::path& f : inputs) check(t, f);
 }
 

@@ -42,7 +42,8 @@ target_link_libraries(mavmpc_test_fuzz_regression PRIVATE mavmpc_fuzz_entry)
 add_test(NAME consumer.find_package
          COMMAND ${CMAKE_COMMAND}
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
-                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 600)
 

@@ -3,6 +3,7 @@
 // allocates nothing. Linking tests/support/allocation_counter.cpp interposes the C allocation
 // functions (malloc, calloc, realloc and the aligned variants) for the whole test program;
 // operator new (libstdc++) and Eigen's aligned allocator both end there, so both are counted.
+// Under AddressSanitizer it counts through the sanitizer's allocation hook instead (see the .cpp).
 
 namespace mavmpc::test {
 

@@ -36,11 +36,15 @@ foreach(part IN LISTS MAVMPC_TEST_PARTS)
                        DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${part})
 endforeach()
 
+# The fuzzers' corpus replayed through their own entry (fuzz/fuzz_entry.cpp), in every build.
+target_link_libraries(mavmpc_test_fuzz_regression PRIVATE mavmpc_fuzz_entry)
+
 # Install the library into a scratch prefix and build a separate consumer project against it.
 add_test(NAME consumer.find_package
          COMMAND ${CMAKE_COMMAND}
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
-                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 600)
 

@@ -41,6 +41,10 @@ struct StepSpec {
   double to_m = 1.0;         ///< set point after the step [m]
 };
 
+/// Most control ticks (duration_s x control_rate_hz) a scenario may have: each is logged, so a run
+/// of 1e6 ticks (2.8 h at 100 Hz) already needs several hundred MB.
+constexpr double kMaxScenarioControlTicks = 1e6;
+
 struct Scenario {
   std::string name;         ///< file stem unless `name:` is given
   std::string description;  ///< one line for reports
@@ -80,7 +84,8 @@ struct Scenario {
   /// reference jump are already folded into sensor, wind and trajectory when the file is loaded.
   FaultSettings faults;
 
-  /// Throws ConfigError naming the field, value and rule.
+  /// Throws ConfigError naming the field, value and rule (also for more than
+  /// kMaxScenarioControlTicks control ticks).
   void validate() const;
 };
 

@@ -2,6 +2,14 @@
 // executable's definitions win over libc's for the program and for the shared libraries it
 // loads (libstdc++'s streams included); each forwards to the next definition (libc's).
 // Test-only global state by necessity.
+
+// When optimising, glibc's <stdio.h> defines putchar and vprintf as inline functions
+// (__USE_EXTERN_INLINES); clang then rejects the definitions below as redefinitions. This file
+// must define them itself, so it asks for the plain declarations.
+#ifndef __NO_INLINE__
+#define __NO_INLINE__ 1
+#endif
+
 #include "support/io_counter.hpp"
 
 #include <dlfcn.h>

@@ -45,13 +45,7 @@ LinearMpc::LinearMpc(const VehicleParams& vehicle, const LinearMpcSettings& sett
   r_delta_ = settings_.r_delta_command.asDiagonal();
 
   // Terminal weight: infinite-horizon cost of the unconstrained LQR (DARE).
-  const DareResult dare = solve_dare(model_.a, model_.b, q_, r_);
-  if (!dare.converged || !(dare.residual < 1e-8)) {
-    throw ConfigError(
-        "lmpc: the Riccati equation has no stabilising solution for these weights "
-        "(DARE residual " +
-        format_number(dare.residual) + ")");
-  }
+  const DareResult dare = mpc_detail::stabilising_dare(model_.a, model_.b, q_, r_, "lmpc");
   p_ = dare.p;
   k_ = dare.k;
 

@@ -7,6 +7,7 @@
 
 #include "mavmpc/control/yaw_controller.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/model/linear_model.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
 #include "mavmpc/qp/box_qp.hpp"
 #include "mavmpc/trajectory/reference.hpp"
@@ -85,6 +86,21 @@ inline bool finite_point(const ReferencePoint& p) {
   return p.position_m.allFinite() && p.velocity_mps.allFinite() &&
          p.acceleration_mps2.allFinite() && std::isfinite(p.yaw_rad) &&
          std::isfinite(p.yaw_rate_radps);
+}
+
+/// The terminal weight of both MPCs: the stabilising DARE solution of the hover model for Q and
+/// R (the infinite-horizon LQR cost). Throws ConfigError naming the controller when there is none.
+inline DareResult stabilising_dare(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                                   const Eigen::MatrixXd& q, const Eigen::MatrixXd& r,
+                                   const std::string& where) {
+  const DareResult dare = solve_dare(a, b, q, r);
+  if (!dare.converged || !(dare.residual < 1e-8)) {
+    throw ConfigError(where +
+                      ": the Riccati equation has no stabilising solution for these weights "
+                      "(DARE residual " +
+                      format_number(dare.residual) + ")");
+  }
+  return dare;
 }
 
 /// What both MPCs need of a vehicle (where names the controller in the message).

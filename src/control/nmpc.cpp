@@ -123,14 +123,7 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
   // Terminal weight: the infinite-horizon LQR cost of the hover linearisation (the linear MPC's
   // P), rotated into the body angles at the terminal reference yaw in condense().
   const HoverModel hover = discretize_zoh(hover_model_continuous(vehicle_), settings_.dt_s);
-  const DareResult dare = solve_dare(hover.a, hover.b, q_hover_, r_);
-  if (!dare.converged || !(dare.residual < 1e-8)) {
-    throw ConfigError(
-        "nmpc: the Riccati equation has no stabilising solution for these weights "
-        "(DARE residual " +
-        format_number(dare.residual) + ")");
-  }
-  p_hover_ = dare.p;
+  p_hover_ = mpc_detail::stabilising_dare(hover.a, hover.b, q_hover_, r_, "nmpc").p;
 
   // Input set U of eq. (7) in the NMPC input (body-frame angles, mass-normalised thrust).
   const double m = vehicle_.mass_kg;

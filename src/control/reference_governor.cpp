@@ -3,18 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "control/mpc_common.hpp"
 #include "mavmpc/core/config_error.hpp"
 
 namespace mavmpc {
-namespace {
-
-bool finite_point(const ReferencePoint& p) {
-  return p.position_m.allFinite() && p.velocity_mps.allFinite() &&
-         p.acceleration_mps2.allFinite() && std::isfinite(p.yaw_rad) &&
-         std::isfinite(p.yaw_rate_radps);
-}
-
-}  // namespace
 
 void ReferenceGovernorSettings::validate(const std::string& where) const {
   require_in_range(where, "max_position_error_m", max_position_error_m,
@@ -53,7 +45,7 @@ ControllerOutput ReferenceGovernor::update(const ControllerInput& input) noexcep
   const bool usable = settings_.enabled && ref != nullptr &&
                       ref->points.size() == governed_.points.size() &&
                       input.state.position_m.allFinite() && input.external_force_n.allFinite() &&
-                      std::all_of(ref->points.begin(), ref->points.end(), finite_point);
+                      std::all_of(ref->points.begin(), ref->points.end(), mpc_detail::finite_point);
   if (!usable) return inner_->update(input);
 
   const Vec3& p = input.state.position_m;

@@ -63,14 +63,27 @@ struct FixedProblem {
   }
 };
 
+// A warm NMPC on the fixed problem (integrator from range(0)) and room for per-call timings.
+struct WarmFixed {
+  NonlinearMpcSettings settings;
+  NonlinearMpc controller;
+  FixedProblem problem;
+  std::vector<double> times_us;
+  explicit WarmFixed(const benchmark::State& state)
+      : settings(settings_for(static_cast<int>(state.range(0)))),
+        controller(neo_hexacopter(), settings),
+        problem(settings) {
+    for (int i = 0; i < 5; ++i) controller.update(problem.in);
+    times_us.reserve(1 << 20);
+  }
+};
+
 // range(0): 0 RK4, 1 Gauss-Legendre. prepare() alone (linearise + condense + factorise).
 void BM_NmpcPrepareFixed(benchmark::State& state) {
-  const NonlinearMpcSettings s = settings_for(static_cast<int>(state.range(0)));
-  NonlinearMpc c(neo_hexacopter(), s);
-  FixedProblem p(s);
-  for (int i = 0; i < 5; ++i) c.update(p.in);
-  std::vector<double> t;
-  t.reserve(1 << 20);
+  WarmFixed w(state);
+  NonlinearMpc& c = w.controller;
+  const NonlinearMpcSettings& s = w.settings;
+  std::vector<double>& t = w.times_us;
   for (auto _ : state) {
     const auto t0 = Clock::now();
     const bool ok = c.prepare(0.0);
@@ -84,12 +97,11 @@ BENCHMARK(BM_NmpcPrepareFixed)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // feedback() alone: each iteration re-prepares (untimed, manual time) and times the feedback.
 void BM_NmpcFeedbackFixed(benchmark::State& state) {
-  const NonlinearMpcSettings s = settings_for(static_cast<int>(state.range(0)));
-  NonlinearMpc c(neo_hexacopter(), s);
-  FixedProblem p(s);
-  for (int i = 0; i < 5; ++i) c.update(p.in);
-  std::vector<double> t;
-  t.reserve(1 << 20);
+  WarmFixed w(state);
+  NonlinearMpc& c = w.controller;
+  const FixedProblem& p = w.problem;
+  const NonlinearMpcSettings& s = w.settings;
+  std::vector<double>& t = w.times_us;
   int qp_iterations = 0;
   for (auto _ : state) {
     c.prepare(0.0);
@@ -109,12 +121,11 @@ BENCHMARK(BM_NmpcFeedbackFixed)->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark
 
 // One full update() = feedback + prepare (the RTI tick).
 void BM_NmpcTickFixed(benchmark::State& state) {
-  const NonlinearMpcSettings s = settings_for(static_cast<int>(state.range(0)));
-  NonlinearMpc c(neo_hexacopter(), s);
-  FixedProblem p(s);
-  for (int i = 0; i < 5; ++i) c.update(p.in);
-  std::vector<double> t;
-  t.reserve(1 << 20);
+  WarmFixed w(state);
+  NonlinearMpc& c = w.controller;
+  const FixedProblem& p = w.problem;
+  const NonlinearMpcSettings& s = w.settings;
+  std::vector<double>& t = w.times_us;
   for (auto _ : state) {
     const auto t0 = Clock::now();
     const ControllerOutput out = c.update(p.in);

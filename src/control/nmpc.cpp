@@ -22,7 +22,6 @@ void check_vehicle(const VehicleParams& v) { mpc_detail::check_vehicle(v, "nmpc 
 using Clock = std::chrono::steady_clock;
 using Dyn = AttitudeLoopDynamics;
 constexpr int kNx = Dyn::kStateSize;
-constexpr int kNu = Dyn::kInputSize;
 
 double elapsed_us(Clock::time_point since) {
   return std::chrono::duration<double, std::micro>(Clock::now() - since).count();

@@ -85,6 +85,8 @@ void NonlinearMpcSettings::validate(const std::string& where) const {
   require_in_range(where, "sqp_step_tolerance", sqp_step_tolerance, Range::open_closed(0.0, 1.0));
   require_in_range(where, "qp_max_iterations", qp_max_iterations, Range::closed(0, 10000));
   require_in_range(where, "qp_tolerance", qp_tolerance, Range::open_closed(0.0, 1e-3));
+  require_in_range(where, "trust_region_angle_rad", trust_region_angle_rad,
+                   Range::open_closed(0.0, 3.0));
 }
 
 NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc) {
@@ -130,6 +132,9 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
       vehicle_.limits.thrust_min_n / m;
   u_max_ << vehicle_.limits.roll_max_rad, vehicle_.limits.pitch_max_rad,
       vehicle_.limits.thrust_max_n / m;
+  // The thrust enters the model linearly (times the attitude), so it needs no trust region.
+  step_limit_ << settings_.trust_region_angle_rad, settings_.trust_region_angle_rad,
+      std::numeric_limits<double>::infinity();
 
   a_.assign(static_cast<std::size_t>(n_), StateMatrix::Zero());
   b_.assign(static_cast<std::size_t>(n_), InputMatrix::Zero());
@@ -360,8 +365,8 @@ bool NonlinearMpc::solve_qp(const State& x0, bool warm, ControllerOutput* out) n
     gk.noalias() += r_delta_ * (us_.col(k) - prev);
     if (k + 1 < n_) gk.noalias() -= r_delta_ * (us_.col(k + 1) - us_.col(k));
     g_.segment<kNu>(kNu * k) = gk;
-    lb_.segment<kNu>(kNu * k) = u_min_ - us_.col(k);
-    ub_.segment<kNu>(kNu * k) = u_max_ - us_.col(k);
+    lb_.segment<kNu>(kNu * k) = (u_min_ - us_.col(k)).cwiseMax(-step_limit_);
+    ub_.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_);
     if (k >= 1) {
       e = xs_.col(k) + dx_.col(k) - x_ref_.col(k);
       tmp.noalias() = a_[ku].transpose() * lam;

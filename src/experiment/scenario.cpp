@@ -104,6 +104,8 @@ void nmpc_from_yaml(const detail::YamlMap& m, NonlinearMpcSettings* n) {
       m.number_or("sqp_step_tolerance", n->sqp_step_tolerance, Range::open_closed(0.0, 1.0));
   n->qp_max_iterations = m.integer_or("qp_max_iterations", n->qp_max_iterations, 0, 10000);
   n->qp_tolerance = m.number_or("qp_tolerance", n->qp_tolerance, Range::open_closed(0.0, 1e-3));
+  n->trust_region_angle_rad = m.number_or("trust_region_angle_rad", n->trust_region_angle_rad,
+                                          Range::open_closed(0.0, 3.0));
   m.finish();
 }
 

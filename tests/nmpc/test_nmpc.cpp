@@ -56,6 +56,14 @@ TEST(NonlinearMpcSettings, DefaultsValidateAndErrorsNameTheField) {
   s = NonlinearMpcSettings{};
   s.sqp_iterations = 0;
   EXPECT_THROW(s.validate(), ConfigError);
+  s = NonlinearMpcSettings{};
+  s.trust_region_angle_rad = 0.0;
+  try {
+    s.validate();
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("trust_region_angle_rad"), std::string::npos) << e.what();
+  }
 }
 
 TEST(NonlinearMpc, WeightsAreTheLinearMpcs) {
@@ -258,6 +266,29 @@ TEST(NonlinearMpc, RepeatedRtiTicksConvergeToTheSqpSolution) {
     EXPECT_GT(first_diff, 1e-6) << "trial " << trial;
     EXPECT_LT(diff, 1e-8) << "trial " << trial;
     EXPECT_LT((rti.planned_states() - sqp.planned_states()).cwiseAbs().maxCoeff(), 1e-8);
+  }
+}
+
+TEST(NonlinearMpc, TrustRegionBoundsTheAngleStepOfEachIteration) {
+  // From the hover plan, a reference 8 m ahead: with full steps the first iteration jumps to
+  // the pitch bound; the trust region lets each iteration move an angle by its radius only.
+  const VehicleParams v = test_vehicle();
+  const ReferenceHorizon ref = hover_reference(20, 0.1, Vec3(8.0, 0.0, 0.0));
+  ControllerInput in;
+  in.reference = &ref;
+  NonlinearMpcSettings full_steps;
+  full_steps.trust_region_angle_rad = 3.0;
+  NonlinearMpc untrusted(v, full_steps);
+  EXPECT_NEAR(untrusted.update(in).command.pitch_rad, v.limits.pitch_max_rad, 1e-9);
+  NonlinearMpc c(v, NonlinearMpcSettings{});
+  const double radius = NonlinearMpcSettings{}.trust_region_angle_rad;
+  ASSERT_LT(radius, v.limits.pitch_max_rad);
+  for (int tick = 1; tick <= 2; ++tick) {
+    const ControllerOutput out = c.update(in);  // same state: one more iteration
+    ASSERT_EQ(out.status, ControllerStatus::kOk);
+    EXPECT_NEAR(out.command.pitch_rad, std::min(tick * radius, v.limits.pitch_max_rad), 1e-9);
+    EXPECT_LE(c.planned_inputs().topRows<2>().cwiseAbs().maxCoeff(), tick * radius + 1e-9);
+    expect_in_limits(out, v);
   }
 }
 

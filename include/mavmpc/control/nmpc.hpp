@@ -59,6 +59,13 @@ struct NonlinearMpcSettings {
   double sqp_step_tolerance = 1e-10;  ///< max-norm of the SQP step (x and u) [-], in (0, 1]
   int qp_max_iterations = 100;        ///< cap on active-set iterations per QP [-], in [0, 10000]
   double qp_tolerance = 1e-10;  ///< relative multiplier-sign tolerance of the QP [-], in (0, 1e-3]
+  /// Trust region of each SQP iteration on the roll and pitch commands [rad], in (0, 3]: the
+  /// QP may move each angle of the linearisation trajectory by at most this much. The
+  /// Gauss-Newton model of the thrust direction (cos/sin of the angles) is only locally valid;
+  /// with full steps, a real-time iteration far from the reference (vehicle at T_max, tilted,
+  /// losing height) extrapolates it across the whole input box and flips the commands between
+  /// the box ends every tick. Inactive at a converged solution, so it does not change it.
+  double trust_region_angle_rad = 0.3;
   /// Optional time budget of the feedback phase [us], in [0, 1e6] (YAML `controller.deadline_us`,
   /// shared with the linear MPC): once it has passed, the QP stops at its next iteration
   /// boundary and no further SQP iteration starts; the iterate so far gives the command, with
@@ -180,6 +187,7 @@ class NonlinearMpc final : public Controller {
   Eigen::Matrix3d r_delta_;
   Input u_min_;
   Input u_max_;
+  Input step_limit_;  ///< per-iteration trust region on (phi, theta, T); T is not limited
 
   // Workspace (mutable, sized once).
   AttitudeLoopDynamics model_;

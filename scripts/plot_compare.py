@@ -4,7 +4,7 @@
 Usage: plot_compare.py DIR
 
 Reads DIR/runs/<scenario>/<controller>/seed<k>/log.csv (scenarios hover_no_wind, hover_wind,
-step_x, aggressive_wind; controllers pid, lmpc, nmpc; whatever exists) and, if present,
+step_x, step_x_large, aggressive_wind; controllers pid, lmpc, nmpc; whatever exists) and, if present,
 DIR/plots_meta.json ({"thrust_min_n": ..., "thrust_max_n": ...}), and writes PNG files to
 DIR/plots/, printing one line per file written:
 
@@ -12,6 +12,8 @@ DIR/plots/, printing one line per file written:
   hover_wind_xy.png         Fig. 4  the same in wind, with the mean wind direction as an arrow
   step_x.png                Fig. 5  x position vs time with the reference (seed 1)
   step_x_thrust.png         Fig. 6  thrust command vs time with the thrust limits (seed 1)
+  step_x_large.png          the 8 m step at the limits: x and altitude vs time (seed 1)
+  step_x_large_thrust.png   its thrust command vs time with the thrust limits (seed 1)
   aggressive_wind_3d.png    Fig. 8  3-D path of the reference and of each controller (seed 1)
   aggressive_wind_error.png Fig. 7  position error norm and per-axis error vs time (seed 1)
   solve_time.png            Fig. 9  solve time per tick vs time, aggressive trajectory (seed 1)
@@ -41,7 +43,7 @@ except ImportError as exc:  # pragma: no cover - depends on the installation
     )
     sys.exit(3)
 
-SCENARIOS = ("hover_no_wind", "hover_wind", "step_x", "aggressive_wind")
+SCENARIOS = ("hover_no_wind", "hover_wind", "step_x", "step_x_large", "aggressive_wind")
 CONTROLLERS = ("pid", "lmpc", "nmpc")
 COLORS = {"pid": "#7f7f7f", "lmpc": "#1f77b4", "nmpc": "#ff7f0e"}
 LABELS = {"pid": "PID", "lmpc": "LMPC", "nmpc": "NMPC"}
@@ -280,13 +282,18 @@ def rise_time(t, x, x0, x1):
     return float(t[i90] - t[i10])
 
 
-def plot_step(logs, outdir, written, meta):
-    scen = "step_x"
+def plot_step(logs, outdir, written, meta, scen="step_x", title="Fig. 5: step response in x",
+              thrust_title="Fig. 6: thrust command during the x step", altitude=False):
     ctrls = logs.controllers(scen)
     if not ctrls:
         return
-    # Fig. 5: x position vs time
-    fig, ax = plt.subplots(figsize=(8.0, 4.5))
+    # Fig. 5: x position vs time (and, for the large step, the altitude below it)
+    if altitude:
+        fig, (ax, az) = plt.subplots(2, 1, figsize=(8.0, 6.5), sharex=True,
+                                     gridspec_kw={"height_ratios": [2, 1]})
+    else:
+        fig, ax = plt.subplots(figsize=(8.0, 4.5))
+        az = None
     ref_drawn = False
     for ctrl in ctrls:
         k, d = logs.first_seed(scen, ctrl)
@@ -305,12 +312,17 @@ def plot_step(logs, outdir, written, meta):
             if math.isfinite(tr):
                 label += "  (rise 10–90 %% %.2f s, overshoot %.1f %%)" % (tr, max(overshoot, 0.0))
         ax.plot(t, d["x_m"], color=color_of(ctrl), linewidth=1.5, label=label, zorder=2)
-    ax.set_xlabel("time [s]")
+        if az is not None:
+            az.plot(t, d["z_m"] - d["ref_z_m"], color=color_of(ctrl), linewidth=1.2)
+    (az if az is not None else ax).set_xlabel("time [s]")
     ax.set_ylabel("x position [m]")
-    ax.set_title("Fig. 5: step response in x")
+    ax.set_title(title)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="lower right", fontsize=8)
-    save(fig, outdir, "step_x.png", written)
+    if az is not None:
+        az.set_ylabel("altitude error [m]")
+        az.grid(True, alpha=0.3)
+    save(fig, outdir, scen + ".png", written)
 
     # Fig. 6: thrust command vs time
     fig, ax = plt.subplots(figsize=(8.0, 4.5))
@@ -332,10 +344,10 @@ def plot_step(logs, outdir, written, meta):
         ax.set_ylim(min(span) - pad, max(span) + pad)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("thrust command [N]")
-    ax.set_title("Fig. 6: thrust command during the x step")
+    ax.set_title(thrust_title)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="center right", fontsize=8, framealpha=0.9)
-    save(fig, outdir, "step_x_thrust.png", written)
+    save(fig, outdir, scen + "_thrust.png", written)
 
 
 def plot_aggressive(logs, outdir, written):
@@ -485,6 +497,8 @@ def main(argv):
         plot_hover_xy(logs, "hover_wind", outdir, written, 4, "x–y error while hovering in wind",
                       float(starts.get("hover_wind", 0.0)))
         plot_step(logs, outdir, written, meta)
+        plot_step(logs, outdir, written, meta, "step_x_large", "8 m step in x at the limits",
+                  "Thrust command during the 8 m step", altitude=True)
         plot_aggressive(logs, outdir, written)
         plot_solve_time(logs, outdir, written)
     except InputError as exc:

@@ -16,11 +16,14 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # (step [m], q_position xy, q_velocity xy, r_command thrust): the shipped weights first, then a
-# cheaper thrust, a faster and a less damped tuning, and a larger step.
+# cheaper thrust, larger steps (8 m is the shipped step_x_large), a fast tuning on a large
+# step, a stiffer and a less damped tuning.
 CASES = [
     (2, 40, 20, 1.0),
     (2, 40, 20, 0.05),
-    (5, 40, 20, 0.05),
+    (5, 40, 20, 1.0),
+    (8, 40, 20, 1.0),
+    (5, 40, 2, 0.05),
     (2, 200, 20, 1.0),
     (2, 200, 20, 0.05),
     (2, 40, 5, 0.05),
@@ -35,7 +38,8 @@ def scenario_text(amplitude, q_pos, q_vel, r_thrust):
                         "vehicle: " + os.path.join(ROOT, "config", "vehicles", "neo.yaml"))
     return text + (
         "safety:\n  max_position_error_m: 50\n"
-        "controller:\n  lmpc:\n"
+        # The governor would cut steps beyond 3 m into pieces: the sweep is about the MPCs.
+        "controller:\n  reference_governor:\n    enabled: false\n  lmpc:\n"
         f"    q_position: [{q_pos}, {q_pos}, 60]\n"
         f"    q_velocity: [{q_vel}, {q_vel}, 25]\n"
         f"    r_command: [25, 25, {r_thrust}]\n")

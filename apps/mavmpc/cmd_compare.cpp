@@ -36,7 +36,7 @@ struct CompareOptions {
 };
 
 const std::vector<std::string> kExperiments = {"hover_no_wind", "hover_wind", "step_x",
-                                               "aggressive_wind"};
+                                               "step_x_large", "aggressive_wind"};
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream f(path);

@@ -219,6 +219,8 @@ RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ti
   const double t_end = n > 0 ? t.back() : 0.0;
   s.rmse = rmse(t, ex, ey, ez, scenario.metrics_start_s, t_end);
   s.max_error_m = max_error_norm(t, ex, ey, ez, scenario.metrics_start_s, t_end);
+  const std::vector<double> zero(n, 0.0);
+  s.max_altitude_error_m = max_error_norm(t, zero, zero, ez, scenario.metrics_start_s, t_end);
   if (scenario.step && n > 0) {
     std::vector<double> y(n);
     for (std::size_t i = 0; i < n; ++i) y[i] = ticks[i].truth.position_m(scenario.step->axis);

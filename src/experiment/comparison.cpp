@@ -106,6 +106,7 @@ std::vector<ComparisonAggregate> aggregate_runs(const std::vector<RunResult>& ru
     a.rmse_z_m = collect([](const RunSummary& s) { return s.rmse.z; });
     a.rmse_xyz_m = collect([](const RunSummary& s) { return s.rmse.xyz; });
     a.max_error_m = collect([](const RunSummary& s) { return s.max_error_m; });
+    a.max_altitude_error_m = collect([](const RunSummary& s) { return s.max_altitude_error_m; });
     a.rise_time_s =
         collect([&](const RunSummary& s) { return s.step ? s.step->rise_time_s : nan; });
     a.overshoot_pct =
@@ -211,6 +212,7 @@ std::string comparison_json(const std::vector<RunResult>& runs,
                                  {"z", ms_json(a.rmse_z_m)},
                                  {"xyz", ms_json(a.rmse_xyz_m)}}},
                                {"max_error_m", ms_json(a.max_error_m)},
+                               {"max_altitude_error_m", ms_json(a.max_altitude_error_m)},
                                {"step",
                                 {{"rise_time_s", ms_json(a.rise_time_s)},
                                  {"overshoot_pct", ms_json(a.overshoot_pct)},
@@ -274,6 +276,22 @@ std::string comparison_report(const std::vector<ComparisonAggregate>& a, int see
     if (x == nullptr) continue;
     o << "| ours | " << upper(c) << " | " << fmt(x->rise_time_s, 1, 2) << " | "
       << fmt(x->overshoot_pct, 1, 2) << " | " << fmt(x->settling_time_s, 1, 2) << " |\n";
+  }
+
+  // 2b. The large step: the same controllers at the tilt and thrust limits.
+  if (find(a, "step_x_large", "lmpc") != nullptr || find(a, "step_x_large", "nmpc") != nullptr) {
+    o << "\nThe same step made 8 m long (`step_x_large`, reference governor off), so that the "
+         "rise starts at the tilt and thrust limits, where the linear model's small-angle, "
+         "decoupled thrust is wrong and the paper's argument for the NMPC applies:\n\n"
+      << "| controller | rise time 10-90 % [s] | overshoot [%] | settling 2 % [s] | "
+         "max altitude error [cm] |\n|---|---|---|---|---|\n";
+    for (const std::string& c : ctrls) {
+      const ComparisonAggregate* x = find(a, "step_x_large", c);
+      if (x == nullptr) continue;
+      o << "| " << upper(c) << " | " << fmt(x->rise_time_s, 1, 2) << " | "
+        << fmt(x->overshoot_pct, 1, 2) << " | " << fmt(x->settling_time_s, 1, 2) << " | "
+        << fmt(x->max_altitude_error_m, 100, 1) << " |\n";
+    }
   }
 
   // 3. Aggressive trajectory.
@@ -355,14 +373,32 @@ std::string comparison_report(const std::vector<ComparisonAggregate>& a, int see
                   ? "as in the paper the NMPC is faster: it exploits the coupling of thrust and "
                     "lateral motion (see the thrust plot) that the linear model's eq. (9) "
                     "compensation hides"
-                  : "unlike the paper, the NMPC is not faster here. With the same cost, both "
-                    "saturate the tilt command at the start and both reach T_max (the LMPC "
-                    "through its tilt compensation), so the weights set the rise, not the model; "
-                    "scripts/step_sweep.py shows the two within about 1 % over step sizes and "
-                    "tunings (docs/nmpc.md)");
+                  : "unlike the paper, the NMPC is not faster on this step. With the same cost, "
+                    "both saturate the tilt command at the start and both reach T_max (the LMPC "
+                    "through its tilt compensation), and most of the rise is flown at small "
+                    "tilt, where the two models agree: the weights set the rise, not the model. "
+                    "scripts/step_sweep.py shows the two within 1 % on 2 m steps over several "
+                    "tunings; the model shows on larger steps (next item, docs/nmpc.md)");
       }
       o << ". The paper does not give the step size; ours is 2 m, and the step is a set-point "
            "change the controllers do not see in advance (no preview).\n";
+    }
+    const ComparisonAggregate* ll = find(a, "step_x_large", "lmpc");
+    const ComparisonAggregate* nl = find(a, "step_x_large", "nmpc");
+    if (ll != nullptr && nl != nullptr && ll->rise_time_s.count > 0 && nl->rise_time_s.count > 0) {
+      o << "- Step of 8 m: the nonlinear MPC rises in " << num(nl->rise_time_s.mean, 2)
+        << " s against the linear MPC's " << num(ll->rise_time_s.mean, 2) << " s ("
+        << num(100 * (1 - nl->rise_time_s.mean / ll->rise_time_s.mean), 1)
+        << " % faster) and keeps its altitude within "
+        << num(100 * nl->max_altitude_error_m.mean, 1)
+        << " cm, where the linear MPC's sinks by up to "
+        << num(100 * ll->max_altitude_error_m.mean, 1)
+        << " cm. This is the paper's mechanism: tilted at T_max the vehicle cannot hold its "
+           "height, which the NMPC's model knows and the LMPC's decoupled thrust does not. It "
+           "is a few percent, not the paper's "
+        << num(100 * (1 - paper.rise_s[1] / paper.rise_s[0]), 0)
+        << " %: with the same cost the rise is set by the weights (the velocity weight caps "
+           "the speed of the approach) more than by the model.\n";
     }
   }
   for (const std::string& c : {std::string("lmpc"), std::string("nmpc")}) {

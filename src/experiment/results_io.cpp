@@ -67,6 +67,7 @@ std::string results_json(const RunResult& run, int indent) {
   j["rmse_m"] = {
       {"x", num(s.rmse.x)}, {"y", num(s.rmse.y)}, {"z", num(s.rmse.z)}, {"xyz", num(s.rmse.xyz)}};
   j["max_error_m"] = num(s.max_error_m);
+  j["max_altitude_error_m"] = num(s.max_altitude_error_m);
   j["force_error_n"] = {{"x", num(s.force_error_n.x)},
                         {"y", num(s.force_error_n.y)},
                         {"z", num(s.force_error_n.z)},

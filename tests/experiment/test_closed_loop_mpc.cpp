@@ -109,6 +109,69 @@ wind: {mean_mps: [11, 0, 0]}
   EXPECT_GT(steady_error(off, 3.0), 0.05);
 }
 
+double min_thrust_command(const RunResult& r) {
+  double t_min = r.ticks.front().command.thrust_n;
+  for (const TickRecord& t : r.ticks) t_min = std::min(t_min, t.command.thrust_n);
+  return t_min;
+}
+
+// Paper §7.4 where the physics lets it show: on the 8 m step the vehicle starts at the tilt
+// and thrust limits. With identical weights the NMPC, whose model knows that tilt at T_max
+// costs height, rises faster, keeps its altitude and uses more of the thrust range; the LMPC's
+// decoupled model (eq. 8-9) loses a quarter of a metre of height.
+TEST(ClosedLoopMpcModels, LargeStepShowsTheNonlinearModel) {
+  const Scenario s = load_scenario_file(kScenarios + "step_x_large.yaml");
+  const RunResult l = fly("lmpc", s);
+  const RunResult n = fly("nmpc", s);
+  for (const RunResult* r : {&l, &n}) {
+    ASSERT_FALSE(r->summary.crashed) << r->controller << ": " << r->summary.crash_reason;
+    ASSERT_TRUE(r->summary.step.has_value());
+    EXPECT_TRUE(r->summary.step->settled) << r->controller;
+    EXPECT_EQ(r->summary.reference_limited_ticks, 0);  // the governor is off
+    expect_commands_within_limits(*r, s.vehicle);
+  }
+  EXPECT_LT(n.summary.step->rise_time_s, 0.99 * l.summary.step->rise_time_s);
+  EXPECT_LT(n.summary.max_altitude_error_m, 0.1);
+  EXPECT_GT(l.summary.max_altitude_error_m, 0.15);
+  EXPECT_LT(min_thrust_command(n), min_thrust_command(l) - 3.0);
+}
+
+// The NMPC's trust region (NonlinearMpcSettings::trust_region_angle_rad) is what keeps the
+// real-time iteration stable on that step: with full Gauss-Newton steps the roll and pitch
+// commands flip between the ends of the box and the vehicle falls out of the sky.
+TEST(ClosedLoopMpcModels, TrustRegionKeepsTheRealTimeIterationStableOnTheLargeStep) {
+  const Scenario trusted = load_scenario_file(kScenarios + "step_x_large.yaml");
+  Scenario full_steps = trusted;
+  full_steps.nmpc.trust_region_angle_rad = 3.0;
+  const RunResult bad = fly("nmpc", full_steps);
+  EXPECT_TRUE(bad.summary.crashed);
+  const RunResult good = fly("nmpc", trusted);
+  ASSERT_FALSE(good.summary.crashed) << good.summary.crash_reason;
+  // No chattering: the pitch command does not jump across the box between ticks.
+  double largest_jump = 0.0;
+  for (std::size_t i = 1; i < good.ticks.size(); ++i) {
+    largest_jump = std::max(largest_jump, std::abs(good.ticks[i].command.pitch_rad -
+                                                   good.ticks[i - 1].command.pitch_rad));
+  }
+  EXPECT_LT(largest_jump, trusted.vehicle.limits.pitch_max_rad);
+}
+
+// Without the reference governor, an unannounced 20 m jump: the NMPC (model and trust region)
+// trades speed for height and arrives; the LMPC's decoupled thrust flies it into the ground,
+// which is why the governor sits in front of every controller.
+TEST(ClosedLoopMpcModels, TwentyMetreJumpWithoutTheGovernor) {
+  Scenario s =
+      load_scenario_file(std::string(MAVMPC_SOURCE_DIR) + "/config/faults/reference_jump_20m.yaml");
+  s.reference_governor.enabled = false;
+  const RunResult n = fly("nmpc", s);
+  ASSERT_FALSE(n.summary.crashed) << n.summary.crash_reason;
+  EXPECT_LT(n.summary.max_altitude_error_m, 0.8);  // of the 2 m hover height
+  EXPECT_LT(std::abs(n.ticks.back().truth.position_m.x() - 20.0), 0.05);
+  expect_commands_within_limits(n, s.vehicle);
+  const RunResult l = fly("lmpc", s);
+  EXPECT_TRUE(l.summary.crashed);
+}
+
 INSTANTIATE_TEST_SUITE_P(BothMpcs, ClosedLoopMpc, ::testing::Values("lmpc", "nmpc"),
                          [](const auto& info) { return std::string(info.param); });
 

@@ -18,13 +18,14 @@ const std::string kScenarios = std::string(MAVMPC_SOURCE_DIR) + "/config/scenari
 
 std::vector<Scenario> shortened_experiments() {
   std::vector<Scenario> s;
-  for (const char* name : {"hover_no_wind", "hover_wind", "step_x", "aggressive_wind"}) {
+  for (const char* name :
+       {"hover_no_wind", "hover_wind", "step_x", "step_x_large", "aggressive_wind"}) {
     Scenario x = load_scenario_file(kScenarios + name + ".yaml");
     if (x.name.rfind("hover", 0) == 0) {
       x.duration_s = 8.0;
       x.metrics_start_s = 3.0;
-    } else if (x.name == "step_x") {
-      x.duration_s = 7.0;
+    } else if (x.name.rfind("step_x", 0) == 0) {
+      x.duration_s = 8.0;
     }
     s.push_back(x);
   }
@@ -75,7 +76,7 @@ TEST(Comparison, OneSeedOfEveryExperimentForEveryController) {
                              &a.solve_mean_us, &a.solve_p99_us}) {
       EXPECT_TRUE(std::isfinite(m->mean)) << a.scenario << " " << a.controller;
     }
-    if (a.scenario == "step_x") {
+    if (a.scenario.rfind("step_x", 0) == 0) {
       EXPECT_TRUE(std::isfinite(a.rise_time_s.mean)) << a.controller;
       EXPECT_TRUE(std::isfinite(a.overshoot_pct.mean)) << a.controller;
       EXPECT_TRUE(std::isfinite(a.settling_time_s.mean)) << a.controller;
@@ -87,13 +88,17 @@ TEST(Comparison, OneSeedOfEveryExperimentForEveryController) {
     if (std::find(controllers.begin(), controllers.end(), c) == controllers.end()) continue;
     EXPECT_LT(find(agg, "hover_no_wind", c).rmse_xyz_m.mean, 0.05) << c;
   }
-  // The paper's NMPC rises faster than its LMPC on the step (1.0 s vs 1.6 s). In our simulator
-  // with identical weights both rise within a few percent of each other (see the README), so
-  // that ordering is not asserted; both must rise and settle.
+  // The paper's NMPC rises faster than its LMPC on the step (1.0 s vs 1.6 s). On the 2 m step
+  // both rise within 1 % of each other with identical weights (docs/nmpc.md), so there only
+  // "both rise" is asserted. On the 8 m step, which starts at the tilt and thrust limits, the
+  // NMPC is robustly faster (2 %, the spread over seeds is 0.1 %) and keeps its height.
   for (const char* c : {"lmpc", "nmpc"}) {
-    if (std::find(controllers.begin(), controllers.end(), c) == controllers.end()) continue;
     EXPECT_LT(find(agg, "step_x", c).rise_time_s.mean, 2.5) << c;
   }
+  const ComparisonAggregate& large_l = find(agg, "step_x_large", "lmpc");
+  const ComparisonAggregate& large_n = find(agg, "step_x_large", "nmpc");
+  EXPECT_LT(large_n.rise_time_s.mean, 0.99 * large_l.rise_time_s.mean);
+  EXPECT_LT(large_n.max_altitude_error_m.mean, 0.5 * large_l.max_altitude_error_m.mean);
 
   std::vector<RunResult> timing;
   for (const RunResult& r : runs) {
@@ -104,8 +109,8 @@ TEST(Comparison, OneSeedOfEveryExperimentForEveryController) {
   for (const char* bad : {"nan", "inf", "n/a"}) {
     EXPECT_EQ(report.find(bad), std::string::npos) << bad;
   }
-  for (const char* heading : {"## 1. Hover", "## 2. Step", "## 3. Aggressive", "## 4. Computation",
-                              "Where our results differ"}) {
+  for (const char* heading : {"## 1. Hover", "## 2. Step", "step_x_large", "## 3. Aggressive",
+                              "## 4. Computation", "Where our results differ", "Step of 8 m"}) {
     EXPECT_THAT(report, ::testing::HasSubstr(heading));
   }
   const nlohmann::json j = nlohmann::json::parse(comparison_json(runs, agg));
@@ -113,8 +118,8 @@ TEST(Comparison, OneSeedOfEveryExperimentForEveryController) {
   ASSERT_EQ(j["aggregates"].size(), agg.size());
   for (const auto& r : j["runs"]) {
     for (const char* k :
-         {"controller", "scenario", "rmse_m", "max_error_m", "step", "solve_time_us",
-          "saturation_fraction", "solver_failures", "crashed", "duration_s"}) {
+         {"controller", "scenario", "rmse_m", "max_error_m", "max_altitude_error_m", "step",
+          "solve_time_us", "saturation_fraction", "solver_failures", "crashed", "duration_s"}) {
       EXPECT_TRUE(r.contains(k)) << k;
     }
   }

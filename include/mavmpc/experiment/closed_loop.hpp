@@ -34,10 +34,11 @@ struct TickRecord {
 
 /// The figures of one run (the results.json keys of DESIGN.md).
 struct RunSummary {
-  RmseResult rmse;                  ///< over [metrics_start_s, end] [m]
-  double max_error_m = 0.0;         ///< over the same window [m]
-  std::optional<StepMetrics> step;  ///< step scenarios only
-  TimingStats solve_time_us;        ///< controller update time per tick [us]
+  RmseResult rmse;                    ///< over [metrics_start_s, end] [m]
+  double max_error_m = 0.0;           ///< over the same window [m]
+  double max_altitude_error_m = 0.0;  ///< max |z - z_ref| over the same window [m]
+  std::optional<StepMetrics> step;    ///< step scenarios only
+  TimingStats solve_time_us;          ///< controller update time per tick [us]
   /// RMS of (estimated - true) F_ext over the metrics window, per axis and of the norm [N];
   /// NaN without an observer.
   RmseResult force_error_n;

@@ -50,7 +50,7 @@ struct ComparisonAggregate {
   std::string controller;
   int runs = 0;
   int crashed = 0;
-  MeanStd rmse_x_m, rmse_y_m, rmse_z_m, rmse_xyz_m, max_error_m;
+  MeanStd rmse_x_m, rmse_y_m, rmse_z_m, rmse_xyz_m, max_error_m, max_altitude_error_m;
   MeanStd rise_time_s, overshoot_pct, settling_time_s;  ///< step scenarios
   MeanStd solve_mean_us, solve_p99_us, solve_max_us;
   MeanStd saturation_fraction, force_error_n;

@@ -12,7 +12,7 @@ DIR/plots/, printing one line per file written:
   hover_wind_xy.png         Fig. 4  the same in wind, with the mean wind direction as an arrow
   step_x.png                Fig. 5  x position vs time with the reference (seed 1)
   step_x_thrust.png         Fig. 6  thrust command vs time with the thrust limits (seed 1)
-  step_x_large.png          the 8 m step at the limits: x and altitude vs time (seed 1)
+  step_x_large.png          the 8 m step at the limits: x and altitude error [m] vs time (seed 1)
   step_x_large_thrust.png   its thrust command vs time with the thrust limits (seed 1)
   aggressive_wind_3d.png    Fig. 8  3-D path of the reference and of each controller (seed 1)
   aggressive_wind_error.png Fig. 7  position error norm and per-axis error vs time (seed 1)
@@ -313,15 +313,18 @@ def plot_step(logs, outdir, written, meta, scen="step_x", title="Fig. 5: step re
                 label += "  (rise 10–90 %% %.2f s, overshoot %.1f %%)" % (tr, max(overshoot, 0.0))
         ax.plot(t, d["x_m"], color=color_of(ctrl), linewidth=1.5, label=label, zorder=2)
         if az is not None:
-            az.plot(t, d["z_m"] - d["ref_z_m"], color=color_of(ctrl), linewidth=1.2)
+            az.plot(t, d["z_m"] - d["ref_z_m"], color=color_of(ctrl), linewidth=1.2,
+                    label=label_of(ctrl))
     (az if az is not None else ax).set_xlabel("time [s]")
     ax.set_ylabel("x position [m]")
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="lower right", fontsize=8)
     if az is not None:
-        az.set_ylabel("altitude error [m]")
+        az.axhline(0.0, color="black", linewidth=0.8)
+        az.set_ylabel("altitude error z - z_ref [m]")
         az.grid(True, alpha=0.3)
+        az.legend(loc="lower right", fontsize=8)
     save(fig, outdir, scen + ".png", written)
 
     # Fig. 6: thrust command vs time

@@ -279,7 +279,8 @@ std::string comparison_report(const std::vector<ComparisonAggregate>& a, int see
   }
 
   // 2b. The large step: the same controllers at the tilt and thrust limits.
-  if (find(a, "step_x_large", "lmpc") != nullptr || find(a, "step_x_large", "nmpc") != nullptr) {
+  if (std::any_of(a.begin(), a.end(),
+                  [](const ComparisonAggregate& x) { return x.scenario == "step_x_large"; })) {
     o << "\nThe same step made 8 m long (`step_x_large`, reference governor off), so that the "
          "rise starts at the tilt and thrust limits, where the linear model's small-angle, "
          "decoupled thrust is wrong and the paper's argument for the NMPC applies:\n\n"
@@ -386,19 +387,29 @@ std::string comparison_report(const std::vector<ComparisonAggregate>& a, int see
     const ComparisonAggregate* ll = find(a, "step_x_large", "lmpc");
     const ComparisonAggregate* nl = find(a, "step_x_large", "nmpc");
     if (ll != nullptr && nl != nullptr && ll->rise_time_s.count > 0 && nl->rise_time_s.count > 0) {
+      const double faster_pct = 100 * (1 - nl->rise_time_s.mean / ll->rise_time_s.mean);
+      const bool nmpc_faster = faster_pct > 0;
+      const bool nmpc_level = nl->max_altitude_error_m.mean < ll->max_altitude_error_m.mean;
       o << "- Step of 8 m: the nonlinear MPC rises in " << num(nl->rise_time_s.mean, 2)
         << " s against the linear MPC's " << num(ll->rise_time_s.mean, 2) << " s ("
-        << num(100 * (1 - nl->rise_time_s.mean / ll->rise_time_s.mean), 1)
-        << " % faster) and keeps its altitude within "
-        << num(100 * nl->max_altitude_error_m.mean, 1)
-        << " cm, where the linear MPC's sinks by up to "
-        << num(100 * ll->max_altitude_error_m.mean, 1)
-        << " cm. This is the paper's mechanism: tilted at T_max the vehicle cannot hold its "
-           "height, which the NMPC's model knows and the LMPC's decoupled thrust does not. It "
-           "is a few percent, not the paper's "
-        << num(100 * (1 - paper.rise_s[1] / paper.rise_s[0]), 0)
-        << " %: with the same cost the rise is set by the weights (the velocity weight caps "
-           "the speed of the approach) more than by the model.\n";
+        << num(std::abs(faster_pct), 1) << (nmpc_faster ? " % faster" : " % slower")
+        << "); the largest altitude error is " << num(100 * nl->max_altitude_error_m.mean, 1)
+        << " cm against " << num(100 * ll->max_altitude_error_m.mean, 1) << " cm";
+      if (ll->crashed + nl->crashed > 0) {
+        o << ". Some of these runs crashed (see the runs table), so the figures are not a "
+             "comparison of the models.\n";
+      } else if (nmpc_faster && nmpc_level) {
+        o << ". This is the paper's mechanism: tilted at T_max the vehicle cannot hold its "
+             "height, which the NMPC's model knows and the LMPC's decoupled thrust does not. "
+             "The gain is "
+          << (faster_pct < 10 ? "a few percent" : "large") << ", against the paper's "
+          << num(100 * (1 - paper.rise_s[1] / paper.rise_s[0]), 0)
+          << " %: with the same cost the rise is set by the weights (the velocity weight caps "
+             "the speed of the approach) more than by the model.\n";
+      } else {
+        o << ". Unlike the paper, the NMPC's full model does not give it the edge here "
+             "(docs/nmpc.md).\n";
+      }
     }
   }
   for (const std::string& c : {std::string("lmpc"), std::string("nmpc")}) {

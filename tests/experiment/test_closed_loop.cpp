@@ -164,10 +164,17 @@ TEST(ResultsIo, ResultsJsonHasEveryDocumentedKey) {
   s.duration_s = 4.0;
   const RunResult r = run_pid(s);
   const nlohmann::json j = nlohmann::json::parse(results_json(r));
-  for (const char* k : {"controller", "scenario", "rmse_m", "max_error_m", "step", "solve_time_us",
-                        "saturation_fraction", "solver_failures", "crashed", "duration_s"}) {
+  for (const char* k :
+       {"controller", "scenario", "rmse_m", "max_error_m", "max_altitude_error_m", "step",
+        "solve_time_us", "saturation_fraction", "solver_failures", "crashed", "duration_s"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
+  double largest_z_error = 0.0;
+  for (const TickRecord& t : r.ticks) {
+    largest_z_error =
+        std::max(largest_z_error, std::abs(t.truth.position_m.z() - t.reference.position_m.z()));
+  }
+  EXPECT_NEAR(j["max_altitude_error_m"].get<double>(), largest_z_error, 1e-12);  // window: all
   for (const char* k : {"x", "y", "z", "xyz"}) EXPECT_TRUE(j["rmse_m"][k].is_number()) << k;
   for (const char* k : {"rise_time_s", "overshoot_pct", "settling_time_s"}) {
     EXPECT_TRUE(j["step"].contains(k)) << k;

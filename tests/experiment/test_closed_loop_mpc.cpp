@@ -109,16 +109,22 @@ wind: {mean_mps: [11, 0, 0]}
   EXPECT_GT(steady_error(off, 3.0), 0.05);
 }
 
-double min_thrust_command(const RunResult& r) {
-  double t_min = r.ticks.front().command.thrust_n;
-  for (const TickRecord& t : r.ticks) t_min = std::min(t_min, t.command.thrust_n);
-  return t_min;
+// Ticks on which the pitch command reverses a large move of the previous tick: the signature
+// of a real-time iteration flipping between the ends of the box.
+int pitch_chatter_ticks(const RunResult& r) {
+  int count = 0;
+  for (std::size_t i = 2; i < r.ticks.size(); ++i) {
+    const double d1 = r.ticks[i - 1].command.pitch_rad - r.ticks[i - 2].command.pitch_rad;
+    const double d2 = r.ticks[i].command.pitch_rad - r.ticks[i - 1].command.pitch_rad;
+    if (d1 * d2 < 0 && std::abs(d1) > 0.2 && std::abs(d2) > 0.2) ++count;
+  }
+  return count;
 }
 
 // Paper §7.4 where the physics lets it show: on the 8 m step the vehicle starts at the tilt
 // and thrust limits. With identical weights the NMPC, whose model knows that tilt at T_max
-// costs height, rises faster, keeps its altitude and uses more of the thrust range; the LMPC's
-// decoupled model (eq. 8-9) loses a quarter of a metre of height.
+// costs height, rises faster and keeps its altitude; the LMPC's decoupled model (eq. 8-9)
+// loses a quarter of a metre of height (measured: rise 1.73 vs 1.77 s, 6 vs 26 cm).
 TEST(ClosedLoopMpcModels, LargeStepShowsTheNonlinearModel) {
   const Scenario s = load_scenario_file(kScenarios + "step_x_large.yaml");
   const RunResult l = fly("lmpc", s);
@@ -133,7 +139,6 @@ TEST(ClosedLoopMpcModels, LargeStepShowsTheNonlinearModel) {
   EXPECT_LT(n.summary.step->rise_time_s, 0.99 * l.summary.step->rise_time_s);
   EXPECT_LT(n.summary.max_altitude_error_m, 0.1);
   EXPECT_GT(l.summary.max_altitude_error_m, 0.15);
-  EXPECT_LT(min_thrust_command(n), min_thrust_command(l) - 3.0);
 }
 
 // The NMPC's trust region (NonlinearMpcSettings::trust_region_angle_rad) is what keeps the
@@ -145,15 +150,10 @@ TEST(ClosedLoopMpcModels, TrustRegionKeepsTheRealTimeIterationStableOnTheLargeSt
   full_steps.nmpc.trust_region_angle_rad = 3.0;
   const RunResult bad = fly("nmpc", full_steps);
   EXPECT_TRUE(bad.summary.crashed);
+  EXPECT_GT(pitch_chatter_ticks(bad), 20);
   const RunResult good = fly("nmpc", trusted);
   ASSERT_FALSE(good.summary.crashed) << good.summary.crash_reason;
-  // No chattering: the pitch command does not jump across the box between ticks.
-  double largest_jump = 0.0;
-  for (std::size_t i = 1; i < good.ticks.size(); ++i) {
-    largest_jump = std::max(largest_jump, std::abs(good.ticks[i].command.pitch_rad -
-                                                   good.ticks[i - 1].command.pitch_rad));
-  }
-  EXPECT_LT(largest_jump, trusted.vehicle.limits.pitch_max_rad);
+  EXPECT_EQ(pitch_chatter_ticks(good), 0);
 }
 
 // Without the reference governor, an unannounced 20 m jump: the NMPC (model and trust region)

@@ -93,6 +93,7 @@ TEST(Comparison, OneSeedOfEveryExperimentForEveryController) {
   // "both rise" is asserted. On the 8 m step, which starts at the tilt and thrust limits, the
   // NMPC is robustly faster (2 %, the spread over seeds is 0.1 %) and keeps its height.
   for (const char* c : {"lmpc", "nmpc"}) {
+    ASSERT_NE(std::find(controllers.begin(), controllers.end(), c), controllers.end()) << c;
     EXPECT_LT(find(agg, "step_x", c).rise_time_s.mean, 2.5) << c;
   }
   const ComparisonAggregate& large_l = find(agg, "step_x_large", "lmpc");
@@ -124,6 +125,9 @@ TEST(Comparison, OneSeedOfEveryExperimentForEveryController) {
     }
   }
   EXPECT_TRUE(j["aggregates"][0]["rmse_m"]["xyz"]["mean"].is_number());
+  for (const auto& x : j["aggregates"]) {
+    EXPECT_TRUE(x["max_altitude_error_m"]["mean"].is_number()) << x["scenario"];
+  }
 }
 
 TEST(Comparison, UnknownControllerFailsBeforeAnyRun) {

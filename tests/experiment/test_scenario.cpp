@@ -35,8 +35,10 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(Scenario, ShippedPaperScenariosLoad) {
-  for (const char* name : {"hover_no_wind", "hover_wind", "step_x", "aggressive_wind"}) {
+  for (const char* name :
+       {"hover_no_wind", "hover_wind", "step_x", "step_x_large", "aggressive_wind"}) {
     const Scenario s = load_scenario_file(kScenarios + name + ".yaml");
+    EXPECT_EQ(s.reference_governor.enabled, std::string(name) != "step_x_large") << name;
     EXPECT_EQ(s.name, name);
     EXPECT_EQ(s.control_rate_hz, 100.0);  // the paper's controller rate
     EXPECT_EQ(s.vehicle.name, "neo");

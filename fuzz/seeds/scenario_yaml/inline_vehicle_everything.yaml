@@ -98,3 +98,4 @@ controller:
     sqp_step_tolerance: 1e-4
     qp_max_iterations: 50
     qp_tolerance: 1e-8
+    trust_region_angle_rad: 0.4

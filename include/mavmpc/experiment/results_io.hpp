@@ -14,9 +14,9 @@ namespace mavmpc {
 void write_log_csv(std::ostream& out, const RunResult& run);
 
 /// The results.json object of one run: controller, scenario, seed, rmse_m {x,y,z,xyz},
-/// max_error_m, step {rise_time_s, overshoot_pct, settling_time_s} (step scenarios; null
-/// otherwise), solve_time_us {mean,p50,p99,max}, saturation_fraction, solver_failures,
-/// invalid_inputs, stale_state_ticks, deadline_misses, iteration_limits,
+/// max_error_m, max_altitude_error_m, step {rise_time_s, overshoot_pct, settling_time_s} (step
+/// scenarios; null otherwise), solve_time_us {mean,p50,p99,max}, saturation_fraction,
+/// solver_failures, invalid_inputs, stale_state_ticks, deadline_misses, iteration_limits,
 /// reference_limited_ticks, odometry_rejected,
 /// odometry_outliers, crashed, crash_reason, duration_s, reference {peak_speed_mps,
 /// peak_acceleration_mps2}. Non-finite numbers are written as null. Pretty-printed with the given

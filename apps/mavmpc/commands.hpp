@@ -12,6 +12,11 @@ void add_bench_command(CLI::App& app);
 /// `mavmpc compare --out DIR`: the paper's experiment suite, report and plots.
 void add_compare_command(CLI::App& app);
 
+/// `mavmpc fly`: fly a MAVLink vehicle (docs/mavlink.md).
+void add_fly_command(CLI::App& app);
+/// `mavmpc sim`: the simulator as a MAVLink vehicle.
+void add_sim_command(CLI::App& app);
+
 /// Exit code set by the command that ran (0 success, 1 a run crashed, 2 bad input).
 int exit_code();
 void set_exit_code(int code);

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   mavmpc::cli::add_sysid_command(app);
   mavmpc::cli::add_bench_command(app);
   mavmpc::cli::add_compare_command(app);
+  mavmpc::cli::add_fly_command(app);
+  mavmpc::cli::add_sim_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

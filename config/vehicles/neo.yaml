@@ -39,3 +39,9 @@ attitude_controller:          # the vehicle's own low-level controller (simulate
   rate_p_pitch: 30.0
   rate_p_yaw: 10.0
   rate_d: 0.0
+
+mavlink:                      # SET_ATTITUDE_TARGET throttle map (mavmpc fly / mavmpc sim)
+  # T/T_full = f u^2 + (1 - f) u (PX4's THR_MDL_FAC = f). ESCs here command rotor speed, thrust
+  # grows with its square: f = 1, and the hover throttle is sqrt(m g / max rotor thrust).
+  thrust_model_factor: 1.0
+  hover_throttle: 0.634       # sqrt(33.55 N / 83.5 N)

@@ -36,3 +36,9 @@ attitude_controller:
   rate_p_pitch: 40.0
   rate_p_yaw: 12.0
   rate_d: 0.0
+
+mavlink:                      # SET_ATTITUDE_TARGET throttle map (mavmpc fly / mavmpc sim)
+  # T/T_full = f u^2 + (1 - f) u (PX4's THR_MDL_FAC = f). ESCs here command rotor speed, thrust
+  # grows with its square: f = 1, and the hover throttle is sqrt(m g / max rotor thrust).
+  thrust_model_factor: 1.0
+  hover_throttle: 0.639       # sqrt(9.81 N / 24.0 N)

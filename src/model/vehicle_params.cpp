@@ -132,6 +132,14 @@ void VehicleParams::validate(const std::string& where) const {
   require_in_range(where, "attitude_controller.rate_p_pitch", g.rate_p_pitch, Range::positive());
   require_in_range(where, "attitude_controller.rate_p_yaw", g.rate_p_yaw, Range::positive());
   require_in_range(where, "attitude_controller.rate_d", g.rate_d, Range::non_negative());
+  if (mavlink) mavlink->validate(where);
+}
+
+void ThrottleMapSettings::validate(const std::string& where) const {
+  // A hover throttle near 0 or 1 leaves no control authority (and is a measurement error).
+  require_in_range(where, "mavlink.hover_throttle", hover_throttle, {0.05, 0.95, false, false});
+  require_in_range(where, "mavlink.thrust_model_factor", thrust_model_factor,
+                   Range::closed(0.0, 1.0));
 }
 
 VehicleParams neo_hexacopter() {
@@ -213,6 +221,15 @@ VehicleParams vehicle_from_map(const detail::YamlMap& m) {
   p.attitude_controller.rate_p_yaw = g.number("rate_p_yaw", Range::positive());
   p.attitude_controller.rate_d = g.number_or("rate_d", 0.0, Range::non_negative());
   g.finish();
+
+  if (m.has("mavlink")) {
+    const detail::YamlMap k = m.map("mavlink");
+    ThrottleMapSettings t;
+    t.hover_throttle = k.number("hover_throttle", {0.05, 0.95, false, false});
+    t.thrust_model_factor = k.number_or("thrust_model_factor", 0.0, Range::closed(0.0, 1.0));
+    k.finish();
+    p.mavlink = t;
+  }
 
   m.finish();
   p.validate(m.source());

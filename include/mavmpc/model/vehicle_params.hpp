@@ -1,6 +1,7 @@
 #pragma once
 /// \file Vehicle (airframe) parameters: what a vehicle file under config/vehicles/ holds.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,15 @@ struct AttitudeControllerGains {
   double rate_d = 0.0;                ///< rate-loop derivative gain [-] (on measured rate)
 };
 
+/// How the vehicle's autopilot maps SET_ATTITUDE_TARGET's normalised throttle to thrust
+/// (mavlink/throttle_map.hpp). Vehicle file section `mavlink:` (optional; `mavmpc fly` and
+/// `mavmpc sim` need it).
+struct ThrottleMapSettings {
+  double hover_throttle = 0.5;       ///< throttle that holds hover [-], in (0.05, 0.95)
+  double thrust_model_factor = 0.0;  ///< PX4's THR_MDL_FAC [-], in [0, 1]
+  void validate(const std::string& where) const;
+};
+
 /// Everything the simulator and the controllers need to know about one airframe.
 struct VehicleParams {
   std::string name = "unnamed";
@@ -73,6 +83,8 @@ struct VehicleParams {
   AttitudeLoopModel attitude_model;
   CommandLimits limits;
   AttitudeControllerGains attitude_controller;
+  /// The throttle map for MAVLink autopilots (`mavlink:`); unset when the file has none.
+  std::optional<ThrottleMapSettings> mavlink;
 
   /// m g [N].
   double hover_thrust_n() const { return mass_kg * kGravity; }

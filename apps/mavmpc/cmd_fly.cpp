@@ -1,0 +1,136 @@
+// `mavmpc fly`: fly a PX4 or ArduPilot vehicle (or `mavmpc sim`) over MAVLink v2.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "mavlink_io.hpp"
+#include "mavmpc/core/config_error.hpp"
+#include "mavmpc/experiment/controller_factory.hpp"
+#include "mavmpc/experiment/results_io.hpp"
+#include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/mavlink/offboard_session.hpp"
+
+namespace mavmpc::cli {
+namespace {
+
+struct FlyOptions {
+  std::string scenario;
+  std::string controller;
+  std::string url;
+  std::string out;
+  double duration_s = 0.0;  // 0: the scenario's
+  bool quiet = false;
+  mavlink::OffboardSettings settings;
+};
+
+int exit_code_of(mavlink::OffboardEnd e) {
+  switch (e) {
+    case mavlink::OffboardEnd::kDuration: return 0;
+    case mavlink::OffboardEnd::kSafetyLimit: return 1;
+    case mavlink::OffboardEnd::kLinkLost:
+    case mavlink::OffboardEnd::kNoHeartbeat:
+    case mavlink::OffboardEnd::kNoOdometry: return 3;
+    case mavlink::OffboardEnd::kCommandRefused: return 4;
+    case mavlink::OffboardEnd::kInterrupted: return 130;
+  }
+  return 1;
+}
+
+void fly_command(FlyOptions o) {
+  Scenario scenario = load_scenario_file(o.scenario);
+  o.settings.duration_s = o.duration_s > 0.0 ? o.duration_s : scenario.duration_s;
+  if (o.duration_s != 0.0) {
+    require_in_range("mavmpc fly", "--duration", o.duration_s, {0.0, 86400.0, false, true});
+    scenario.duration_s = o.duration_s;
+    scenario.metrics_start_s = std::min(scenario.metrics_start_s, 0.5 * o.duration_s);
+  }
+  scenario.validate();
+  o.settings.validate();
+  std::unique_ptr<Controller> controller = make_controller(o.controller, scenario);
+  const std::filesystem::path out(o.out);
+  make_output_directory(out);
+  mavlink::MavlinkLink link(mavlink::open_transport(mavlink::parse_connection_url(o.url)), 1,
+                            mavlink::kCompIdOnboardComputer);
+  install_stop_signals();
+  const bool quiet = o.quiet;
+  const auto print = [quiet](const std::string& line) {
+    if (!quiet) std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  };
+  const mavlink::OffboardReport r =
+      mavlink::fly_offboard(scenario, *controller, link, o.settings, stop_requested(), print);
+
+  {
+    std::ofstream log(out / "log.csv");
+    if (!log) throw ConfigError((out / "log.csv").string() + ": cannot write file");
+    write_log_csv(log, r.run);
+  }
+  nlohmann::json results = nlohmann::json::parse(results_json(r.run));
+  results["source"] = "mavlink";
+  results["truth_is_vehicle_estimate"] = true;
+  results["end"] = mavlink::to_string(r.end);
+  results["end_detail"] = r.end_detail;
+  nlohmann::json link_json = link_stats_json(r.link);
+  link_json["url"] = o.url;
+  link_json["vehicle_system_id"] = r.vehicle_system_id;
+  link_json["vehicle_component_id"] = r.vehicle_component_id;
+  link_json["vehicle_autopilot"] = r.vehicle_autopilot;
+  link_json["clock_synchronised"] = r.clock_synchronised;
+  link_json["odometry_age_ms"] = timing_json(r.odometry_age_ms);
+  link_json["odometry_to_setpoint_us"] = timing_json(r.loop_latency_us);
+  link_json["odometry_gaps"] = r.odometry_gaps;
+  results["link"] = link_json;
+  results["events"] = r.events;
+  write_text_file(out / "results.json", results.dump(2) + "\n");
+  if (!quiet) {
+    if (!r.run.ticks.empty()) std::printf("%s", summary_table({&r.run}).c_str());
+    std::printf(
+        "link: odometry age p50 %.2f ms p99 %.2f ms; odometry -> set-point p50 %.0f us p99 "
+        "%.0f us; %llu CRC errors, %llu lost frames\n",
+        r.odometry_age_ms.p50, r.odometry_age_ms.p99, r.loop_latency_us.p50,
+        r.loop_latency_us.p99, static_cast<unsigned long long>(r.link.parser.crc_errors),
+        static_cast<unsigned long long>(r.link.sequence_gaps));
+    std::printf("wrote %s and %s\n", (out / "log.csv").c_str(), (out / "results.json").c_str());
+  }
+  set_exit_code(exit_code_of(r.end));
+}
+
+}  // namespace
+
+void add_fly_command(CLI::App& app) {
+  auto o = std::make_shared<FlyOptions>();
+  CLI::App* fly = app.add_subcommand(
+      "fly",
+      "Fly a MAVLink v2 vehicle (PX4, ArduPilot, or `mavmpc sim`) with SET_ATTITUDE_TARGET: the "
+      "scenario gives the vehicle file (with its `mavlink:` throttle map), the controller "
+      "settings and the reference; its simulation, wind and sensor sections are ignored. The "
+      "reference clock starts at the first odometry. Writes log.csv (the 'true' columns are the "
+      "vehicle's own estimate) and results.json with link statistics. Exit: 0 done, 1 safety "
+      "limit, 2 bad input, 3 link (no heartbeat, no odometry, lost), 4 arming or mode refused, "
+      "130 interrupted");
+  fly->add_option("--scenario", o->scenario, "Scenario file (YAML)")->required();
+  fly->add_option("--controller", o->controller, "Controller: pid, lmpc or nmpc")->required();
+  fly->add_option("--mavlink", o->url,
+                  "Connection: udpin://HOST:PORT (listen), udpout://HOST:PORT (send to), "
+                  "serial://DEVICE:BAUD (UART, 8N1)")
+      ->required();
+  fly->add_option("--out", o->out, "Output directory")->required();
+  fly->add_option("--duration", o->duration_s, "Flight time [s] (default: the scenario's)");
+  fly->add_flag("--arm", o->settings.arm, "Arm the vehicle once set-points stream");
+  fly->add_flag("--offboard", o->settings.offboard,
+                "Switch to OFFBOARD (PX4) / GUIDED_NOGPS (ArduPilot) once set-points stream");
+  fly->add_option("--link-timeout", o->settings.link_timeout_s,
+                  "Stop commanding after this long without a message from the vehicle [s]")
+      ->default_val(1.0);
+  fly->add_option("--heartbeat-timeout", o->settings.heartbeat_timeout_s,
+                  "Wait this long for the vehicle's heartbeat [s]")
+      ->default_val(10.0);
+  fly->add_option("--shutdown-hover", o->settings.shutdown_hover_s,
+                  "Level hover set-points sent before stopping (end or SIGINT/SIGTERM) [s]")
+      ->default_val(1.0);
+  fly->add_flag("--quiet", o->quiet, "Print nothing but errors");
+  fly->callback([o]() { fly_command(*o); });
+}
+
+}  // namespace mavmpc::cli

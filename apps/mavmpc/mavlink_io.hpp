@@ -1,0 +1,24 @@
+#pragma once
+// Shared by `mavmpc fly` and `mavmpc sim`: link statistics as JSON, the signal flag, and the
+// text/JSON file writers of their outputs.
+#include <atomic>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "mavmpc/experiment/metrics.hpp"
+#include "mavmpc/mavlink/link.hpp"
+
+namespace mavmpc::cli {
+
+/// Set by SIGINT/SIGTERM once install_stop_signals() ran.
+const std::atomic<bool>& stop_requested();
+void install_stop_signals();
+
+nlohmann::json link_stats_json(const mavlink::LinkStats& s);
+nlohmann::json timing_json(const TimingStats& t);
+/// Creates the directory (ConfigError naming it if it cannot).
+void make_output_directory(const std::filesystem::path& dir);
+void write_text_file(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace mavmpc::cli

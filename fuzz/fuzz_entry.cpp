@@ -8,6 +8,8 @@
 
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/mavlink/codec.hpp"
+#include "mavmpc/mavlink/messages.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
 #include "mavmpc/sysid/attitude_log.hpp"
 #include "mavmpc/trajectory/csv_trajectory.hpp"
@@ -87,6 +89,66 @@ std::string check_log(const AttitudeLog& log) {
   return "";
 }
 
+// Decodes a frame into its message type (each decoder must cope with any payload).
+void decode_any(const mavlink::Frame& f) {
+  using namespace mavlink;
+  switch (f.message_id) {
+    case kIdHeartbeat: { Heartbeat m; decode(f, &m); break; }
+    case kIdAttitudeQuaternion: { AttitudeQuaternion m; decode(f, &m); break; }
+    case kIdLocalPositionNed: { LocalPositionNed m; decode(f, &m); break; }
+    case kIdCommandLong: { CommandLong m; decode(f, &m); break; }
+    case kIdCommandAck: { CommandAck m; decode(f, &m); break; }
+    case kIdSetAttitudeTarget: { SetAttitudeTarget m; decode(f, &m); break; }
+    case kIdTimesync: { Timesync m; decode(f, &m); break; }
+    case kIdStatustext: { Statustext m; decode(f, &m); break; }
+    case kIdOdometry: { Odometry m; decode(f, &m); break; }
+    default: break;
+  }
+}
+
+bool same_frame(const mavlink::Frame& a, const mavlink::Frame& b) {
+  return a.sequence == b.sequence && a.system_id == b.system_id &&
+         a.component_id == b.component_id && a.message_id == b.message_id &&
+         a.payload == b.payload;
+}
+
+std::string check_mavlink_stream(const std::string& text) {
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(text.data());
+  std::vector<mavlink::Frame> whole;
+  mavlink::FrameParser parser;
+  parser.parse(bytes, text.size(), [&](const mavlink::Frame& f) { whole.push_back(f); });
+  for (const mavlink::Frame& f : whole) {
+    const mavlink::MessageInfo* info = mavlink::find_message_info(f.message_id);
+    if (info == nullptr) return "the parser returned a frame of unknown id " + std::to_string(f.message_id);
+    if (f.payload_length > info->max_length) return "the parser returned an over-long payload";
+    decode_any(f);
+    // Re-encoding gives a frame that parses back to the same frame.
+    std::uint8_t out[mavlink::kMaxFrameLength];
+    const std::size_t n = mavlink::encode_frame(f.sequence, f.system_id, f.component_id,
+                                                f.message_id, f.payload.data(), info->max_length, out);
+    if (n == 0) return "a parsed frame does not re-encode";
+    mavlink::FrameParser again;
+    int count = 0;
+    bool same = false;
+    again.parse(out, n, [&](const mavlink::Frame& g) { ++count; same = same_frame(f, g); });
+    if (count != 1 || !same) return "a parsed frame does not survive re-encoding";
+  }
+  // The same frames whatever the chunking: split into pieces of varying size.
+  std::vector<mavlink::Frame> chunked;
+  mavlink::FrameParser split;
+  std::size_t at = 0;
+  for (std::size_t piece = 1; at < text.size(); piece = piece % 7 + 1) {
+    const std::size_t n = std::min(piece, text.size() - at);
+    split.parse(bytes + at, n, [&](const mavlink::Frame& f) { chunked.push_back(f); });
+    at += n;
+  }
+  if (chunked.size() != whole.size()) return "chunking changed the number of frames";
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    if (!same_frame(whole[i], chunked[i])) return "chunking changed a frame";
+  }
+  return "";
+}
+
 std::string load(Target target, const std::string& text) {
   const std::string source = source_name(target);
   switch (target) {
@@ -100,6 +162,8 @@ std::string load(Target target, const std::string& text) {
     }
     case Target::kSysidLog:
       return check_log(parse_attitude_log_csv(text, source));
+    case Target::kMavlinkStream:
+      return check_mavlink_stream(text);
   }
   return "unknown target";
 }
@@ -108,7 +172,8 @@ std::string load(Target target, const std::string& text) {
 
 const std::vector<Target>& all_targets() {
   static const std::vector<Target> targets = {Target::kVehicleYaml, Target::kScenarioYaml,
-                                              Target::kTrajectoryCsv, Target::kSysidLog};
+                                              Target::kTrajectoryCsv, Target::kSysidLog,
+                                              Target::kMavlinkStream};
   return targets;
 }
 
@@ -122,6 +187,8 @@ const char* target_name(Target target) {
       return "trajectory_csv";
     case Target::kSysidLog:
       return "sysid_log";
+    case Target::kMavlinkStream:
+      return "mavlink_stream";
   }
   return "unknown";
 }
@@ -134,6 +201,7 @@ std::optional<Target> target_from_name(const std::string& name) {
 }
 
 const char* source_name(Target target) {
+  if (target == Target::kMavlinkStream) return "fuzz_input.mavlink";
   return (target == Target::kVehicleYaml || target == Target::kScenarioYaml) ? "fuzz_input.yaml"
                                                                              : "fuzz_input.csv";
 }

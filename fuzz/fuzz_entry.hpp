@@ -18,11 +18,16 @@ enum class Target {
   kScenarioYaml,   ///< parse_scenario_yaml (relative paths resolve in config/scenarios/)
   kTrajectoryCsv,  ///< CsvTrajectory::from_text
   kSysidLog,       ///< parse_attitude_log_csv
+  /// mavlink::FrameParser on a byte stream: never throws; every frame it returns is of a known
+  /// message, re-encodes to a frame that parses back to itself, decodes, and the same frames
+  /// come out when the stream is split into chunks.
+  kMavlinkStream,
 };
 
 /// Every target, in a fixed order.
 const std::vector<Target>& all_targets();
-/// "vehicle_yaml", "scenario_yaml", "trajectory_csv", "sysid_log": the fuzzer's and the corpus
+/// "vehicle_yaml", "scenario_yaml", "trajectory_csv", "sysid_log", "mavlink_stream": the fuzzer's
+/// and the corpus
 /// folder's name.
 const char* target_name(Target target);
 std::optional<Target> target_from_name(const std::string& name);

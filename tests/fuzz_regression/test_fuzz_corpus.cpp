@@ -55,6 +55,8 @@ std::vector<fs::path> seeds_of(Target t) {
     case Target::kSysidLog:
       dirs.push_back(kSource / "tests" / "data" / "sysid");
       break;
+    case Target::kMavlinkStream:
+      break;  // fuzz/seeds/mavlink_stream only
   }
   std::vector<fs::path> out;
   for (const auto& d : dirs) {

@@ -56,3 +56,35 @@ if(TARGET mavmpc_cli)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.cmake)
   set_tests_properties(cli.end_to_end PROPERTIES LABELS cli TIMEOUT 600)
 endif()
+
+# MAVLink against an independent implementation: node-mavlink (tests/mavlink/node/, installed by
+# `npm ci` from its package-lock.json; scripts/test.sh does that) decodes frames our encoder wrote
+# and encodes frames our decoder must read (through the mavlink_crosscheck tool), and plays a
+# vehicle over loopback UDP against `mavmpc fly`.
+add_executable(mavlink_crosscheck mavlink/tool/crosscheck_tool.cpp)
+target_link_libraries(mavlink_crosscheck PRIVATE mavmpc::mavmpc nlohmann_json::nlohmann_json)
+target_compile_options(mavlink_crosscheck PRIVATE ${MAVMPC_WARNINGS})
+find_program(MAVMPC_NODE node)
+if(TARGET mavmpc_cli)
+  if(NOT MAVMPC_NODE)
+    message(FATAL_ERROR "node not found: the MAVLink cross-check needs Node.js "
+                        "(scripts/install_deps.sh installs Debian's nodejs and npm)")
+  endif()
+  add_test(NAME mavlink.node_mavlink_crosscheck
+           COMMAND ${MAVMPC_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/mavlink/node/crosscheck.mjs
+                   --tool $<TARGET_FILE:mavlink_crosscheck> --mavmpc $<TARGET_FILE:mavmpc_cli>
+                   --source ${PROJECT_SOURCE_DIR} --work ${PROJECT_BINARY_DIR}/mavlink_node)
+  set_tests_properties(mavlink.node_mavlink_crosscheck PROPERTIES LABELS mavlink TIMEOUT 120)
+
+  # `mavmpc sim` and `mavmpc fly` as two processes on loopback UDP (real time, bounded).
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  foreach(flight IN ITEMS step_x:lmpc step_x:nmpc aggressive_wind:lmpc aggressive_wind:nmpc
+                          link_loss:lmpc fallback_messages:pid sigint:nmpc)
+    string(REPLACE ":" "." name ${flight})
+    add_test(NAME mavlink.e2e.${name}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mavlink/e2e_flight.py
+                     --mavmpc $<TARGET_FILE:mavmpc_cli> --source ${PROJECT_SOURCE_DIR}
+                     --work ${PROJECT_BINARY_DIR}/mavlink_e2e --case ${flight})
+    set_tests_properties(mavlink.e2e.${name} PROPERTIES LABELS mavlink TIMEOUT 180)
+  endforeach()
+endif()

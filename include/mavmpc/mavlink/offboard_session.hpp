@@ -29,7 +29,9 @@ struct OffboardSettings {
   /// offboard-loss failsafe takes over) [s]. Must exceed the watchdog's stale-state timeout.
   double link_timeout_s = 1.0;
   double shutdown_hover_s = 1.0;  ///< level hover set-points sent before stopping [s]
-  double stream_before_mode_s = 0.5;  ///< set-points streamed before arming / the mode switch [s]
+  /// Set-points streamed before arming and the mode switch [s]: PX4 needs a live stream (> 2 Hz)
+  /// to accept offboard; until then the vehicle is in its own hold mode, so keep this short.
+  double stream_before_mode_s = 0.1;
   void validate() const;
 };
 

@@ -7,11 +7,26 @@
 
 namespace mavmpc::mavlink {
 
+namespace {
+
+// CRC-16/MCRF4XX is the reflected CRC with polynomial 0x1021 (0x8408 reflected): a byte-wise
+// table gives the same result as MAVLink's shift-and-xor crc_accumulate (checksum.h), faster.
+struct CrcTable {
+  std::array<std::uint16_t, 256> entry{};
+  constexpr CrcTable() {
+    for (int i = 0; i < 256; ++i) {
+      std::uint16_t c = static_cast<std::uint16_t>(i);
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? static_cast<std::uint16_t>((c >> 1) ^ 0x8408) : c >> 1;
+      entry[static_cast<std::size_t>(i)] = c;
+    }
+  }
+};
+constexpr CrcTable kCrcTable;
+
+}  // namespace
+
 std::uint16_t crc_accumulate(std::uint8_t byte, std::uint16_t crc) {
-  // MAVLink's crc_accumulate (checksum.h): CRC-16/MCRF4XX, one byte at a time.
-  std::uint8_t tmp = byte ^ static_cast<std::uint8_t>(crc & 0xFF);
-  tmp ^= static_cast<std::uint8_t>(tmp << 4);
-  return static_cast<std::uint16_t>((crc >> 8) ^ (tmp << 8) ^ (tmp << 3) ^ (tmp >> 4));
+  return static_cast<std::uint16_t>((crc >> 8) ^ kCrcTable.entry[(crc ^ byte) & 0xFF]);
 }
 
 std::uint16_t crc_calculate(const std::uint8_t* data, std::size_t length, std::uint16_t crc) {
@@ -82,6 +97,36 @@ void FrameParser::resync() {
   for (std::size_t i = size_; i > 1; --i) pending_push_front(buffer_[i - 1]);
   state_ = State::kIdle;
   size_ = 0;
+}
+
+std::size_t FrameParser::consume(const std::uint8_t* data, std::size_t length, bool* ready) {
+  if (pending_count_ > 0) {  // bytes of a bad frame being re-scanned come before new input
+    *ready = step(pending_pop_front());
+    return 0;
+  }
+  if (length == 0) return 0;
+  if (state_ == State::kIdle) {
+    // Skip to the next start marker in one go.
+    const void* hit = std::memchr(data, kStxV2, length);
+    const std::size_t skip =
+        hit ? static_cast<std::size_t>(static_cast<const std::uint8_t*>(hit) - data) : length;
+    for (std::size_t i = 0; i < skip; ++i) stats_.v1_markers += data[i] == kStxV1;
+    stats_.garbage_bytes += skip;
+    if (skip == length) return length;
+    *ready = step(data[skip]);
+    return skip + 1;
+  }
+  if (state_ == State::kBody) {
+    // Copy as much of the frame's body as has arrived.
+    const std::size_t n = std::min(expected_ - size_ - 1, length);
+    std::memcpy(buffer_.data() + size_, data, n);
+    size_ += n;
+    if (n == length) return n;
+    *ready = step(data[n]);  // the frame's last byte completes it
+    return n + 1;
+  }
+  *ready = step(data[0]);
+  return 1;
 }
 
 bool FrameParser::step(std::uint8_t byte) {

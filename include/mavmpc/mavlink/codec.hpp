@@ -82,11 +82,11 @@ class FrameParser {
   /// Consumes data; calls on_frame(const Frame&) for each complete, checked frame.
   template <typename OnFrame>
   void parse(const std::uint8_t* data, std::size_t length, OnFrame&& on_frame) {
-    for (std::size_t i = 0; i < length; ++i) {
-      pending_push_back(data[i]);
-      while (pending_count_ > 0) {
-        if (step(pending_pop_front())) on_frame(static_cast<const Frame&>(frame_));
-      }
+    std::size_t at = 0;
+    while (at < length || pending_count_ > 0) {
+      bool ready = false;
+      at += consume(data + at, length - at, &ready);
+      if (ready) on_frame(static_cast<const Frame&>(frame_));
     }
   }
   const ParserStats& stats() const { return stats_; }
@@ -95,6 +95,10 @@ class FrameParser {
 
  private:
   enum class State { kIdle, kHeader, kBody };
+  /// Runs queued bytes first, else takes bytes from data (in bulk where it can: skipping to a
+  /// start marker, copying a frame's body); stops after at most one complete frame (*ready).
+  /// Returns how many bytes of data it took.
+  std::size_t consume(const std::uint8_t* data, std::size_t length, bool* ready);
   /// One byte through the state machine; true when frame_ holds a new good frame.
   bool step(std::uint8_t byte);
   bool finish_frame();

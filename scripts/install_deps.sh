@@ -17,6 +17,12 @@ packages=(
   llvm                   # llvm-symbolizer: file and line in sanitizer reports
   python3 python3-matplotlib  # plots (optional at run time; the report says when skipped)
 )
+# Node.js and npm: only for the MAVLink cross-check against node-mavlink (tests/mavlink/node/),
+# never in the library. A machine that already has node and npm (e.g. from another packager)
+# keeps them; otherwise Debian's packages are installed.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

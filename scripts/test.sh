@@ -16,6 +16,10 @@ stage_done() { echo "== test.sh: $1 took $(($(date +%s) - stage_start)) s"; }
 
 ./scripts/install_deps.sh
 
+stage "node-mavlink for the MAVLink cross-check (npm ci, pinned by package-lock.json)"
+(cd tests/mavlink/node && npm ci --no-audit --no-fund --loglevel=error)
+stage_done "npm ci"
+
 stage "release build (ci preset, -Werror)"
 cmake --preset ci
 cmake --build --preset ci -j "$(nproc)"

@@ -15,6 +15,8 @@ option(MAVMPC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MAVMPC_BUILD_APPS "Build the mavmpc command-line program" ON)
 option(MAVMPC_WERROR "Treat compiler warnings as errors" OFF)
 option(MAVMPC_FUZZ "Build the libFuzzer targets of the file loaders (clang only; see fuzz/)" OFF)
+option(MAVMPC_BUILD_PYTHON
+       "Build the Python module (python/) when Python 3 and pybind11 are found" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -55,6 +57,23 @@ endif()
 
 if(MAVMPC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(MAVMPC_BUILD_PYTHON)
+  # Debian's interpreter (the one python3-numpy, -pytest and -distributed install into) unless
+  # another is chosen with -DPython3_EXECUTABLE=...
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the module")
+  endif()
+  find_package(Python3 3.7 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "mavmpc: Python module not built (needs python3-dev and pybind11-dev)")
+  endif()
 endif()
 
 # Install and export mavmpc::mavmpc for find_package(mavmpc).

@@ -16,6 +16,8 @@ packages=(
   clang libclang-rt-14-dev  # fuzzers (scripts/fuzz.sh): clang 14 with libFuzzer, ASan and UBSan
   llvm                   # llvm-symbolizer: file and line in sanitizer reports
   python3 python3-matplotlib  # plots (optional at run time; the report says when skipped)
+  python3-dev pybind11-dev python3-numpy  # the Python module (python/)
+  python3-pytest python3-distributed      # its tests and the Monte Carlo example on dask
 )
 
 missing=()

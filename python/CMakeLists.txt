@@ -1,0 +1,60 @@
+# The Python module `mavmpc` (pybind11): a package folder with the compiled _mavmpc extension and
+# the pure-Python part (python/mavmpc/*.py). In the build tree it is assembled under
+# ${PROJECT_BINARY_DIR}/python, so `PYTHONPATH=<build>/python python3 -c "import mavmpc"` works
+# without installing; `cmake --install` puts it under MAVMPC_PYTHON_INSTALL_DIR (component python).
+
+# NO_EXTRAS: no LTO and no strip (the link stays short on CI; the hot code is in libmavmpc).
+pybind11_add_module(mavmpc_python MODULE NO_EXTRAS
+  src/module.cpp src/bind_core.cpp src/bind_config.cpp src/bind_control.cpp src/bind_sim.cpp
+  src/bind_experiment.cpp src/python_controller.cpp)
+set(MAVMPC_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/mavmpc)
+set_target_properties(mavmpc_python PROPERTIES OUTPUT_NAME _mavmpc
+                      LIBRARY_OUTPUT_DIRECTORY ${MAVMPC_PYTHON_PACKAGE_DIR})
+target_link_libraries(mavmpc_python PRIVATE mavmpc::mavmpc)
+target_include_directories(mavmpc_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(mavmpc_python PRIVATE ${MAVMPC_WARNINGS})
+
+# The pure-Python files, copied next to the extension on every build.
+file(GLOB MAVMPC_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mavmpc/*.py)
+foreach(f IN LISTS MAVMPC_PYTHON_FILES)
+  get_filename_component(name ${f} NAME)
+  add_custom_command(OUTPUT ${MAVMPC_PYTHON_PACKAGE_DIR}/${name}
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f}
+                             ${MAVMPC_PYTHON_PACKAGE_DIR}/${name}
+                     DEPENDS ${f} VERBATIM)
+  list(APPEND MAVMPC_PYTHON_COPIES ${MAVMPC_PYTHON_PACKAGE_DIR}/${name})
+endforeach()
+add_custom_target(mavmpc_python_files ALL DEPENDS ${MAVMPC_PYTHON_COPIES})
+add_dependencies(mavmpc_python mavmpc_python_files)
+
+# Install destination, relative to the install prefix. Default: the interpreter's platform
+# site-packages when it lies under CMAKE_INSTALL_PREFIX (Debian's python3 with the default prefix
+# /usr/local: lib/python3.11/dist-packages, on its sys.path), else lib/python3.X/site-packages
+# (then add <prefix>/<that> to PYTHONPATH).
+file(RELATIVE_PATH mavmpc_site_rel ${CMAKE_INSTALL_PREFIX} ${Python3_SITEARCH})
+if(IS_ABSOLUTE "${mavmpc_site_rel}" OR mavmpc_site_rel MATCHES "^\\.\\.")
+  set(mavmpc_site_rel lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages)
+endif()
+set(MAVMPC_PYTHON_INSTALL_DIR ${mavmpc_site_rel} CACHE STRING
+    "Where `cmake --install` puts the mavmpc Python package (relative to the prefix)")
+install(TARGETS mavmpc_python LIBRARY DESTINATION ${MAVMPC_PYTHON_INSTALL_DIR}/mavmpc
+        COMPONENT python)
+install(FILES ${MAVMPC_PYTHON_FILES} DESTINATION ${MAVMPC_PYTHON_INSTALL_DIR}/mavmpc
+        COMPONENT python)
+
+# pytest, one CTest test per file (python/tests/test_*.py), against the build tree's package.
+if(MAVMPC_BUILD_TESTS)
+  file(GLOB MAVMPC_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(t IN LISTS MAVMPC_PYTHON_TESTS)
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME python.${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set(env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "MAVMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+            "MAVMPC_BINARY_DIR=${PROJECT_BINARY_DIR}" "PYTHONDONTWRITEBYTECODE=1")
+    if(TARGET mavmpc_cli)
+      list(APPEND env "MAVMPC_CLI=$<TARGET_FILE:mavmpc_cli>")
+    endif()
+    set_tests_properties(python.${name} PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${env}")
+  endforeach()
+endif()

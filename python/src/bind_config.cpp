@@ -1,0 +1,340 @@
+// Vehicle, settings and scenario classes, and the file/text loaders behind mavmpc.load_vehicle and
+// mavmpc.load_scenario (python/mavmpc/_loading.py adds the dict forms).
+
+#include "bindings.hpp"
+#include "mavmpc/control/lmpc.hpp"
+#include "mavmpc/control/nmpc.hpp"
+#include "mavmpc/control/pid_controller.hpp"
+#include "mavmpc/control/reference_governor.hpp"
+#include "mavmpc/control/stale_state_watchdog.hpp"
+#include "mavmpc/estimation/disturbance_observer.hpp"
+#include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/model/vehicle_params.hpp"
+#include "mavmpc/sim/odometry_sensor.hpp"
+#include "mavmpc/sim/sim_settings.hpp"
+#include "mavmpc/sim/wind.hpp"
+
+namespace mavmpc::python {
+namespace {
+
+void bind_vehicle(py::module_& m) {
+  py::enum_<FrameLayout>(m, "FrameLayout", "Rotor layout of the airframe.")
+      .value("quad_x", FrameLayout::kQuadX)
+      .value("quad_plus", FrameLayout::kQuadPlus)
+      .value("hexa_x", FrameLayout::kHexaX)
+      .value("hexa_plus", FrameLayout::kHexaPlus)
+      .def("__str__", [](FrameLayout l) { return to_string(l); });
+
+  SettingsClass<AttitudeLoopModel>(m, "AttitudeLoopModel",
+                                   "Identified first-order closed-loop attitude response (eq. 5, "
+                                   "Table 2); the MPCs and the observer use it.",
+                                   "attitude_model")
+      .field("roll_time_constant_s", &AttitudeLoopModel::roll_time_constant_s, "tau_phi [s]")
+      .field("pitch_time_constant_s", &AttitudeLoopModel::pitch_time_constant_s, "tau_theta [s]")
+      .field("roll_gain", &AttitudeLoopModel::roll_gain, "k_phi [-]")
+      .field("pitch_gain", &AttitudeLoopModel::pitch_gain, "k_theta [-]")
+      .finish<false>();
+
+  SettingsClass<CommandLimits>(m, "CommandLimits",
+                               "Command limits: the input set U of eq. (7) and the yaw-rate limit.",
+                               "limits")
+      .field("roll_max_rad", &CommandLimits::roll_max_rad, "|phi_cmd| limit [rad]")
+      .field("pitch_max_rad", &CommandLimits::pitch_max_rad, "|theta_cmd| limit [rad]")
+      .field("yaw_rate_max_radps", &CommandLimits::yaw_rate_max_radps, "|yaw rate| limit [rad/s]")
+      .field("thrust_min_n", &CommandLimits::thrust_min_n, "T_cmd,min [N]")
+      .field("thrust_max_n", &CommandLimits::thrust_max_n, "T_cmd,max [N]")
+      .finish<false>();
+
+  SettingsClass<AttitudeControllerGains>(m, "AttitudeControllerGains",
+                                         "Gains of the simulated vehicle's own attitude "
+                                         "controller (docs/simulator.md).",
+                                         "attitude_controller")
+      .field("rate_hz", &AttitudeControllerGains::rate_hz, "loop rate [Hz]")
+      .field("roll_p", &AttitudeControllerGains::roll_p, "[1/s]")
+      .field("pitch_p", &AttitudeControllerGains::pitch_p, "[1/s]")
+      .field("roll_command_scale", &AttitudeControllerGains::roll_command_scale, "[-]")
+      .field("pitch_command_scale", &AttitudeControllerGains::pitch_command_scale, "[-]")
+      .field("rate_p_roll", &AttitudeControllerGains::rate_p_roll, "[1/s]")
+      .field("rate_p_pitch", &AttitudeControllerGains::rate_p_pitch, "[1/s]")
+      .field("rate_p_yaw", &AttitudeControllerGains::rate_p_yaw, "[1/s]")
+      .field("rate_d", &AttitudeControllerGains::rate_d, "[-]")
+      .finish<false>();
+
+  py::class_<VehicleParams>(m, "VehicleParams",
+                            "One airframe (a vehicle file under config/vehicles/); SI units. Load "
+                            "it with mavmpc.load_vehicle(); the layout and arm length are fixed "
+                            "there (the rotor positions are derived from them).")
+      .def(py::init([]() { return neo_hexacopter(); }),
+           "The paper's NEO hexacopter (Table 2), equal to config/vehicles/neo.yaml.")
+      .def_readwrite("name", &VehicleParams::name)
+      .def_readwrite("mass_kg", &VehicleParams::mass_kg, "m [kg]")
+      .def_readwrite("inertia_kgm2", &VehicleParams::inertia_kgm2,
+                     "J about the centre of gravity, body frame [kg m^2], shape (3, 3)")
+      .def_readonly("layout", &VehicleParams::layout)
+      .def_readonly("arm_length_m", &VehicleParams::arm_length_m, "[m]")
+      .def_property_readonly(
+          "rotor_positions_m",
+          [](const VehicleParams& v) {
+            Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> p(v.rotors.size(), 3);
+            for (std::size_t i = 0; i < v.rotors.size(); ++i) p.row(i) = v.rotors[i].position_m;
+            return p;
+          },
+          "rotor hubs in the body frame [m], shape (rotors, 3), counter-clockwise from the front")
+      .def_readwrite("thrust_constant", &VehicleParams::thrust_constant, "k_n [N s^2/rad^2]")
+      .def_readwrite("moment_constant_m", &VehicleParams::moment_constant_m, "k_m [m]")
+      .def_readwrite("motor_time_constant_s", &VehicleParams::motor_time_constant_s, "[s]")
+      .def_readwrite("rotor_speed_min_radps", &VehicleParams::rotor_speed_min_radps, "[rad/s]")
+      .def_readwrite("rotor_speed_max_radps", &VehicleParams::rotor_speed_max_radps, "[rad/s]")
+      .def_readwrite("rotor_drag_coefficient", &VehicleParams::rotor_drag_coefficient,
+                     "k_D of eq. (3b) [s/m]")
+      .def_readwrite("body_drag_coefficient", &VehicleParams::body_drag_coefficient,
+                     "[N s^2/m^2]")
+      .def_readwrite("attitude_model", &VehicleParams::attitude_model)
+      .def_readwrite("limits", &VehicleParams::limits)
+      .def_readwrite("attitude_controller", &VehicleParams::attitude_controller)
+      .def_property_readonly("hover_thrust_n", &VehicleParams::hover_thrust_n, "m g [N]")
+      .def_property_readonly("max_rotor_thrust_n", &VehicleParams::max_rotor_thrust_n, "[N]")
+      .def(
+          "validate", [](const VehicleParams& v) { v.validate(v.name); },
+          "Raises mavmpc.ConfigError naming the field, the value and the rule.")
+      .def("__repr__", [](const VehicleParams& v) {
+        return "VehicleParams(name='" + v.name + "', mass_kg=" + format_number(v.mass_kg) +
+               ", layout=" + to_string(v.layout) + ")";
+      });
+}
+
+void bind_plant_settings(py::module_& m) {
+  SettingsClass<SimSettings>(m, "SimSettings", "Fixed-step plant integration.", "sim")
+      .field("rate_hz", &SimSettings::rate_hz, "RK4 step rate [Hz], in [10, 100000]")
+      .finish()
+      .def_property_readonly("step_s", &SimSettings::step_s, "1 / rate_hz [s]");
+
+  SettingsClass<Gust>(m, "Gust", "A scripted 1-cos gust, world frame.", "gust")
+      .field("start_s", &Gust::start_s, "onset [s]")
+      .field("duration_s", &Gust::duration_s, "[s]")
+      .field("velocity_mps", &Gust::velocity_mps, "peak velocity, world frame [m/s]")
+      .finish<false>();
+
+  SettingsClass<WindSettings>(m, "WindSettings",
+                              "Wind: constant mean, Gauss-Markov turbulence, gusts (world frame).",
+                              "wind")
+      .field("mean_mps", &WindSettings::mean_mps, "mean wind, world frame [m/s], shape (3,)")
+      .field("turbulence_intensity_mps", &WindSettings::turbulence_intensity_mps,
+             "turbulence sigma per axis [m/s]")
+      .field("turbulence_correlation_time_s", &WindSettings::turbulence_correlation_time_s, "[s]")
+      .field("gusts", &WindSettings::gusts, "list of Gust (assign a whole list)")
+      .finish();
+
+  SettingsClass<OdometrySettings>(m, "OdometrySettings",
+                                  "The odometry sensor: rate, latency, noise and bias (world "
+                                  "frame for position and velocity, body for attitude and rate).",
+                                  "sensor")
+      .field("rate_hz", &OdometrySettings::rate_hz, "[Hz]")
+      .field("latency_s", &OdometrySettings::latency_s, "[s]")
+      .field("latency_jitter_s", &OdometrySettings::latency_jitter_s, "[s]")
+      .field("position_noise_m", &OdometrySettings::position_noise_m, "sigma [m]")
+      .field("velocity_noise_mps", &OdometrySettings::velocity_noise_mps, "sigma [m/s]")
+      .field("attitude_noise_rad", &OdometrySettings::attitude_noise_rad, "sigma [rad]")
+      .field("body_rate_noise_radps", &OdometrySettings::body_rate_noise_radps, "sigma [rad/s]")
+      .field("position_bias_m", &OdometrySettings::position_bias_m, "world [m]")
+      .field("velocity_bias_mps", &OdometrySettings::velocity_bias_mps, "world [m/s]")
+      .field("attitude_bias_rad", &OdometrySettings::attitude_bias_rad,
+             "body-frame rotation vector [rad]")
+      .field("body_rate_bias_radps", &OdometrySettings::body_rate_bias_radps, "body [rad/s]")
+      .finish();
+}
+
+void bind_controller_settings(py::module_& m) {
+  SettingsClass<LinearMpcSettings>(m, "LinearMpcSettings",
+                                   "Settings of the linear MPC (paper §4); the scenario key "
+                                   "`controller: lmpc:`. Weights are diagonals.",
+                                   "lmpc")
+      .field("horizon_steps", &LinearMpcSettings::horizon_steps, "N [-], in [1, 200]")
+      .field("dt_s", &LinearMpcSettings::dt_s, "prediction step [s], in (0, 1]")
+      .field("q_position", &LinearMpcSettings::q_position, "Q_x on p [1/m^2], shape (3,)")
+      .field("q_velocity", &LinearMpcSettings::q_velocity, "Q_x on v [s^2/m^2], shape (3,)")
+      .field("q_attitude", &LinearMpcSettings::q_attitude, "Q_x on (phi, theta) [1/rad^2], (2,)")
+      .field("r_command", &LinearMpcSettings::r_command,
+             "R_u on (phi_cmd, theta_cmd, T) [1/rad^2, 1/rad^2, s^4/m^2], > 0")
+      .field("r_delta_command", &LinearMpcSettings::r_delta_command, "weight on u_k - u_k-1")
+      .field("yaw_gain_per_s", &LinearMpcSettings::yaw_gain_per_s, "yaw-rate P gain [1/s]")
+      .field("qp_max_iterations", &LinearMpcSettings::qp_max_iterations, "[-]")
+      .field("qp_tolerance", &LinearMpcSettings::qp_tolerance, "[-]")
+      .field("deadline_us", &LinearMpcSettings::deadline_us, "per-tick budget [us] or None")
+      .finish();
+
+  py::enum_<IntegratorType>(m, "IntegratorType", "Integration scheme of the NMPC's intervals.")
+      .value("rk4", IntegratorType::kRk4)
+      .value("gauss_legendre4", IntegratorType::kGaussLegendre4);
+
+  SettingsClass<NonlinearMpcSettings>(m, "NonlinearMpcSettings",
+                                      "Settings of the nonlinear MPC (paper §5). In a scenario "
+                                      "the horizon and weights are the linear MPC's; see "
+                                      "nonlinear_mpc_settings_from().",
+                                      "nmpc")
+      .field("horizon_steps", &NonlinearMpcSettings::horizon_steps, "N [-], in [1, 200]")
+      .field("dt_s", &NonlinearMpcSettings::dt_s, "shooting interval [s], in (0, 1]")
+      .field("q_position", &NonlinearMpcSettings::q_position, "[1/m^2], shape (3,)")
+      .field("q_velocity", &NonlinearMpcSettings::q_velocity, "[s^2/m^2], shape (3,)")
+      .field("q_attitude", &NonlinearMpcSettings::q_attitude, "[1/rad^2], shape (2,)")
+      .field("r_command", &NonlinearMpcSettings::r_command, "R_u, shape (3,), > 0")
+      .field("r_delta_command", &NonlinearMpcSettings::r_delta_command, "shape (3,)")
+      .field("yaw_gain_per_s", &NonlinearMpcSettings::yaw_gain_per_s, "[1/s]")
+      .field("integrator", &NonlinearMpcSettings::integrator, "IntegratorType")
+      .field("integrator_substeps", &NonlinearMpcSettings::integrator_substeps, "[-]")
+      .field("sqp_iterations", &NonlinearMpcSettings::sqp_iterations, "[-] (1: real-time iteration)")
+      .field("sqp_converge", &NonlinearMpcSettings::sqp_converge, "iterate to convergence")
+      .field("sqp_step_tolerance", &NonlinearMpcSettings::sqp_step_tolerance, "[-]")
+      .field("qp_max_iterations", &NonlinearMpcSettings::qp_max_iterations, "[-]")
+      .field("qp_tolerance", &NonlinearMpcSettings::qp_tolerance, "[-]")
+      .field("trust_region_angle_rad", &NonlinearMpcSettings::trust_region_angle_rad, "[rad]")
+      .field("deadline_us", &NonlinearMpcSettings::deadline_us, "feedback budget [us] or None")
+      .finish();
+  m.def("nonlinear_mpc_settings_from", &nonlinear_mpc_settings_from, py::arg("lmpc"),
+        "NMPC settings with the linear MPC's horizon, weights, yaw gain and QP options.");
+
+  SettingsClass<PidSettings>(m, "PidSettings", "Gains of the cascaded PID baseline (docs/pid.md).",
+                             "pid")
+      .field("position_p", &PidSettings::position_p, "[1/s], shape (3,)")
+      .field("velocity_p", &PidSettings::velocity_p, "[1/s], shape (3,)")
+      .field("velocity_i", &PidSettings::velocity_i, "[1/s^2], shape (3,)")
+      .field("velocity_d", &PidSettings::velocity_d, "[-], shape (3,)")
+      .field("integral_limit_mps2", &PidSettings::integral_limit_mps2, "[m/s^2], shape (3,)")
+      .field("max_horizontal_speed_mps", &PidSettings::max_horizontal_speed_mps, "[m/s]")
+      .field("max_vertical_speed_mps", &PidSettings::max_vertical_speed_mps, "[m/s]")
+      .field("tilt_max_rad", &PidSettings::tilt_max_rad, "[rad]")
+      .field("yaw_p", &PidSettings::yaw_p, "[1/s]")
+      .field("use_feedforward", &PidSettings::use_feedforward, "add reference velocity/acceleration")
+      .finish();
+
+  SettingsClass<DisturbanceObserverSettings>(m, "DisturbanceObserverSettings",
+                                             "Noise and limits of the disturbance observer (§6); "
+                                             "standard deviations, forces in N (world frame).",
+                                             "observer")
+      .field("position_noise_m", &DisturbanceObserverSettings::position_noise_m, "[m]")
+      .field("velocity_noise_mps", &DisturbanceObserverSettings::velocity_noise_mps, "[m/s]")
+      .field("attitude_noise_rad", &DisturbanceObserverSettings::attitude_noise_rad, "[rad]")
+      .field("position_process_noise", &DisturbanceObserverSettings::position_process_noise,
+             "[m/sqrt(s)]")
+      .field("velocity_process_noise", &DisturbanceObserverSettings::velocity_process_noise,
+             "[m/s^1.5]")
+      .field("attitude_process_noise", &DisturbanceObserverSettings::attitude_process_noise,
+             "[rad/sqrt(s)]")
+      .field("force_random_walk_n", &DisturbanceObserverSettings::force_random_walk_n,
+             "[N/sqrt(s)]")
+      .field("initial_force_std_n", &DisturbanceObserverSettings::initial_force_std_n, "[N]")
+      .field("max_force_n", &DisturbanceObserverSettings::max_force_n, "[N]")
+      .field("max_gap_s", &DisturbanceObserverSettings::max_gap_s, "[s]")
+      .field("outlier_gate_sigma", &DisturbanceObserverSettings::outlier_gate_sigma, "[sigma]")
+      .field("outlier_max_consecutive", &DisturbanceObserverSettings::outlier_max_consecutive,
+             "[-]")
+      .field("calibration_duration_s", &DisturbanceObserverSettings::calibration_duration_s,
+             "[s]")
+      .field("force_offset_n", &DisturbanceObserverSettings::force_offset_n, "world [N]")
+      .finish();
+
+  SettingsClass<IntegralActionSettings>(m, "IntegralActionSettings",
+                                        "Optional integral action on the position error.",
+                                        "observer.integral")
+      .field("enabled", &IntegralActionSettings::enabled, "")
+      .field("gain_per_s2", &IntegralActionSettings::gain_per_s2, "[1/s^2]")
+      .field("ball_radius_m", &IntegralActionSettings::ball_radius_m, "[m]")
+      .field("limit_n", &IntegralActionSettings::limit_n, "[N]")
+      .finish();
+
+  SettingsClass<StaleStateWatchdogSettings>(m, "StaleStateWatchdogSettings",
+                                            "The stale-state watchdog around every controller.",
+                                            "watchdog")
+      .field("timeout_s", &StaleStateWatchdogSettings::timeout_s, "[s], > 0")
+      .finish();
+
+  SettingsClass<ReferenceGovernorSettings>(m, "ReferenceGovernorSettings",
+                                           "The reference governor around every controller.",
+                                           "reference_governor")
+      .field("enabled", &ReferenceGovernorSettings::enabled, "")
+      .field("max_position_error_m", &ReferenceGovernorSettings::max_position_error_m, "[m]")
+      .field("infeasible_thrust_ratio", &ReferenceGovernorSettings::infeasible_thrust_ratio,
+             "[-]")
+      .finish();
+}
+
+void bind_scenario(py::module_& m) {
+  py::class_<SafetyLimits>(m, "SafetyLimits", "When a run counts as crashed.")
+      .def_readwrite("max_position_error_m", &SafetyLimits::max_position_error_m, "[m]")
+      .def_readwrite("max_tilt_rad", &SafetyLimits::max_tilt_rad, "[rad]")
+      .def_readwrite("min_altitude_m", &SafetyLimits::min_altitude_m, "ground [m] or None");
+
+  py::class_<FaultSettings>(m, "FaultSettings",
+                            "The scenario's `faults:` (docs/faults.md). The model scales make the "
+                            "controllers and the observer believe a wrong vehicle; the plant "
+                            "keeps the true one.")
+      .def_readwrite("drop_probability", &FaultSettings::drop_probability, "[0, 1)")
+      .def_readwrite("model_mass_scale", &FaultSettings::model_mass_scale,
+                     "believed mass / true mass, in [0.5, 2]")
+      .def_readwrite("model_time_constant_scale", &FaultSettings::model_time_constant_scale,
+                     "believed tau of eq. (5) / true, in [0.5, 2]")
+      .def_readwrite("model_gain_scale", &FaultSettings::model_gain_scale,
+                     "believed k of eq. (5) / true, in [0.5, 2]");
+
+  py::class_<Scenario>(m, "Scenario",
+                       "One closed-loop experiment (a file under config/scenarios/). Load with "
+                       "mavmpc.load_scenario(); fields can be changed (copy() first to keep the "
+                       "original) and are checked by validate() and by run().")
+      .def("copy", [](const Scenario& s) { return Scenario(s); }, "An independent copy.")
+      .def_readwrite("name", &Scenario::name)
+      .def_readwrite("description", &Scenario::description)
+      .def_readonly("source", &Scenario::source, "the file it came from")
+      .def_readwrite("vehicle", &Scenario::vehicle, "the airframe (plant and controllers)")
+      .def_property_readonly(
+          "trajectory",
+          [](const Scenario& s) { return std::const_pointer_cast<Trajectory>(s.trajectory); },
+          "the reference (world frame)")
+      .def_readwrite("sim", &Scenario::sim)
+      .def_readwrite("wind", &Scenario::wind)
+      .def_readwrite("sensor", &Scenario::sensor)
+      .def_readwrite("duration_s", &Scenario::duration_s, "simulated time [s]")
+      .def_readwrite("seed", &Scenario::seed, "seeds wind, sensor noise and faults")
+      .def_readwrite("control_rate_hz", &Scenario::control_rate_hz, "outer-loop rate [Hz]")
+      .def_readwrite("metrics_start_s", &Scenario::metrics_start_s, "metrics window start [s]")
+      .def_readwrite("reference_preview", &Scenario::reference_preview,
+                     "controllers see the future reference (False: the set point held)")
+      .def_readwrite("safety", &Scenario::safety)
+      .def_readwrite("pid", &Scenario::pid)
+      .def_readwrite("lmpc", &Scenario::lmpc)
+      .def_readwrite("nmpc", &Scenario::nmpc)
+      .def_readwrite("observer_enabled", &Scenario::observer_enabled)
+      .def_readwrite("observer", &Scenario::observer)
+      .def_readwrite("integral_action", &Scenario::integral_action)
+      .def_readwrite("external_force_n", &Scenario::external_force_n,
+                     "constant force on the plant, world frame [N]")
+      .def_readwrite("watchdog", &Scenario::watchdog)
+      .def_readwrite("reference_governor", &Scenario::reference_governor)
+      .def_readwrite("faults", &Scenario::faults)
+      .def("validate", &Scenario::validate,
+           "Raises mavmpc.ConfigError naming the field, the value and the rule.")
+      .def_property_readonly(
+          "model_vehicle",
+          [](const Scenario& s) { return model_vehicle(s.vehicle, s.faults); },
+          "the vehicle the controllers believe in (the model faults applied)")
+      .def("__repr__", [](const Scenario& s) {
+        return "Scenario(name='" + s.name + "', duration_s=" + format_number(s.duration_s) +
+               ", seed=" + std::to_string(s.seed) + ")";
+      });
+
+  m.def("_load_vehicle_file", &load_vehicle_file, py::arg("path"));
+  m.def("_parse_vehicle_yaml", &parse_vehicle_yaml, py::arg("text"), py::arg("source"));
+  m.def("_load_scenario_file", &load_scenario_file, py::arg("path"));
+  m.def("_parse_scenario_yaml", &parse_scenario_yaml, py::arg("text"), py::arg("source"),
+        py::arg("base_dir"));
+}
+
+}  // namespace
+
+void bind_config(py::module_& m) {
+  bind_vehicle(m);
+  bind_plant_settings(m);
+  bind_controller_settings(m);
+  bind_scenario(m);
+}
+
+}  // namespace mavmpc::python

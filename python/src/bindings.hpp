@@ -1,0 +1,121 @@
+#pragma once
+/// \file Shared helpers of the Python bindings (python/src/bind_*.cpp): one bind_* function per
+/// part, the strict keyword constructor of the settings classes and read-only numpy views.
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mavmpc/core/config_error.hpp"
+
+namespace mavmpc::python {
+
+namespace py = pybind11;
+
+void bind_core(py::module_& m);
+void bind_config(py::module_& m);
+void bind_control(py::module_& m);
+void bind_sim(py::module_& m);
+void bind_experiment(py::module_& m);
+
+/// A settings class: fields are recorded so that the keyword constructor can reject a typo with
+/// the list of allowed names, as the YAML loader does.
+template <class T>
+class SettingsClass {
+ public:
+  SettingsClass(py::module_& m, const char* name, const char* doc, std::string where)
+      : cls_(std::make_shared<py::class_<T>>(m, name, doc)),
+        names_(std::make_shared<std::vector<std::string>>()),
+        where_(std::move(where)) {}
+
+  template <class F>
+  SettingsClass& field(const char* name, F T::*member, const char* doc) {
+    cls_->def_readwrite(name, member, doc);
+    names_->push_back(name);
+    return *this;
+  }
+
+  /// T(**kwargs): defaults, then each keyword (unknown names raise ConfigError), then
+  /// validate(where) when the type has one.
+  template <bool kValidate = true>
+  py::class_<T>& finish() {
+    auto names = names_;
+    const std::string where = where_;
+    const std::string type_name = py::cast<std::string>(cls_->attr("__name__"));
+    cls_->def(py::init([names, where, type_name](const py::kwargs& kwargs) {
+                auto value = std::make_unique<T>();
+                py::object view = py::cast(value.get(), py::return_value_policy::reference);
+                for (const auto& item : kwargs) {
+                  const std::string key = py::cast<std::string>(item.first);
+                  bool known = false;
+                  for (const std::string& n : *names) known = known || n == key;
+                  if (!known) {
+                    std::string allowed;
+                    for (const std::string& n : *names) allowed += (allowed.empty() ? "" : ", ") + n;
+                    throw ConfigError(type_name + ": unknown setting '" + key +
+                                      "'; allowed: " + allowed);
+                  }
+                  view.attr(key.c_str()) = item.second;
+                }
+                if constexpr (kValidate) value->validate(where);
+                return value;
+              }),
+              "Defaults, overridden by the keywords given (each must be a field of this class); "
+              "validated.");
+    cls_->def_property_readonly_static(
+        "fields", [names](const py::object&) { return *names; },
+        "Names of the settings fields, in declaration order.");
+    cls_->def("__repr__", [names, type_name](const py::object& self) {
+      std::string s = type_name + "(";
+      for (std::size_t i = 0; i < names->size(); ++i) {
+        s += (i ? ", " : "") + (*names)[i] + "=" +
+             py::cast<std::string>(py::repr(self.attr((*names)[i].c_str())));
+      }
+      return s + ")";
+    });
+    if constexpr (kValidate) {
+      cls_->def(
+          "validate", [where](const T& t) { t.validate(where); },
+          "Raises mavmpc.ConfigError naming the field, the value and the allowed range.");
+    }
+    return *cls_;
+  }
+
+  py::class_<T>& cls() { return *cls_; }
+
+ private:
+  std::shared_ptr<py::class_<T>> cls_;
+  std::shared_ptr<std::vector<std::string>> names_;
+  std::string where_;
+};
+
+/// Read-only numpy view (rows, cols), C order, of a column-major Eigen matrix with `cols` rows
+/// per column: the matrix of time-major samples (one column per time step) seen as one row per
+/// time step. No copy; `owner` keeps the memory alive.
+inline py::array time_major_view(const double* data, py::ssize_t steps, py::ssize_t width,
+                                 const py::handle& owner) {
+  py::array a(py::dtype::of<double>(), {steps, width},
+              {static_cast<py::ssize_t>(width * sizeof(double)),
+               static_cast<py::ssize_t>(sizeof(double))},
+              data, owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+/// Read-only view of a column-major (rows x cols) matrix with the same shape.
+inline py::array matrix_view(const double* data, py::ssize_t rows, py::ssize_t cols,
+                             const py::handle& owner) {
+  py::array a(py::dtype::of<double>(), {rows, cols},
+              {static_cast<py::ssize_t>(sizeof(double)),
+               static_cast<py::ssize_t>(rows * sizeof(double))},
+              data, owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+}  // namespace mavmpc::python

@@ -23,7 +23,7 @@ void bind_vehicle(py::module_& m) {
       .value("quad_plus", FrameLayout::kQuadPlus)
       .value("hexa_x", FrameLayout::kHexaX)
       .value("hexa_plus", FrameLayout::kHexaPlus)
-      .def("__str__", [](FrameLayout l) { return to_string(l); });
+      .def("__str__", [](FrameLayout l) { return to_string(l); }, py::prepend());
 
   SettingsClass<AttitudeLoopModel>(m, "AttitudeLoopModel",
                                    "Identified first-order closed-loop attitude response (eq. 5, "

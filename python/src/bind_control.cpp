@@ -66,7 +66,7 @@ void bind_control(py::module_& m) {
       .value("stale_state", ControllerStatus::kStaleState)
       .value("deadline", ControllerStatus::kDeadline)
       .value("reference_limited", ControllerStatus::kReferenceLimited)
-      .def("__str__", [](ControllerStatus s) { return to_string(s); });
+      .def("__str__", [](ControllerStatus s) { return to_string(s); }, py::prepend());
 
   py::class_<SolverInfo>(m, "SolverInfo", "Solver statistics of one update.")
       .def(py::init<>())
@@ -237,7 +237,7 @@ void bind_control(py::module_& m) {
       .value("rejected_out_of_order", ObserverStatus::kRejectedOutOfOrder)
       .value("rejected_outlier", ObserverStatus::kRejectedOutlier)
       .value("covariance_repaired", ObserverStatus::kCovarianceRepaired)
-      .def("__str__", [](ObserverStatus s) { return to_string(s); });
+      .def("__str__", [](ObserverStatus s) { return to_string(s); }, py::prepend());
 
   py::class_<DisturbanceObserver>(m, "DisturbanceObserver",
                                   "The EKF of §6 on the controllers' model with the external "

@@ -63,7 +63,8 @@ void bind_core(py::module_& m) {
                            "position_m, velocity_mps: world frame (z up) [m], [m/s]; "
                            "attitude_wxyz: R_IB (body to world) as a unit quaternion (w, x, y, z); "
                            "body_rate_radps: body frame [rad/s]; time_s: time stamp [s].\n"
-                           "The vector fields are numpy views into the object (writable).")
+                           "The vector fields read as read-only numpy views of the object (no copy); assign a "
+                           "whole vector to change one.")
       .def(py::init<>(), "At rest at the origin, level, time 0.")
       .def(py::init([](const Vec3& p, const Vec3& v, const Eigen::Vector4d& q, const Vec3& w,
                        double t) {

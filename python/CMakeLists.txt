@@ -28,12 +28,18 @@ add_custom_target(mavmpc_python_files ALL DEPENDS ${MAVMPC_PYTHON_COPIES})
 add_dependencies(mavmpc_python mavmpc_python_files)
 
 # Install destination, relative to the install prefix. Default: the interpreter's platform
-# site-packages when it lies under CMAKE_INSTALL_PREFIX (Debian's python3 with the default prefix
-# /usr/local: lib/python3.11/dist-packages, on its sys.path), else lib/python3.X/site-packages
-# (then add <prefix>/<that> to PYTHONPATH).
-file(RELATIVE_PATH mavmpc_site_rel ${CMAKE_INSTALL_PREFIX} ${Python3_SITEARCH})
-if(IS_ABSOLUTE "${mavmpc_site_rel}" OR mavmpc_site_rel MATCHES "^\\.\\.")
-  set(mavmpc_site_rel lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages)
+# site-packages (sysconfig 'platlib') when it lies under CMAKE_INSTALL_PREFIX (Debian's python3
+# with the default prefix /usr/local: lib/python3.11/dist-packages, on its sys.path), else
+# lib/python3.X/site-packages (then add <prefix>/<that> to PYTHONPATH).
+execute_process(COMMAND ${Python3_EXECUTABLE} -c
+                        "import sysconfig; print(sysconfig.get_path('platlib'))"
+                OUTPUT_VARIABLE mavmpc_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(mavmpc_site_rel lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages)
+if(mavmpc_platlib)
+  file(RELATIVE_PATH mavmpc_platlib_rel ${CMAKE_INSTALL_PREFIX} ${mavmpc_platlib})
+  if(NOT mavmpc_platlib_rel MATCHES "^\\.\\.")
+    set(mavmpc_site_rel ${mavmpc_platlib_rel})
+  endif()
 endif()
 set(MAVMPC_PYTHON_INSTALL_DIR ${mavmpc_site_rel} CACHE STRING
     "Where `cmake --install` puts the mavmpc Python package (relative to the prefix)")
@@ -57,4 +63,10 @@ if(MAVMPC_BUILD_TESTS)
     endif()
     set_tests_properties(python.${name} PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${env}")
   endforeach()
+  add_test(NAME python.install
+           COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DPYTHON=${Python3_EXECUTABLE}
+                   -DINSTALL_DIR=${MAVMPC_PYTHON_INSTALL_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_test.cmake)
+  set_tests_properties(python.install PROPERTIES LABELS python TIMEOUT 120)
 endif()

@@ -128,19 +128,18 @@ def test_nmpc_prepare_feedback_equals_update_and_exposes_the_prediction(neo):
         s, h = hover_tick(neo, a, 0.01 * k, 0.5 - 0.05 * k)
         ua = a.update(s, h)
         ub = b.feedback(s, h)
+        x, u = np.array(b.planned_states), np.array(b.planned_inputs)  # after the feedback
         assert b.prepare()  # the last observed interval, as update() does
         assert ua.command.to_array().tolist() == ub.command.to_array().tolist()
         assert str(ua.status) == "ok"
-    x = b.planned_states
-    u = b.planned_inputs
     assert x.shape == (n + 1, 9) and u.shape == (n, 3)
     np.testing.assert_allclose(x[0, 0:3], [0.3, 0.0, 1.0], atol=1e-9)  # x_0: the embedded state
     assert x[-1, 0] < x[0, 0]  # predicted to move back towards the reference (-x)
     assert u[0, 1] < 0  # by pitching backwards
     assert abs(u[0, 2] - G) < 3.0  # mass-normalised thrust near g
     with pytest.raises(ValueError):
-        x[0, 0] = 1.0  # a read-only view
-    before = np.array(x)
+        b.planned_states[0, 0] = 1.0  # a read-only view
+    before = np.array(b.planned_states)
     s, h = hover_tick(neo, b, 0.05, 0.0)
     b.feedback(s, h)
     assert not np.array_equal(before, b.planned_states)  # the view is live

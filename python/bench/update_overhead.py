@@ -4,7 +4,7 @@
   PYTHONPATH=build/release/python python3 python/bench/update_overhead.py [--calls N]
 
 For each built-in controller, the same warm update (NEO, at the reference, N = 20) is timed
-call by call three ways: in a C++ loop (mavmpc._time_update_loop, steady_clock around each
+call by call three ways: in a C++ loop (mavmpc._mavmpc._time_update_loop, steady_clock around each
 call), from Python with time.perf_counter_ns around each call, and with timeit (mean over
 batches, which leaves out the per-call clock reads). The difference of the medians is what the
 binding adds per call (argument conversion, the GIL release, the output object).
@@ -88,7 +88,7 @@ def main(argv=None):
         state, h = at_reference(c)
         for _ in range(200):
             c.update(state, h)  # warm start
-        cpp50, cpp99 = stats(mavmpc._time_update_loop(c, state, h, calls))
+        cpp50, cpp99 = stats(mavmpc._mavmpc._time_update_loop(c, state, h, calls))
         py50, py99 = stats(time_python(c, state, h, calls))
         mean = min(timeit.repeat(lambda: c.update(state, h), number=calls // 10, repeat=5))
         mean_us = mean / (calls // 10) * 1e6
@@ -96,13 +96,17 @@ def main(argv=None):
               f"{py50 - cpp50:13.2f}")
 
     s = mavmpc.load_scenario(os.path.join(REPO, "config", "scenarios", "hover_no_wind.yaml"))
-    _, log_py = mavmpc.run(s, Constant(neo.mass_kg * mavmpc.GRAVITY_MPS2), guarded=False)
     _, log_pid = mavmpc.run(s, "pid", guarded=False)
-    py50, py99 = stats(log_py["solve_time_us"])
     pid50, pid99 = stats(log_pid["solve_time_us"])
-    print(f"runner tick, Python controller returning a constant: p50 {py50:.2f} us, p99 "
-          f"{py99:.2f} us ({len(log_py['time_s'])} ticks); built-in PID: p50 {pid50:.2f} us, "
-          f"p99 {pid99:.2f} us")
+    print(f"runner, update() per tick over {len(log_pid['time_s'])} ticks [us]: built-in PID "
+          f"p50 {pid50:.2f}, p99 {pid99:.2f}")
+    for steps in (0, 20):
+        c = Constant(neo.mass_kg * mavmpc.GRAVITY_MPS2)
+        c.horizon_steps = steps
+        _, log_py = mavmpc.run(s, c, guarded=False)
+        py50, py99 = stats(log_py["solve_time_us"])
+        print(f"  Python controller returning a constant, horizon of {steps + 1} points: "
+              f"p50 {py50:.2f}, p99 {py99:.2f}")
     return 0
 
 

@@ -209,8 +209,10 @@ def main(argv=None):
     elapsed = time.monotonic() - started
 
     summary = summarise(rows, args.controllers)
+    where = (f"scheduler {args.scheduler}" if args.scheduler
+             else f"a LocalCluster of {args.workers} workers")
     print(f"{len(rows)} runs ({args.samples} samples x {len(args.controllers)} controllers) "
-          f"in {elapsed:.1f} s on {'scheduler ' + args.scheduler if args.scheduler else f'a LocalCluster of {args.workers} workers'}")
+          f"in {elapsed:.1f} s on {where}")
     print_summary(summary)
     if args.out:
         os.makedirs(args.out, exist_ok=True)

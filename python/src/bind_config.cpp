@@ -23,7 +23,8 @@ void bind_vehicle(py::module_& m) {
       .value("quad_plus", FrameLayout::kQuadPlus)
       .value("hexa_x", FrameLayout::kHexaX)
       .value("hexa_plus", FrameLayout::kHexaPlus)
-      .def("__str__", [](FrameLayout l) { return to_string(l); }, py::prepend());
+      .def(
+          "__str__", [](FrameLayout l) { return to_string(l); }, py::prepend());
 
   SettingsClass<AttitudeLoopModel>(m, "AttitudeLoopModel",
                                    "Identified first-order closed-loop attitude response (eq. 5, "
@@ -87,8 +88,7 @@ void bind_vehicle(py::module_& m) {
       .def_readwrite("rotor_speed_max_radps", &VehicleParams::rotor_speed_max_radps, "[rad/s]")
       .def_readwrite("rotor_drag_coefficient", &VehicleParams::rotor_drag_coefficient,
                      "k_D of eq. (3b) [s/m]")
-      .def_readwrite("body_drag_coefficient", &VehicleParams::body_drag_coefficient,
-                     "[N s^2/m^2]")
+      .def_readwrite("body_drag_coefficient", &VehicleParams::body_drag_coefficient, "[N s^2/m^2]")
       .def_readwrite("attitude_model", &VehicleParams::attitude_model)
       .def_readwrite("limits", &VehicleParams::limits)
       .def_readwrite("attitude_controller", &VehicleParams::attitude_controller)
@@ -182,7 +182,8 @@ void bind_controller_settings(py::module_& m) {
       .field("yaw_gain_per_s", &NonlinearMpcSettings::yaw_gain_per_s, "[1/s]")
       .field("integrator", &NonlinearMpcSettings::integrator, "IntegratorType")
       .field("integrator_substeps", &NonlinearMpcSettings::integrator_substeps, "[-]")
-      .field("sqp_iterations", &NonlinearMpcSettings::sqp_iterations, "[-] (1: real-time iteration)")
+      .field("sqp_iterations", &NonlinearMpcSettings::sqp_iterations,
+             "[-] (1: real-time iteration)")
       .field("sqp_converge", &NonlinearMpcSettings::sqp_converge, "iterate to convergence")
       .field("sqp_step_tolerance", &NonlinearMpcSettings::sqp_step_tolerance, "[-]")
       .field("qp_max_iterations", &NonlinearMpcSettings::qp_max_iterations, "[-]")
@@ -204,7 +205,8 @@ void bind_controller_settings(py::module_& m) {
       .field("max_vertical_speed_mps", &PidSettings::max_vertical_speed_mps, "[m/s]")
       .field("tilt_max_rad", &PidSettings::tilt_max_rad, "[rad]")
       .field("yaw_p", &PidSettings::yaw_p, "[1/s]")
-      .field("use_feedforward", &PidSettings::use_feedforward, "add reference velocity/acceleration")
+      .field("use_feedforward", &PidSettings::use_feedforward,
+             "add reference velocity/acceleration")
       .finish();
 
   SettingsClass<DisturbanceObserverSettings>(m, "DisturbanceObserverSettings",
@@ -228,8 +230,7 @@ void bind_controller_settings(py::module_& m) {
       .field("outlier_gate_sigma", &DisturbanceObserverSettings::outlier_gate_sigma, "[sigma]")
       .field("outlier_max_consecutive", &DisturbanceObserverSettings::outlier_max_consecutive,
              "[-]")
-      .field("calibration_duration_s", &DisturbanceObserverSettings::calibration_duration_s,
-             "[s]")
+      .field("calibration_duration_s", &DisturbanceObserverSettings::calibration_duration_s, "[s]")
       .field("force_offset_n", &DisturbanceObserverSettings::force_offset_n, "world [N]")
       .finish();
 
@@ -253,8 +254,7 @@ void bind_controller_settings(py::module_& m) {
                                            "reference_governor")
       .field("enabled", &ReferenceGovernorSettings::enabled, "")
       .field("max_position_error_m", &ReferenceGovernorSettings::max_position_error_m, "[m]")
-      .field("infeasible_thrust_ratio", &ReferenceGovernorSettings::infeasible_thrust_ratio,
-             "[-]")
+      .field("infeasible_thrust_ratio", &ReferenceGovernorSettings::infeasible_thrust_ratio, "[-]")
       .finish();
 }
 
@@ -280,7 +280,8 @@ void bind_scenario(py::module_& m) {
                        "One closed-loop experiment (a file under config/scenarios/). Load with "
                        "mavmpc.load_scenario(); fields can be changed (copy() first to keep the "
                        "original) and are checked by validate() and by run().")
-      .def("copy", [](const Scenario& s) { return Scenario(s); }, "An independent copy.")
+      .def(
+          "copy", [](const Scenario& s) { return Scenario(s); }, "An independent copy.")
       .def_readwrite("name", &Scenario::name)
       .def_readwrite("description", &Scenario::description)
       .def_readonly("source", &Scenario::source, "the file it came from")
@@ -313,8 +314,7 @@ void bind_scenario(py::module_& m) {
       .def("validate", &Scenario::validate,
            "Raises mavmpc.ConfigError naming the field, the value and the rule.")
       .def_property_readonly(
-          "model_vehicle",
-          [](const Scenario& s) { return model_vehicle(s.vehicle, s.faults); },
+          "model_vehicle", [](const Scenario& s) { return model_vehicle(s.vehicle, s.faults); },
           "the vehicle the controllers believe in (the model faults applied)")
       .def("__repr__", [](const Scenario& s) {
         return "Scenario(name='" + s.name + "', duration_s=" + format_number(s.duration_s) +

@@ -66,7 +66,8 @@ void bind_control(py::module_& m) {
       .value("stale_state", ControllerStatus::kStaleState)
       .value("deadline", ControllerStatus::kDeadline)
       .value("reference_limited", ControllerStatus::kReferenceLimited)
-      .def("__str__", [](ControllerStatus s) { return to_string(s); }, py::prepend());
+      .def(
+          "__str__", [](ControllerStatus s) { return to_string(s); }, py::prepend());
 
   py::class_<SolverInfo>(m, "SolverInfo", "Solver statistics of one update.")
       .def(py::init<>())
@@ -79,10 +80,12 @@ void bind_control(py::module_& m) {
   py::class_<ControllerOutput>(m, "ControllerOutput",
                                "A controller's answer: the command (finite and inside the vehicle "
                                "limits whatever the status), the status and the solver info.")
-      .def(py::init([](const AttitudeCommand& c, ControllerStatus s, const SolverInfo& i,
-                       bool sat) { return ControllerOutput{c, s, i, sat}; }),
-           py::arg("command"), py::arg("status") = ControllerStatus::kOk,
-           py::arg("info") = SolverInfo{}, py::arg("saturated") = false)
+      .def(
+          py::init([](const AttitudeCommand& c, ControllerStatus s, const SolverInfo& i, bool sat) {
+            return ControllerOutput{c, s, i, sat};
+          }),
+          py::arg("command"), py::arg("status") = ControllerStatus::kOk,
+          py::arg("info") = SolverInfo{}, py::arg("saturated") = false)
       .def_readwrite("command", &ControllerOutput::command)
       .def_readwrite("status", &ControllerOutput::status)
       .def_readwrite("info", &ControllerOutput::info)
@@ -94,10 +97,12 @@ void bind_control(py::module_& m) {
                           "frame), the reference horizon, the estimated F_ext (world frame [N]) "
                           "and the age of the state [s]. A Python controller's update() gets one "
                           "(its own copy: keep it if you like).")
-      .def(py::init([](const VehicleState& s, const ReferenceHorizon& r, const Vec3& f,
-                       double age) { return InputRecord{s, r, f, age}; }),
-           py::arg("state"), py::arg("reference"), py::arg("external_force_n") = Vec3::Zero(),
-           py::arg("state_age_s") = 0.0)
+      .def(
+          py::init([](const VehicleState& s, const ReferenceHorizon& r, const Vec3& f, double age) {
+            return InputRecord{s, r, f, age};
+          }),
+          py::arg("state"), py::arg("reference"), py::arg("external_force_n") = Vec3::Zero(),
+          py::arg("state_age_s") = 0.0)
       .def_readwrite("state", &InputRecord::state)
       .def_readwrite("reference", &InputRecord::reference)
       .def_readwrite("external_force_n", &InputRecord::external_force_n, "world frame [N]")
@@ -122,11 +127,12 @@ void bind_control(py::module_& m) {
           },
           py::arg("input"), "update() from a ControllerInput.")
       .def("reset", &Controller::reset, "Forget warm starts and integrator states.")
-      .def("make_horizon",
-           [](const Controller& c) {
-             return ReferenceHorizon(std::max(c.horizon_steps(), 0), c.horizon_dt_s());
-           },
-           "A ReferenceHorizon of the size and step this controller wants.");
+      .def(
+          "make_horizon",
+          [](const Controller& c) {
+            return ReferenceHorizon(std::max(c.horizon_steps(), 0), c.horizon_dt_s());
+          },
+          "A ReferenceHorizon of the size and step this controller wants.");
 
   py::class_<LinearMpc, Controller>(m, "LinearMpc",
                                     "Linear MPC of paper §4 (hover model, condensed box QP, "
@@ -237,15 +243,16 @@ void bind_control(py::module_& m) {
       .value("rejected_out_of_order", ObserverStatus::kRejectedOutOfOrder)
       .value("rejected_outlier", ObserverStatus::kRejectedOutlier)
       .value("covariance_repaired", ObserverStatus::kCovarianceRepaired)
-      .def("__str__", [](ObserverStatus s) { return to_string(s); }, py::prepend());
+      .def(
+          "__str__", [](ObserverStatus s) { return to_string(s); }, py::prepend());
 
   py::class_<DisturbanceObserver>(m, "DisturbanceObserver",
                                   "The EKF of §6 on the controllers' model with the external "
                                   "force F_ext (N, world frame) as a random-walk state. State z "
                                   "(12) = p (world, m), v (world, m/s), roll, pitch, yaw (rad), "
                                   "F_ext (world, N).")
-      .def(py::init<const VehicleParams&, const DisturbanceObserverSettings&>(),
-           py::arg("vehicle"), py::arg("settings") = DisturbanceObserverSettings{})
+      .def(py::init<const VehicleParams&, const DisturbanceObserverSettings&>(), py::arg("vehicle"),
+           py::arg("settings") = DisturbanceObserverSettings{})
       .def("set_command", &DisturbanceObserver::set_command, py::arg("command"),
            "The command sent to the vehicle; it drives the prediction until the next call.")
       .def("update", &DisturbanceObserver::update, py::arg("odometry"),

@@ -42,7 +42,7 @@ VehicleState from_array(const StateArray& x, double time_s) {
 // (N+1, 3) copy of one vector member of every point.
 template <class Get>
 Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> stack3(const ReferenceHorizon& h,
-                                                                  Get get) {
+                                                                 Get get) {
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> out(h.points.size(), 3);
   for (std::size_t k = 0; k < h.points.size(); ++k) out.row(k) = get(h.points[k]).transpose();
   return out;
@@ -58,24 +58,25 @@ void require_rows(const char* what, py::ssize_t rows, std::size_t points) {
 }  // namespace
 
 void bind_core(py::module_& m) {
-  py::class_<VehicleState>(m, "VehicleState",
-                           "Rigid-body state: as the plant knows it or as odometry reports it.\n"
-                           "position_m, velocity_mps: world frame (z up) [m], [m/s]; "
-                           "attitude_wxyz: R_IB (body to world) as a unit quaternion (w, x, y, z); "
-                           "body_rate_radps: body frame [rad/s]; time_s: time stamp [s].\n"
-                           "The vector fields read as read-only numpy views of the object (no copy); assign a "
-                           "whole vector to change one.")
+  py::class_<VehicleState>(
+      m, "VehicleState",
+      "Rigid-body state: as the plant knows it or as odometry reports it.\n"
+      "position_m, velocity_mps: world frame (z up) [m], [m/s]; "
+      "attitude_wxyz: R_IB (body to world) as a unit quaternion (w, x, y, z); "
+      "body_rate_radps: body frame [rad/s]; time_s: time stamp [s].\n"
+      "The vector fields read as read-only numpy views of the object (no copy); assign a "
+      "whole vector to change one.")
       .def(py::init<>(), "At rest at the origin, level, time 0.")
-      .def(py::init([](const Vec3& p, const Vec3& v, const Eigen::Vector4d& q, const Vec3& w,
-                       double t) {
-             VehicleState s;
-             s.position_m = p;
-             s.velocity_mps = v;
-             s.attitude = quaternion_from_wxyz(q);
-             s.body_rate_radps = w;
-             s.time_s = t;
-             return s;
-           }),
+      .def(py::init(
+               [](const Vec3& p, const Vec3& v, const Eigen::Vector4d& q, const Vec3& w, double t) {
+                 VehicleState s;
+                 s.position_m = p;
+                 s.velocity_mps = v;
+                 s.attitude = quaternion_from_wxyz(q);
+                 s.body_rate_radps = w;
+                 s.time_s = t;
+                 return s;
+               }),
            py::arg("position_m"), py::arg("velocity_mps") = Vec3::Zero(),
            py::arg("attitude_wxyz") = Eigen::Vector4d(1, 0, 0, 0),
            py::arg("body_rate_radps") = Vec3::Zero(), py::arg("time_s") = 0.0)
@@ -100,15 +101,17 @@ void bind_core(py::module_& m) {
           },
           "(roll, pitch, yaw) [rad], ZYX: R = Rz(yaw) Ry(pitch) Rx(roll), shape (3,) (a copy)")
       .def_property_readonly(
-          "rotation_matrix", [](const VehicleState& s) { return Mat3(s.attitude.toRotationMatrix()); },
+          "rotation_matrix",
+          [](const VehicleState& s) { return Mat3(s.attitude.toRotationMatrix()); },
           "R_IB (body to world), shape (3, 3): world = R @ body")
       .def("to_array", &to_array,
            "State as one vector, shape (13,): position_m (0:3, world), velocity_mps (3:6, world), "
            "attitude_wxyz (6:10, R_IB), body_rate_radps (10:13, body).")
       .def_static("from_array", &from_array, py::arg("x"), py::arg("time_s") = 0.0,
                   "Inverse of to_array(); the quaternion must have unit norm.")
-      .def("is_finite", [](const VehicleState& s) { return is_finite(s); },
-           "Every coefficient finite and the quaternion of unit norm.")
+      .def(
+          "is_finite", [](const VehicleState& s) { return is_finite(s); },
+          "Every coefficient finite and the quaternion of unit norm.")
       .def("__repr__", [](const VehicleState& s) {
         const EulerAngles e = euler_from_quaternion(s.attitude);
         return "VehicleState(t=" + format_number(s.time_s) + " s, p=[" +
@@ -139,7 +142,9 @@ void bind_core(py::module_& m) {
           "(roll_rad, pitch_rad, yaw_rate_radps, thrust_n), shape (4,)")
       .def_static(
           "from_array",
-          [](const Eigen::Vector4d& u) { return AttitudeCommand{u(0), u(1), u(2), u(3)}; },
+          [](const Eigen::Vector4d& u) {
+            return AttitudeCommand{u(0), u(1), u(2), u(3)};
+          },
           py::arg("u"), "Inverse of to_array().")
       .def("__repr__", [](const AttitudeCommand& c) {
         return "AttitudeCommand(roll_rad=" + format_number(c.roll_rad) +
@@ -169,8 +174,7 @@ void bind_core(py::module_& m) {
       .def_readwrite("time_s", &ReferencePoint::time_s, "[s]")
       .def_readwrite("position_m", &ReferencePoint::position_m, "world frame [m], shape (3,)")
       .def_readwrite("velocity_mps", &ReferencePoint::velocity_mps, "world frame [m/s]")
-      .def_readwrite("acceleration_mps2", &ReferencePoint::acceleration_mps2,
-                     "world frame [m/s^2]")
+      .def_readwrite("acceleration_mps2", &ReferencePoint::acceleration_mps2, "world frame [m/s^2]")
       .def_readwrite("yaw_rad", &ReferencePoint::yaw_rad, "[rad]")
       .def_readwrite("yaw_rate_radps", &ReferencePoint::yaw_rate_radps, "[rad/s]");
 
@@ -199,22 +203,26 @@ void bind_core(py::module_& m) {
           },
           py::arg("point"), "Every point = `point` (a set point held over the horizon).")
       .def_property_readonly(
-          "position_m", [](const ReferenceHorizon& h) {
+          "position_m",
+          [](const ReferenceHorizon& h) {
             return stack3(h, [](const ReferencePoint& p) { return p.position_m; });
           },
           "positions, world frame [m], shape (steps + 1, 3) (a copy)")
       .def_property_readonly(
-          "velocity_mps", [](const ReferenceHorizon& h) {
+          "velocity_mps",
+          [](const ReferenceHorizon& h) {
             return stack3(h, [](const ReferencePoint& p) { return p.velocity_mps; });
           },
           "velocities, world frame [m/s], shape (steps + 1, 3) (a copy)")
       .def_property_readonly(
-          "acceleration_mps2", [](const ReferenceHorizon& h) {
+          "acceleration_mps2",
+          [](const ReferenceHorizon& h) {
             return stack3(h, [](const ReferencePoint& p) { return p.acceleration_mps2; });
           },
           "accelerations, world frame [m/s^2], shape (steps + 1, 3) (a copy)")
       .def_property_readonly(
-          "yaw_rad", [](const ReferenceHorizon& h) {
+          "yaw_rad",
+          [](const ReferenceHorizon& h) {
             Eigen::VectorXd y(h.points.size());
             for (std::size_t k = 0; k < h.points.size(); ++k) y(k) = h.points[k].yaw_rad;
             return y;

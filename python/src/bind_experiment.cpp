@@ -196,8 +196,7 @@ py::tuple compare(const std::vector<Scenario>& scenarios,
     throw ConfigError("compare: 'seeds' = " + std::to_string(seeds) + ": must be in [1, 1000]");
   }
   if (threads < 1 || threads > 256) {
-    throw ConfigError("compare: 'threads' = " + std::to_string(threads) +
-                      ": must be in [1, 256]");
+    throw ConfigError("compare: 'threads' = " + std::to_string(threads) + ": must be in [1, 256]");
   }
   for (const Scenario& s : scenarios) s.validate();
   const std::vector<ComparisonJob> jobs = comparison_jobs(scenarios.size(), controllers, seeds);
@@ -242,9 +241,8 @@ void bind_experiment(py::module_& m) {
         "every controller in the CLI (default). out: a folder to write log.csv and results.json "
         "into, as `mavmpc run --out`; nothing is written when None. The C++ loop runs with the "
         "GIL released.");
-  m.def("compare", &compare, py::arg("scenarios"),
-        py::arg("controllers") = controller_names(), py::arg("seeds") = 1,
-        py::arg("threads") = 1, py::arg("out") = py::none(),
+  m.def("compare", &compare, py::arg("scenarios"), py::arg("controllers") = controller_names(),
+        py::arg("seeds") = 1, py::arg("threads") = 1, py::arg("out") = py::none(),
         "Every scenario for every controller (names) over seeds 1..seeds, on `threads` C++ "
         "threads with the GIL released (each seed replaces the scenario's). Returns (results, "
         "logs): results is the results.json dict of `mavmpc compare` ({'runs': [...], "

@@ -11,8 +11,7 @@ void bind_sim(py::module_& m) {
       "The full plant (eq. 1-4): rigid body, rotors with first-order motors, rotor drag with the "
       "air-relative velocity, wind, and the vehicle's own attitude controller; fixed-step RK4. "
       "Deterministic for a seed. Starts in hover at the origin.")
-      .def(py::init<const VehicleParams&, const SimSettings&, const WindSettings&,
-                    std::uint64_t>(),
+      .def(py::init<const VehicleParams&, const SimSettings&, const WindSettings&, std::uint64_t>(),
            py::arg("vehicle"), py::arg("settings") = SimSettings{},
            py::arg("wind") = WindSettings{}, py::arg("seed") = 0,
            "Raises mavmpc.ConfigError on invalid settings, wind or vehicle.")
@@ -37,7 +36,8 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("time_s", &MultirotorSim::time_s, "simulated time [s]")
       .def_property_readonly("state", &MultirotorSim::state, "true VehicleState (a copy)")
       .def(
-          "state_array", [](const MultirotorSim& s) {
+          "state_array",
+          [](const MultirotorSim& s) {
             const VehicleState x = s.state();
             Eigen::Matrix<double, 13, 1> a;
             a << x.position_m, x.velocity_mps, x.attitude.w(), x.attitude.x(), x.attitude.y(),
@@ -55,13 +55,13 @@ void bind_sim(py::module_& m) {
            "Bypasses the attitude controller: rotor speeds [rad/s], one per rotor.")
       .def("fail_rotor", &MultirotorSim::fail_rotor, py::arg("rotor_index"),
            py::arg("detected") = true, "Loss of rotor i (0-based).")
-      .def_property_readonly("rotor_speeds_radps",
-                             [](const MultirotorSim& s) { return Eigen::VectorXd(s.rotor_speeds()); },
-                             "rotor speeds [rad/s], shape (rotors,)")
-      .def_property_readonly("hover_rotor_speeds_radps",
-                             [](const MultirotorSim& s) {
-                               return Eigen::VectorXd(s.hover_rotor_speeds());
-                             })
+      .def_property_readonly(
+          "rotor_speeds_radps",
+          [](const MultirotorSim& s) { return Eigen::VectorXd(s.rotor_speeds()); },
+          "rotor speeds [rad/s], shape (rotors,)")
+      .def_property_readonly(
+          "hover_rotor_speeds_radps",
+          [](const MultirotorSim& s) { return Eigen::VectorXd(s.hover_rotor_speeds()); })
       .def_property_readonly("wind_velocity_mps", &MultirotorSim::wind_velocity,
                              "wind at the vehicle, world frame [m/s]")
       .def_property_readonly("rotor_drag_force_n", &MultirotorSim::rotor_drag_force_n,

@@ -47,26 +47,26 @@ class SettingsClass {
     auto names = names_;
     const std::string where = where_;
     const std::string type_name = py::cast<std::string>(cls_->attr("__name__"));
-    cls_->def(py::init([names, where, type_name](const py::kwargs& kwargs) {
-                auto value = std::make_unique<T>();
-                py::object view = py::cast(value.get(), py::return_value_policy::reference);
-                for (const auto& item : kwargs) {
-                  const std::string key = py::cast<std::string>(item.first);
-                  bool known = false;
-                  for (const std::string& n : *names) known = known || n == key;
-                  if (!known) {
-                    std::string allowed;
-                    for (const std::string& n : *names) allowed += (allowed.empty() ? "" : ", ") + n;
-                    throw ConfigError(type_name + ": unknown setting '" + key +
-                                      "'; allowed: " + allowed);
-                  }
-                  view.attr(key.c_str()) = item.second;
-                }
-                if constexpr (kValidate) value->validate(where);
-                return value;
-              }),
-              "Defaults, overridden by the keywords given (each must be a field of this class); "
-              "validated.");
+    cls_->def(
+        py::init([names, where, type_name](const py::kwargs& kwargs) {
+          auto value = std::make_unique<T>();
+          py::object view = py::cast(value.get(), py::return_value_policy::reference);
+          for (const auto& item : kwargs) {
+            const std::string key = py::cast<std::string>(item.first);
+            bool known = false;
+            for (const std::string& n : *names) known = known || n == key;
+            if (!known) {
+              std::string allowed;
+              for (const std::string& n : *names) allowed += (allowed.empty() ? "" : ", ") + n;
+              throw ConfigError(type_name + ": unknown setting '" + key + "'; allowed: " + allowed);
+            }
+            view.attr(key.c_str()) = item.second;
+          }
+          if constexpr (kValidate) value->validate(where);
+          return value;
+        }),
+        "Defaults, overridden by the keywords given (each must be a field of this class); "
+        "validated.");
     cls_->def_property_readonly_static(
         "fields", [names](const py::object&) { return *names; },
         "Names of the settings fields, in declaration order.");
@@ -99,10 +99,10 @@ class SettingsClass {
 /// time step. No copy; `owner` keeps the memory alive.
 inline py::array time_major_view(const double* data, py::ssize_t steps, py::ssize_t width,
                                  const py::handle& owner) {
-  py::array a(py::dtype::of<double>(), {steps, width},
-              {static_cast<py::ssize_t>(width * sizeof(double)),
-               static_cast<py::ssize_t>(sizeof(double))},
-              data, owner);
+  py::array a(
+      py::dtype::of<double>(), {steps, width},
+      {static_cast<py::ssize_t>(width * sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
+      data, owner);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;
 }
@@ -110,10 +110,10 @@ inline py::array time_major_view(const double* data, py::ssize_t steps, py::ssiz
 /// Read-only view of a column-major (rows x cols) matrix with the same shape.
 inline py::array matrix_view(const double* data, py::ssize_t rows, py::ssize_t cols,
                              const py::handle& owner) {
-  py::array a(py::dtype::of<double>(), {rows, cols},
-              {static_cast<py::ssize_t>(sizeof(double)),
-               static_cast<py::ssize_t>(rows * sizeof(double))},
-              data, owner);
+  py::array a(
+      py::dtype::of<double>(), {rows, cols},
+      {static_cast<py::ssize_t>(sizeof(double)), static_cast<py::ssize_t>(rows * sizeof(double))},
+      data, owner);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;
 }

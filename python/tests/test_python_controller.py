@@ -24,7 +24,8 @@ class PdController:
     def update(self, input):
         s, ref = input.state, input.reference[0]
         m, lim = self.vehicle.mass_kg, self.vehicle.limits
-        a = (self.kp * (ref.position_m - s.position_m) + self.kd * (ref.velocity_mps - s.velocity_mps)
+        a = (self.kp * (ref.position_m - s.position_m)
+             + self.kd * (ref.velocity_mps - s.velocity_mps)
              + np.array([0.0, 0.0, G]) - input.external_force_n / m)
         thrust = float(np.clip(m * np.linalg.norm(a), lim.thrust_min_n, lim.thrust_max_n))
         pitch = math.atan2(a[0], a[2])

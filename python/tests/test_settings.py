@@ -35,17 +35,23 @@ def test_unknown_attribute_cannot_be_set():
         s.horizon_step = 30  # a typo must not pass silently
 
 
+S = mavmpc
+
+
 @pytest.mark.parametrize("cls,kwargs,message", [
-    (mavmpc.LinearMpcSettings, {"horizon_steps": 0}, "lmpc: 'horizon_steps' = 0: must be in [1, 200]"),
-    (mavmpc.LinearMpcSettings, {"dt_s": 0.0}, "lmpc: 'dt_s' = 0"),
-    (mavmpc.LinearMpcSettings, {"r_command": [25, 0, 1]}, "r_command"),
-    (mavmpc.NonlinearMpcSettings, {"trust_region_angle_rad": 0.0}, "nmpc: 'trust_region_angle_rad' = 0"),
-    (mavmpc.NonlinearMpcSettings, {"sqp_iterations": 0}, "nmpc: 'sqp_iterations' = 0"),
-    (mavmpc.PidSettings, {"tilt_max_rad": -0.1}, "pid: 'tilt_max_deg' = -5.7"),
-    (mavmpc.DisturbanceObserverSettings, {"position_noise_m": -1.0}, "observer: 'position_noise_m' = -1"),
-    (mavmpc.SimSettings, {"rate_hz": 5.0}, "sim: 'rate_hz' = 5"),
-    (mavmpc.WindSettings, {"turbulence_intensity_mps": -1.0}, "turbulence_intensity_mps"),
-    (mavmpc.OdometrySettings, {"rate_hz": 0.0}, "sensor: 'rate_hz' = 0"),
+    (S.LinearMpcSettings, {"horizon_steps": 0},
+     "lmpc: 'horizon_steps' = 0: must be in [1, 200]"),
+    (S.LinearMpcSettings, {"dt_s": 0.0}, "lmpc: 'dt_s' = 0"),
+    (S.LinearMpcSettings, {"r_command": [25, 0, 1]}, "r_command"),
+    (S.NonlinearMpcSettings, {"trust_region_angle_rad": 0.0},
+     "nmpc: 'trust_region_angle_rad' = 0"),
+    (S.NonlinearMpcSettings, {"sqp_iterations": 0}, "nmpc: 'sqp_iterations' = 0"),
+    (S.PidSettings, {"tilt_max_rad": -0.1}, "pid: 'tilt_max_deg' = -5.7"),
+    (S.DisturbanceObserverSettings, {"position_noise_m": -1.0},
+     "observer: 'position_noise_m' = -1"),
+    (S.SimSettings, {"rate_hz": 5.0}, "sim: 'rate_hz' = 5"),
+    (S.WindSettings, {"turbulence_intensity_mps": -1.0}, "turbulence_intensity_mps"),
+    (S.OdometrySettings, {"rate_hz": 0.0}, "sensor: 'rate_hz' = 0"),
 ])
 def test_out_of_range_values_raise_the_cxx_message(cls, kwargs, message):
     with pytest.raises(mavmpc.ConfigError) as e:

@@ -121,7 +121,8 @@ def summarise(rows, controllers):
         mine = [r for r in rows if r["controller"] == name]
         flown = [r for r in mine if not r["crashed"]]
         entry = {"runs": len(mine), "crashed": len(mine) - len(flown)}
-        for key in ("rmse_m", "max_error_m", "max_altitude_error_m"):
+        for key in ("rmse_m", "max_error_m", "max_altitude_error_m", "rise_time_s",
+                    "overshoot_pct"):
             values = np.array([r[key] for r in flown if r[key] is not None], dtype=float)
             entry[key] = ({"p50": float(np.percentile(values, 50)),
                            "p95": float(np.percentile(values, 95)),
@@ -131,16 +132,19 @@ def summarise(rows, controllers):
 
 
 def print_summary(summary):
-    print(f"{'controller':10} {'runs':>6} {'crashed':>8} {'rmse p50':>9} {'p95':>8} "
-          f"{'max err p50':>12} {'p95':>8} {'max':>8}   [cm]")
+    print(f"{'controller':10} {'runs':>5} {'crashed':>7} {'rmse p50':>9} {'p95':>7} "
+          f"{'max err p50':>11} {'p95':>7} {'alt err p95':>11}  [cm]"
+          f"{'rise p50':>10} {'p95':>5} [s] {'overshoot p95 [%]':>17}")
     for name, e in summary.items():
-        r, m = e["rmse_m"], e["max_error_m"]
-        if r is None:
-            print(f"{name:10} {e['runs']:6d} {e['crashed']:8d}")
-            continue
-        print(f"{name:10} {e['runs']:6d} {e['crashed']:8d} {100 * r['p50']:9.2f} "
-              f"{100 * r['p95']:8.2f} {100 * m['p50']:12.2f} {100 * m['p95']:8.2f} "
-              f"{100 * m['max']:8.2f}")
+        r, m, z = e["rmse_m"], e["max_error_m"], e["max_altitude_error_m"]
+        line = f"{name:10} {e['runs']:5d} {e['crashed']:7d}"
+        if r is not None:
+            line += (f" {100 * r['p50']:9.2f} {100 * r['p95']:7.2f} {100 * m['p50']:11.2f} "
+                     f"{100 * m['p95']:7.2f} {100 * z['p95']:11.2f}      ")
+        if e["rise_time_s"] is not None:  # step scenarios
+            line += (f"{e['rise_time_s']['p50']:10.2f} {e['rise_time_s']['p95']:5.2f}    "
+                     f"{e['overshoot_pct']['p95']:17.2f}")
+        print(line)
 
 
 def parse_args(argv):

@@ -19,6 +19,12 @@ packages=(
   python3-dev pybind11-dev python3-numpy  # the Python module (python/)
   python3-pytest python3-distributed      # its tests and the Monte Carlo example on dask
 )
+# Node.js and npm: only for the MAVLink cross-check against node-mavlink (tests/mavlink/node/),
+# never in the library. A machine that already has node and npm (e.g. from another packager)
+# keeps them; otherwise Debian's packages are installed.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -85,6 +85,7 @@ if(TARGET mavmpc_cli)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mavlink/e2e_flight.py
                      --mavmpc $<TARGET_FILE:mavmpc_cli> --source ${PROJECT_SOURCE_DIR}
                      --work ${PROJECT_BINARY_DIR}/mavlink_e2e --case ${flight})
-    set_tests_properties(mavlink.e2e.${name} PROPERTIES LABELS mavlink TIMEOUT 180)
+    # Real time: alone, so a busy core does not add latency to the flight being judged.
+    set_tests_properties(mavlink.e2e.${name} PROPERTIES LABELS mavlink TIMEOUT 180 RUN_SERIAL TRUE)
   endforeach()
 endif()

@@ -31,9 +31,12 @@ LinearMpc::LinearMpc(const VehicleParams& vehicle, const LinearMpcSettings& sett
     : vehicle_(vehicle),
       settings_(validated(settings)),
       n_(settings.horizon_steps),
+      method_(resolve_qp_method(settings.qp_method, settings.horizon_steps, kLmpcRiccatiFrom)),
       model_(discretize_zoh(hover_model_continuous(vehicle), settings.dt_s)),
       yaw_(yaw_settings(settings, vehicle)),
-      qp_(kHoverInputSize * settings.horizon_steps, qp_settings(settings)) {
+      // The condensed solver is only a placeholder of one stage on the Riccati path.
+      qp_(kHoverInputSize * (method_ == QpMethod::kRiccati ? 1 : settings.horizon_steps),
+          qp_settings(settings)) {
   check_vehicle(vehicle_);
   constexpr int nx = kHoverStateSize;
   constexpr int nu = kHoverInputSize;
@@ -49,7 +52,36 @@ LinearMpc::LinearMpc(const VehicleParams& vehicle, const LinearMpcSettings& sett
   p_ = dare.p;
   k_ = dare.k;
 
+  // eq. (7) input set U in the heading-free frame; thrust as mass-normalised deviation.
+  const double m = vehicle_.mass_kg;
+  u_min_ << -vehicle_.limits.roll_max_rad, -vehicle_.limits.pitch_max_rad,
+      vehicle_.limits.thrust_min_n / m - kGravity;
+  u_max_ << vehicle_.limits.roll_max_rad, vehicle_.limits.pitch_max_rad,
+      vehicle_.limits.thrust_max_n / m - kGravity;
+  lb_.resize(nv);
+  ub_.resize(nv);
+  for (int k = 0; k < n_; ++k) {
+    lb_.segment<nu>(nu * k) = u_min_;
+    ub_.segment<nu>(nu * k) = u_max_;
+  }
+
+  if (method_ == QpMethod::kRiccati) {
+    set_up_riccati();
+  } else {
+    condense();
+  }
+  g_ = Eigen::VectorXd::Zero(nv);
+  x_ref_ = StateTrajectory::Zero(nx, n_ + 1);
+  u_ref_ = InputTrajectory::Zero(nu, n_);
+  err_ = StateTrajectory::Zero(nx, n_ + 1);
+  reset();
+}
+
+void LinearMpc::condense() {
+  constexpr int nx = kHoverStateSize;
+  constexpr int nu = kHoverInputSize;
   // Condensing: x_{k+1} = A^{k+1} x0 + sum_j A^{k-j} B u_j + ..., H = G'QG + R + D'R_delta D.
+  const int nv = nu * n_;
   Eigen::MatrixXd gamma = Eigen::MatrixXd::Zero(nx * n_, nv);
   HoverInputMatrix akb = model_.b;  // A^i B
   for (int i = 0; i < n_; ++i) {
@@ -74,28 +106,41 @@ LinearMpc::LinearMpc(const VehicleParams& vehicle, const LinearMpcSettings& sett
     throw ConfigError("lmpc: condensed Hessian is not positive definite (check r_command)");
   }
 
-  // eq. (7) input set U in the heading-free frame; thrust as mass-normalised deviation.
-  const double m = vehicle_.mass_kg;
-  u_min_ << -vehicle_.limits.roll_max_rad, -vehicle_.limits.pitch_max_rad,
-      vehicle_.limits.thrust_min_n / m - kGravity;
-  u_max_ << vehicle_.limits.roll_max_rad, vehicle_.limits.pitch_max_rad,
-      vehicle_.limits.thrust_max_n / m - kGravity;
-  lb_.resize(nv);
-  ub_.resize(nv);
-  for (int k = 0; k < n_; ++k) {
-    lb_.segment<nu>(nu * k) = u_min_;
-    ub_.segment<nu>(nu * k) = u_max_;
-  }
+}
 
-  g_ = Eigen::VectorXd::Zero(nv);
-  x_ref_ = StateTrajectory::Zero(nx, n_ + 1);
-  u_ref_ = InputTrajectory::Zero(nu, n_);
-  err_ = StateTrajectory::Zero(nx, n_ + 1);
-  reset();
+void LinearMpc::set_up_riccati() {
+  // The same QP stage-wise: x_k+1 = A x_k + B u_k + B_d F (constant disturbance), stage weight
+  // Q (k < N) and P (k = N), linear terms from the reference (filled every tick).
+  stage_a_.assign(static_cast<std::size_t>(n_), model_.a);
+  stage_b_.assign(static_cast<std::size_t>(n_), model_.b);
+  stage_q_.assign(static_cast<std::size_t>(n_) + 1, q_);
+  stage_q_[static_cast<std::size_t>(n_)] = p_;
+  stage_c_ = Riccati::StateTrajectory::Zero(kHoverStateSize, n_);
+  stage_ql_ = Riccati::StateTrajectory::Zero(kHoverStateSize, n_ + 1);
+  stage_rl_ = Riccati::InputTrajectory::Zero(kHoverInputSize, n_);
+  rqp_.emplace(n_, qp_settings(settings_), r_, r_delta_);
+  rqp_->set_stage_matrices(stage_a_.data(), stage_b_.data(), stage_q_.data());
+  if (!rqp_->factorize()) {
+    throw ConfigError("lmpc: the Riccati recursion failed (check r_command)");
+  }
+}
+
+QpStatus LinearMpc::solve_riccati(const Vec3& force_n, bool warm) noexcept {
+  // Linear terms of the stage-wise form: q_k = -Q_k x_ref,k, r_k = -R u_ref,k, and the rate
+  // weight's -R_delta u_-1 on the first input (u_-1 = 0 in RiccatiBoxQp's convention).
+  const HoverStateVector dist = model_.b_d * force_n;
+  for (int k = 0; k < n_; ++k) stage_c_.col(k) = dist;
+  for (int k = 1; k <= n_; ++k) {
+    stage_ql_.col(k).noalias() = -(stage_q_[static_cast<std::size_t>(k)] * x_ref_.col(k));
+  }
+  for (int k = 0; k < n_; ++k) stage_rl_.col(k).noalias() = -(r_ * u_ref_.col(k));
+  stage_rl_.col(0).noalias() -= r_delta_ * u_prev_used_;
+  return rqp_->solve(x0_, stage_c_, stage_ql_, stage_rl_, lb_, ub_, warm);
 }
 
 void LinearMpc::reset() noexcept {
   qp_.reset_warm_start();
+  if (rqp_) rqp_->reset_warm_start();
   have_warm_start_ = false;
   have_prev_input_ = false;
   warm_start_time_s_ = 0.0;
@@ -265,6 +310,7 @@ ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
     u_prev_ = u_applied_;
     have_prev_input_ = true;
     qp_.reset_warm_start();
+    if (rqp_) rqp_->reset_warm_start();
     have_warm_start_ = false;
     stamp();
     return out;
@@ -272,7 +318,7 @@ ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
 
   fill_references(*ref, force);
   u_prev_used_ = have_prev_input_ ? u_prev_ : HoverInputVector(u_ref_.col(0));
-  build_gradient(force, u_prev_used_);
+  if (!rqp_) build_gradient(force, u_prev_used_);
 
   // Warm start: shift the previous working set by the whole prediction steps elapsed since it
   // was computed (the controller runs faster than the prediction step).
@@ -285,29 +331,40 @@ ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
     } else {
       const int steps = static_cast<int>(std::floor(elapsed / settings_.dt_s + 0.5));
       if (steps > 0) {
-        qp_.shift_warm_start(kHoverInputSize, std::min(steps, n_));
+        if (rqp_) {
+          rqp_->shift_warm_start(kHoverInputSize, std::min(steps, n_));
+        } else {
+          qp_.shift_warm_start(kHoverInputSize, std::min(steps, n_));
+        }
         warm_start_time_s_ += steps * settings_.dt_s;
       }
     }
   }
   if (!warm) warm_start_time_s_ = t;
 
-  mpc_detail::arm_qp_deadline(settings_, t_start, &qp_);
-  QpStatus status = qp_.solve(g_, lb_, ub_, warm);
+  QpStatus status;
+  if (rqp_) {
+    mpc_detail::arm_qp_deadline(settings_, t_start, &*rqp_);
+    status = solve_riccati(force, warm);
+  } else {
+    mpc_detail::arm_qp_deadline(settings_, t_start, &qp_);
+    status = qp_.solve(g_, lb_, ub_, warm);
+  }
   if (force_qp_failure_) status = QpStatus::kNumericalFailure;
   last_qp_status_ = status;
-  out.info.iterations = qp_.info().iterations;
-  out.info.kkt_residual = qp_.info().kkt_residual;
+  const BoxQpInfo& info = qp_info();
+  out.info.iterations = info.iterations;
+  out.info.kkt_residual = info.kkt_residual;
 
-  const HoverInputVector u0 = qp_.solution().head<kHoverInputSize>();
+  const HoverInputVector u0 = planned_inputs().head<kHoverInputSize>();
   const bool usable = (status == QpStatus::kOptimal || status == QpStatus::kIterationLimit) &&
-                      qp_.solution().allFinite();
+                      planned_inputs().allFinite();
   if (usable) {
     u_applied_ = u0;
     out.status = status == QpStatus::kOptimal  ? ControllerStatus::kOk
-                 : qp_.info().deadline_reached ? ControllerStatus::kDeadline
+                 : info.deadline_reached ? ControllerStatus::kDeadline
                                                : ControllerStatus::kIterationLimit;
-    const auto& ws = qp_.working_set();
+    const auto& ws = rqp_ ? rqp_->working_set() : qp_.working_set();
     for (int i = 0; i < kHoverInputSize; ++i) {
       if (ws[static_cast<std::size_t>(i)] != BoundState::kFree) out.saturated = true;
     }
@@ -319,6 +376,7 @@ ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
     out.saturated = clamped;
     out.status = ControllerStatus::kSolverFailed;
     qp_.reset_warm_start();
+    if (rqp_) rqp_->reset_warm_start();
     have_warm_start_ = false;
   }
   u_prev_ = u_applied_;

@@ -71,9 +71,9 @@ bool tick_deadline(const Settings& s, std::chrono::steady_clock::time_point star
 }
 
 /// Arms the QP's deadline for this tick, or clears it when the settings have none.
-template <class Settings>
+template <class Settings, class Qp>
 void arm_qp_deadline(const Settings& s, std::chrono::steady_clock::time_point start,
-                     BoxQpSolver* qp) noexcept {
+                     Qp* qp) noexcept {
   std::chrono::steady_clock::time_point deadline;
   if (tick_deadline(s, start, &deadline)) {
     qp->set_deadline(deadline);

@@ -101,6 +101,7 @@ NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc) 
   s.yaw_gain_per_s = lmpc.yaw_gain_per_s;
   s.qp_max_iterations = lmpc.qp_max_iterations;
   s.qp_tolerance = lmpc.qp_tolerance;
+  s.qp_method = lmpc.qp_method;
   s.deadline_us = lmpc.deadline_us;
   return s;
 }
@@ -112,7 +113,10 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
       integrator_(settings.integrator, settings.dt_s, settings.integrator_substeps),
       yaw_(yaw_settings(settings, vehicle)),
       model_(vehicle),
-      qp_(kNu * settings.horizon_steps, qp_settings(settings)) {
+      method_(resolve_qp_method(settings.qp_method, settings.horizon_steps, kNmpcRiccatiFrom)),
+      // The condensed solver is only a placeholder of one stage on the Riccati path.
+      qp_(kNu * (method_ == QpMethod::kRiccati ? 1 : settings.horizon_steps),
+          qp_settings(settings)) {
   check_vehicle(vehicle_);
   const int nv = kNu * n_;
 
@@ -149,16 +153,28 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
   dx_ = StateTrajectory::Zero(kNx, n_ + 1);
   xs_trial_ = StateTrajectory::Zero(kNx, n_ + 1);
   us_trial_ = InputTrajectory::Zero(kNu, n_);
-  s_ = Eigen::Matrix<double, kNu, Eigen::Dynamic>::Zero(kNu, kNr * n_);
-  h_ = Eigen::MatrixXd::Zero(nv, nv);
+  if (method_ == QpMethod::kRiccati) {
+    ql_ = StateTrajectory::Zero(kNx, n_ + 1);
+    rl_ = InputTrajectory::Zero(kNu, n_);
+    rqp_.emplace(n_, qp_settings(settings_), r_, r_delta_);
+    rqp_->set_stage_matrices(a_.data(), b_.data(), q_.data());
+  } else {
+    s_ = Eigen::Matrix<double, kNu, Eigen::Dynamic>::Zero(kNu, kNr * n_);
+    h_ = Eigen::MatrixXd::Zero(nv, nv);
+  }
   g_ = Eigen::VectorXd::Zero(nv);
   lb_ = Eigen::VectorXd::Zero(nv);
   ub_ = Eigen::VectorXd::Zero(nv);
   reset();
 }
 
-void NonlinearMpc::reset() noexcept {
+void NonlinearMpc::reset_qp_warm_start() noexcept {
   qp_.reset_warm_start();
+  if (rqp_) rqp_->reset_warm_start();
+}
+
+void NonlinearMpc::reset() noexcept {
+  reset_qp_warm_start();
   have_warm_start_ = false;
   have_iterate_ = false;
   prepared_ = false;
@@ -233,7 +249,7 @@ void NonlinearMpc::initialise_iterate(const State& x0) noexcept {
   if (!ok) {
     for (int k = 0; k <= n_; ++k) xs_.col(k) = x0;
   }
-  qp_.reset_warm_start();
+  reset_qp_warm_start();
   have_warm_start_ = false;
   have_iterate_ = true;
   prepared_ = false;
@@ -257,7 +273,13 @@ void NonlinearMpc::shift_iterate(double steps) noexcept {
     }
   }
   const int whole = static_cast<int>(std::floor(steps + 0.5));
-  if (whole > 0) qp_.shift_warm_start(kNu, std::min(whole, n_));
+  if (whole > 0) {
+    if (rqp_) {
+      rqp_->shift_warm_start(kNu, std::min(whole, n_));
+    } else {
+      qp_.shift_warm_start(kNu, std::min(whole, n_));
+    }
+  }
 }
 
 bool NonlinearMpc::linearise() noexcept {
@@ -280,6 +302,12 @@ bool NonlinearMpc::condense() noexcept {
     q_[static_cast<std::size_t>(k)] = rotate_weight(q_hover_, xs_(Dyn::kYaw, k));
   }
   q_[static_cast<std::size_t>(n_)] = rotate_weight(p_hover_, xs_(Dyn::kYaw, n_));
+  if (rqp_) {
+    // Riccati path: the stage matrices are read in place; factorise for the warm start's
+    // working set (the feedback then usually needs only the O(N nx^2) vector pass).
+    rqp_->invalidate_factorization();
+    return rqp_->factorize();
+  }
 
   // Gauss-Newton Hessian H = Gamma' Qbar Gamma + Rbar, Gamma_k,j = dx_k/du_j. With the
   // cost-to-go weights W_N = P, W_m = Q_m + A_m' W_m+1 A_m (O(N nx^3)) and S_m = B_m' W_m+1,
@@ -349,46 +377,64 @@ bool NonlinearMpc::solve_qp(const State& x0, bool warm, ControllerOutput* out) n
   //   lambda_k+1.
   dx_.col(0) = x0 - xs_.col(0);
   State tmp;
-  for (int k = 0; k < n_; ++k) {
-    tmp.noalias() = a_[static_cast<std::size_t>(k)] * dx_.col(k);
-    dx_.col(k + 1) = tmp + defect_.col(k);
-  }
-  State e = xs_.col(n_) + dx_.col(n_) - x_ref_.col(n_);
-  State lam;
-  lam.noalias() = q_[static_cast<std::size_t>(n_)] * e;
-  Input gk;
-  for (int k = n_ - 1; k >= 0; --k) {
-    const auto ku = static_cast<std::size_t>(k);
-    gk.noalias() = b_[ku].transpose() * lam;
-    gk.noalias() += r_ * (us_.col(k) - u_ref_.col(k));
-    const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
-    gk.noalias() += r_delta_ * (us_.col(k) - prev);
-    if (k + 1 < n_) gk.noalias() -= r_delta_ * (us_.col(k + 1) - us_.col(k));
-    g_.segment<kNu>(kNu * k) = gk;
-    lb_.segment<kNu>(kNu * k) = (u_min_ - us_.col(k)).cwiseMax(-step_limit_);
-    ub_.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_);
-    if (k >= 1) {
-      e = xs_.col(k) + dx_.col(k) - x_ref_.col(k);
-      tmp.noalias() = a_[ku].transpose() * lam;
-      lam = tmp;
-      lam.noalias() += q_[ku] * e;
+  QpStatus status;
+  if (rqp_) {
+    // Stage-wise: the same cost's linear terms at the iterate, q_k = Q_k (x_k - x_ref,k),
+    // r_k = R (u_k - u_ref,k) + the rate terms; RiccatiBoxQp does the rest in O(N).
+    for (int k = 0; k < n_; ++k) {
+      Input rk = r_ * (us_.col(k) - u_ref_.col(k));
+      const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
+      rk.noalias() += r_delta_ * (us_.col(k) - prev);
+      if (k + 1 < n_) rk.noalias() -= r_delta_ * (us_.col(k + 1) - us_.col(k));
+      rl_.col(k) = rk;
+      lb_.segment<kNu>(kNu * k) = (u_min_ - us_.col(k)).cwiseMax(-step_limit_).cwiseMin(0.0);
+      ub_.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_).cwiseMax(0.0);
+      ql_.col(k + 1).noalias() =
+          q_[static_cast<std::size_t>(k + 1)] * (xs_.col(k + 1) - x_ref_.col(k + 1));
     }
+    const State dx0 = dx_.col(0);
+    status = rqp_->solve(dx0, defect_, ql_, rl_, lb_, ub_, warm);
+  } else {
+    for (int k = 0; k < n_; ++k) {
+      tmp.noalias() = a_[static_cast<std::size_t>(k)] * dx_.col(k);
+      dx_.col(k + 1) = tmp + defect_.col(k);
+    }
+    State e = xs_.col(n_) + dx_.col(n_) - x_ref_.col(n_);
+    State lam;
+    lam.noalias() = q_[static_cast<std::size_t>(n_)] * e;
+    Input gk;
+    for (int k = n_ - 1; k >= 0; --k) {
+      const auto ku = static_cast<std::size_t>(k);
+      gk.noalias() = b_[ku].transpose() * lam;
+      gk.noalias() += r_ * (us_.col(k) - u_ref_.col(k));
+      const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
+      gk.noalias() += r_delta_ * (us_.col(k) - prev);
+      if (k + 1 < n_) gk.noalias() -= r_delta_ * (us_.col(k + 1) - us_.col(k));
+      g_.segment<kNu>(kNu * k) = gk;
+      lb_.segment<kNu>(kNu * k) = (u_min_ - us_.col(k)).cwiseMax(-step_limit_);
+      ub_.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_);
+      if (k >= 1) {
+        e = xs_.col(k) + dx_.col(k) - x_ref_.col(k);
+        tmp.noalias() = a_[ku].transpose() * lam;
+        lam = tmp;
+        lam.noalias() += q_[ku] * e;
+      }
+    }
+    // Box constraints: the step keeps u inside U (rounding may leave u a hair outside: clip).
+    lb_ = lb_.cwiseMin(0.0);
+    ub_ = ub_.cwiseMax(0.0);
+    status = qp_.solve(g_, lb_, ub_, warm);
   }
-  // Box constraints: the step keeps u inside U (rounding may leave u a hair outside: clip).
-  lb_ = lb_.cwiseMin(0.0);
-  ub_ = ub_.cwiseMax(0.0);
-
-  QpStatus status = qp_.solve(g_, lb_, ub_, warm);
   if (force_qp_failure_) status = QpStatus::kNumericalFailure;
   last_qp_status_ = status;
-  out->info.iterations += qp_.info().iterations;
-  out->info.kkt_residual = qp_.info().kkt_residual;
-  const auto& du = qp_.solution();
+  out->info.iterations += qp_info().iterations;
+  out->info.kkt_residual = qp_info().kkt_residual;
+  const Eigen::VectorXd& du = qp_solution();
   if ((status != QpStatus::kOptimal && status != QpStatus::kIterationLimit) || !du.allFinite()) {
     return false;
   }
   if (status == QpStatus::kIterationLimit) out->status = ControllerStatus::kIterationLimit;
-  if (qp_.info().deadline_reached) out->status = ControllerStatus::kDeadline;
+  if (qp_info().deadline_reached) out->status = ControllerStatus::kDeadline;
 
   // SQP step: dx_k+1 = A_k dx_k + B_k du_k + c_k from dx_0 = x0 - x_bar_0.
   State d = dx_.col(0);
@@ -440,7 +486,7 @@ double NonlinearMpc::merit(const StateTrajectory& xs, const InputTrajectory& us,
 double NonlinearMpc::line_search(const State& x0) noexcept {
   // Armijo backtracking on the l1 merit function with the penalty above the largest costate of
   // the QP solution (its dynamics multipliers), so the Gauss-Newton step is a descent direction.
-  const auto& du = qp_.solution();
+  const Eigen::VectorXd& du = qp_solution();
   // Near the solution the full Gauss-Newton step converges locally, while the l1 merit would
   // reject it (Maratos effect: the second-order growth of the defects outweighs the first-order
   // cost decrease): small steps are taken in full.
@@ -536,7 +582,7 @@ void NonlinearMpc::fallback(ControllerStatus status, double yaw_rate,
   compose_command(u, yaw_rate, out);
   u_prev_ = u;
   have_prev_input_ = true;
-  qp_.reset_warm_start();
+  reset_qp_warm_start();
   have_warm_start_ = false;
   have_iterate_ = false;
   prepared_ = false;
@@ -618,7 +664,11 @@ ControllerOutput NonlinearMpc::feedback(const ControllerInput& input) noexcept {
   // Time budget: the QP stops at its deadline; no new SQP iteration starts after it.
   Clock::time_point deadline;
   const bool has_deadline = mpc_detail::tick_deadline(settings_, t_start, &deadline);
-  mpc_detail::arm_qp_deadline(settings_, t_start, &qp_);
+  if (rqp_) {
+    mpc_detail::arm_qp_deadline(settings_, t_start, &*rqp_);
+  } else {
+    mpc_detail::arm_qp_deadline(settings_, t_start, &qp_);
+  }
   for (int it = 0; it < max_iter; ++it) {
     if (it > 0 && has_deadline && Clock::now() >= deadline) {
       out.status = ControllerStatus::kDeadline;

@@ -74,6 +74,12 @@ PidSettings pid_from_yaml(const detail::YamlMap& m) {
   return p;
 }
 
+QpMethod qp_method_from_yaml(const detail::YamlMap& m, QpMethod current) {
+  const std::string def = to_string(current);
+  const std::string v = m.choice_or("qp_method", def, {"auto", "condensed", "riccati"});
+  return v == "auto" ? QpMethod::kAuto : v == "condensed" ? QpMethod::kCondensed : QpMethod::kRiccati;
+}
+
 LinearMpcSettings lmpc_from_yaml(const detail::YamlMap& m) {
   LinearMpcSettings l;
   l.horizon_steps = m.integer_or("horizon_steps", l.horizon_steps, 1, 200);
@@ -89,6 +95,7 @@ LinearMpcSettings lmpc_from_yaml(const detail::YamlMap& m) {
   l.yaw_gain_per_s = m.number_or("yaw_gain_per_s", l.yaw_gain_per_s, Range::closed(0.0, 100.0));
   l.qp_max_iterations = m.integer_or("qp_max_iterations", l.qp_max_iterations, 0, 10000);
   l.qp_tolerance = m.number_or("qp_tolerance", l.qp_tolerance, Range::open_closed(0.0, 1e-3));
+  l.qp_method = qp_method_from_yaml(m, l.qp_method);
   m.finish();
   return l;
 }
@@ -106,6 +113,7 @@ void nmpc_from_yaml(const detail::YamlMap& m, NonlinearMpcSettings* n) {
   n->qp_tolerance = m.number_or("qp_tolerance", n->qp_tolerance, Range::open_closed(0.0, 1e-3));
   n->trust_region_angle_rad = m.number_or("trust_region_angle_rad", n->trust_region_angle_rad,
                                           Range::open_closed(0.0, 3.0));
+  n->qp_method = qp_method_from_yaml(m, n->qp_method);
   m.finish();
 }
 

@@ -6,16 +6,22 @@
 /// are the only variables and the input boxes U of eq. (7) the only constraints, so the Hessian
 /// is constant and factorised once at construction; each tick builds the gradient by a backward
 /// recursion and warm-starts the active-set solver from the previous tick's working set.
+/// For long horizons (qp_method, see kLmpcRiccatiFrom) the same QP is solved stage-wise by
+/// RiccatiBoxQp instead, whose work per tick grows linearly with N.
 
 #include <Eigen/Core>
+#include <Eigen/StdVector>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mavmpc/control/controller.hpp"
 #include "mavmpc/control/yaw_controller.hpp"
 #include "mavmpc/model/linear_model.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
 #include "mavmpc/qp/box_qp.hpp"
+#include "mavmpc/qp/qp_method.hpp"
+#include "mavmpc/qp/riccati_box_qp.hpp"
 
 namespace mavmpc {
 
@@ -41,6 +47,9 @@ struct LinearMpcSettings {
   double yaw_gain_per_s = 2.0;  ///< P gain of the yaw-rate law [1/s], in [0, 100]
   int qp_max_iterations = 100;  ///< cap on active-set iterations per update [-], in [0, 10000]
   double qp_tolerance = 1e-10;  ///< relative multiplier-sign tolerance of the QP [-], in (0, 1e-3]
+  /// QP path (YAML `qp_method: auto|condensed|riccati`): auto is condensed for N below
+  /// kLmpcRiccatiFrom and Riccati from there (the measured crossover, docs/lmpc.md).
+  QpMethod qp_method = QpMethod::kAuto;
   /// Optional per-tick time budget [us], in [0, 1e6] (YAML `controller.deadline_us`): once it has
   /// passed the QP stops at its next iteration boundary and the best feasible input so far is
   /// used, with status kDeadline. The first subproblem solve always runs, so 0 means "one step".
@@ -49,6 +58,9 @@ struct LinearMpcSettings {
   /// Throws ConfigError "<where>: '<field>' = <value>: must be <range>".
   void validate(const std::string& where = "lmpc") const;
 };
+
+/// Horizon from which qp_method = kAuto picks the Riccati path for the linear MPC.
+inline constexpr int kLmpcRiccatiFrom = 60;
 
 /// Linear MPC for trajectory tracking (paper §4).
 class LinearMpc final : public Controller {
@@ -76,13 +88,18 @@ class LinearMpc final : public Controller {
   const Eigen::Matrix3d& input_rate_weight() const { return r_delta_; }
   const HoverStateMatrix& terminal_weight() const { return p_; }  ///< P from the DARE
   const InputStageMatrix& lqr_gain() const { return k_; }         ///< K of the fallback
+  /// The QP path in use (kAuto resolved).
+  QpMethod qp_method() const { return method_; }
+  /// Condensed Hessian (empty on the Riccati path, which never forms it).
   const Eigen::MatrixXd& condensed_hessian() const { return h_; }
   /// Gradient of the condensed QP of the last update (1/2 U'HU + g'U).
   const Eigen::VectorXd& condensed_gradient() const { return g_; }
   const Eigen::VectorXd& input_lower_bounds() const { return lb_; }  ///< 3N, heading-free
   const Eigen::VectorXd& input_upper_bounds() const { return ub_; }
   /// U of the last successful QP solve: u_k = U.segment<3>(3k), heading-free, T_cmd in m/s^2.
-  const Eigen::VectorXd& planned_inputs() const { return qp_.solution(); }
+  const Eigen::VectorXd& planned_inputs() const {
+    return rqp_ ? rqp_->solution() : qp_.solution();
+  }
   /// x_ref,k, k = 0..N, of the last update.
   const StateTrajectory& state_reference() const { return x_ref_; }
   /// u_ref,k, k = 0..N-1, of the last update (eq. 10 minus the disturbance).
@@ -92,7 +109,14 @@ class LinearMpc final : public Controller {
   /// u_-1 used by the input-rate weight in the last update.
   const HoverInputVector& previous_input() const { return u_prev_used_; }
   const HoverInputVector& applied_input() const { return u_applied_; }  ///< heading-free u_0
+  /// The condensed solver (idle on the Riccati path).
   const BoxQpSolver& qp() const { return qp_; }
+  /// Statistics of the last QP solve, whichever path solved it.
+  const BoxQpInfo& qp_info() const { return rqp_ ? rqp_->info() : qp_.info(); }
+  /// Riccati solver of the Riccati path (nullptr on the condensed path).
+  const RiccatiBoxQp<kHoverStateSize, kHoverInputSize>* riccati_qp() const {
+    return rqp_ ? &*rqp_ : nullptr;
+  }
   QpStatus last_qp_status() const { return last_qp_status_; }
 
   /// Test hook: while set, every update treats the QP as failed (kNumericalFailure) so that the
@@ -107,11 +131,15 @@ class LinearMpc final : public Controller {
   void compose_command(const HoverInputVector& u, double roll, double pitch, double yaw,
                        const ReferencePoint& ref_now, ControllerOutput* out) const noexcept;
   void safe_hover_command(ControllerOutput* out) const noexcept;
+  void condense();
+  void set_up_riccati();
+  QpStatus solve_riccati(const Vec3& force_n, bool warm) noexcept;
 
   // Problem (immutable after construction).
   VehicleParams vehicle_;
   LinearMpcSettings settings_;
   int n_;
+  QpMethod method_;
   HoverModel model_;
   HoverStateMatrix q_;
   Eigen::Matrix3d r_;
@@ -140,6 +168,16 @@ class LinearMpc final : public Controller {
   double warm_start_time_s_ = 0.0;
   QpStatus last_qp_status_ = QpStatus::kNumericalFailure;
   bool force_qp_failure_ = false;
+
+  // Riccati path: stage data (time invariant) and the per-tick vectors of RiccatiBoxQp.
+  using Riccati = RiccatiBoxQp<kHoverStateSize, kHoverInputSize>;
+  std::vector<HoverStateMatrix, Eigen::aligned_allocator<HoverStateMatrix>> stage_a_;
+  std::vector<HoverInputMatrix, Eigen::aligned_allocator<HoverInputMatrix>> stage_b_;
+  std::vector<HoverStateMatrix, Eigen::aligned_allocator<HoverStateMatrix>> stage_q_;
+  Riccati::StateTrajectory stage_c_;
+  Riccati::StateTrajectory stage_ql_;
+  Riccati::InputTrajectory stage_rl_;
+  std::optional<Riccati> rqp_;
 };
 
 }  // namespace mavmpc

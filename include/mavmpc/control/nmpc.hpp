@@ -30,6 +30,8 @@
 #include "mavmpc/model/attitude_loop_model.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
 #include "mavmpc/qp/box_qp.hpp"
+#include "mavmpc/qp/qp_method.hpp"
+#include "mavmpc/qp/riccati_box_qp.hpp"
 
 namespace mavmpc {
 
@@ -66,6 +68,10 @@ struct NonlinearMpcSettings {
   /// losing height) extrapolates it across the whole input box and flips the commands between
   /// the box ends every tick. Inactive at a converged solution, so it does not change it.
   double trust_region_angle_rad = 0.3;
+  /// QP path (YAML `qp_method: auto|condensed|riccati`): auto is the condensed QP for N below
+  /// kNmpcRiccatiFrom and the stage-wise Riccati QP from there (measured crossover,
+  /// docs/nmpc.md). Both solve the same QP to the same tolerance.
+  QpMethod qp_method = QpMethod::kAuto;
   /// Optional time budget of the feedback phase [us], in [0, 1e6] (YAML `controller.deadline_us`,
   /// shared with the linear MPC): once it has passed, the QP stops at its next iteration
   /// boundary and no further SQP iteration starts; the iterate so far gives the command, with
@@ -80,6 +86,9 @@ struct NonlinearMpcSettings {
 /// NMPC settings with the linear MPC's horizon, step, weights, yaw gain and QP options (and the
 /// NMPC defaults for everything else), so both controllers minimise the same cost.
 NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc);
+
+/// Horizon from which qp_method = kAuto picks the Riccati path for the nonlinear MPC.
+inline constexpr int kNmpcRiccatiFrom = 30;
 
 /// Nonlinear MPC for trajectory tracking (paper §5) with the real-time iteration.
 class NonlinearMpc final : public Controller {
@@ -144,9 +153,16 @@ class NonlinearMpc final : public Controller {
   /// u_-1 of the rate weight in the last feedback.
   const Input& previous_input() const { return u_prev_used_; }
   /// Condensed Hessian and gradient of the last QP (1/2 dU' H dU + g' dU).
+  /// (Empty on the Riccati path, which never condenses.)
   const Eigen::MatrixXd& condensed_hessian() const { return h_; }
   const Eigen::VectorXd& condensed_gradient() const { return g_; }
   const BoxQpSolver& qp() const { return qp_; }
+  /// The QP path in use (kAuto resolved).
+  QpMethod qp_method() const { return method_; }
+  /// Statistics of the last QP solve, whichever path solved it.
+  const BoxQpInfo& qp_info() const { return rqp_ ? rqp_->info() : qp_.info(); }
+  /// Riccati solver of the Riccati path (nullptr on the condensed path).
+  const RiccatiBoxQp<kNx, kNu>* riccati_qp() const { return rqp_ ? &*rqp_ : nullptr; }
   QpStatus last_qp_status() const { return last_qp_status_; }
   /// Max-norm of the last full SQP step (x and u, before any line-search shortening).
   double last_step_norm() const { return last_step_norm_; }
@@ -172,6 +188,10 @@ class NonlinearMpc final : public Controller {
                double mu) noexcept;
   double line_search(const State& x0) noexcept;
   bool iterate_valid() const noexcept;
+  void reset_qp_warm_start() noexcept;
+  const Eigen::VectorXd& qp_solution() const noexcept {
+    return rqp_ ? rqp_->solution() : qp_.solution();
+  }
   void fallback(ControllerStatus status, double yaw_rate, ControllerOutput* out) noexcept;
   void compose_command(const Input& u, double yaw_rate, ControllerOutput* out) const noexcept;
 
@@ -209,7 +229,11 @@ class NonlinearMpc final : public Controller {
   Eigen::VectorXd g_;   // condensed gradient
   Eigen::VectorXd lb_;  // QP bounds on the input step
   Eigen::VectorXd ub_;
+  QpMethod method_;
   BoxQpSolver qp_;
+  std::optional<RiccatiBoxQp<kNx, kNu>> rqp_;  // the Riccati path's solver
+  StateTrajectory ql_;                         // its linear state terms Q_k (x_k - x_ref,k)
+  InputTrajectory rl_;                         // and input terms
   Input u_prev_ = Input::Zero();
   Input u_prev_used_ = Input::Zero();
   bool have_prev_input_ = false;

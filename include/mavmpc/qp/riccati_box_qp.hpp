@@ -1,0 +1,169 @@
+#pragma once
+/// \file Input-box-constrained optimal-control QP solved stage-wise, in O(N) per iteration.
+///
+///   minimise  sum_{k=1..N} 1/2 x_k' Q_k x_k + q_k' x_k
+///           + sum_{k=0..N-1} 1/2 u_k' R u_k + r_k' u_k + 1/2 |u_k - u_k-1|^2_Rd   (u_-1 = 0)
+///   subject to x_k+1 = A_k x_k + B_k u_k + c_k (x_0 given),  lb <= U <= ub,
+///
+/// with U = (u_0, ..., u_N-1): the same problem as the condensed QP 1/2 U'HU + g'U of
+/// BoxQpSolver, and the same active-set method on the input bounds (primal-dual passes, then a
+/// monotone primal active-set loop), but every equality-constrained subproblem (working-set
+/// inputs fixed at their bounds) is solved by a Riccati recursion on the stage-wise structure
+/// instead of a dense factor of H: O(N nx^3) for the matrix part, O(N nx^2) for the vector part.
+/// The matrix part depends only on the stage data and on which inputs are fixed, so it is split
+/// off (factorize(): the real-time iteration's preparation) and, after a change of the working
+/// set, recomputed only from the last stage that changed down to stage 0 (the recursion runs
+/// backwards). Fixed inputs are eliminated per stage: the stage Hessian R + B'PB is restricted
+/// to the free inputs, so bounds hold exactly (no barrier, no penalty).
+///
+/// A rate weight Rd != 0 couples neighbouring inputs; the recursion then runs on the state
+/// augmented with the previous input (nx + nu). All memory is allocated in the constructor;
+/// factorize() and solve() never allocate and never throw. Stage matrices are read through
+/// pointers the owner keeps alive (set_stage_matrices), so nothing is copied per tick.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/StdVector>
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include "mavmpc/qp/box_qp.hpp"
+
+namespace mavmpc {
+
+template <int NX, int NU>
+class RiccatiBoxQp {
+ public:
+  using StateMatrix = Eigen::Matrix<double, NX, NX>;
+  using InputMatrix = Eigen::Matrix<double, NX, NU>;
+  using InputWeight = Eigen::Matrix<double, NU, NU>;
+  using StateVector = Eigen::Matrix<double, NX, 1>;
+  using StateTrajectory = Eigen::Matrix<double, NX, Eigen::Dynamic>;
+  using InputTrajectory = Eigen::Matrix<double, NU, Eigen::Dynamic>;
+
+  /// Allocates everything for horizon N. r must be positive definite, r_delta positive
+  /// semidefinite (both symmetric). Throws ConfigError on bad sizes or settings.
+  RiccatiBoxQp(int horizon, const BoxQpSettings& settings, const InputWeight& r,
+               const InputWeight& r_delta);
+
+  int horizon() const { return n_; }
+  int size() const { return NU * n_; }
+
+  /// Stage matrices, read in place until the next call: a[k], b[k] for k < N and q[k] for
+  /// k = 1..N (q[0] is not read). Marks the factorisation stale.
+  void set_stage_matrices(const StateMatrix* a, const InputMatrix* b,
+                          const StateMatrix* q) noexcept;
+  /// The stage matrices changed in place: the next factorisation starts from scratch.
+  void invalidate_factorization() noexcept { factor_from_ = n_ - 1; }
+
+  /// Riccati matrix recursion for the current warm-start working set (the inputs that the next
+  /// solve will first fix at a bound). Optional: solve() factorises what it needs. Returns false
+  /// if a stage Hessian is not positive definite or the data are not finite.
+  bool factorize() noexcept;
+
+  /// Solves the QP for x_0 = x0, the stage vectors c (NX x N), q (NX x N+1, column 0 not read),
+  /// r (NU x N) and the bounds (3N; infinite allowed). Statuses and warm starts as BoxQpSolver.
+  QpStatus solve(const Eigen::Ref<const StateVector>& x0,
+                 const Eigen::Ref<const StateTrajectory>& c,
+                 const Eigen::Ref<const StateTrajectory>& q,
+                 const Eigen::Ref<const InputTrajectory>& r, const Eigen::Ref<const Eigen::VectorXd>& lb,
+                 const Eigen::Ref<const Eigen::VectorXd>& ub, bool warm_start) noexcept;
+
+  /// U of the last solve.
+  const Eigen::VectorXd& solution() const { return u_; }
+  /// States x_0..x_N of U (the last solve's forward simulation).
+  const StateTrajectory& states() const { return xs_; }
+  /// Bound multipliers y with dJ/dU + y = 0 on the working set (signs as BoxQpSolver).
+  const Eigen::VectorXd& multipliers() const { return y_; }
+  /// Condensed gradient g = dJ/dU at U = 0 of the last solve (for comparison with BoxQpSolver).
+  const Eigen::VectorXd& condensed_gradient() const { return g0_; }
+  const BoxQpInfo& info() const { return info_; }
+  const std::vector<BoundState>& working_set() const { return state_; }
+  /// Number of stage factorisations (matrix recursion steps) in the last solve.
+  int stage_factorizations() const { return stage_factorizations_; }
+
+  void shift_warm_start(int block, int steps) noexcept;
+  void reset_warm_start() noexcept;
+  void set_deadline(std::chrono::steady_clock::time_point deadline) noexcept {
+    deadline_ = deadline;
+    has_deadline_ = true;
+  }
+  void clear_deadline() noexcept { has_deadline_ = false; }
+
+  /// dJ/dU at `u` for the data of the last solve (forward simulation and adjoint recursion,
+  /// independent of the Riccati factor): the certificate's stationarity. Never allocates.
+  void reduced_gradient(const Eigen::VectorXd& u, Eigen::VectorXd* grad) noexcept;
+
+ private:
+  static constexpr int kNz = NX + NU;  // augmented state (x_k, u_k-1) when Rd != 0
+  template <int NZ>
+  struct Factor {
+    using ZMatrix = Eigen::Matrix<double, NZ, NZ>;
+    using ZVector = Eigen::Matrix<double, NZ, 1>;
+    using KMatrix = Eigen::Matrix<double, NU, NZ>;
+    std::vector<ZMatrix, Eigen::aligned_allocator<ZMatrix>> p;    // P_k, k = 1..N
+    std::vector<KMatrix, Eigen::aligned_allocator<KMatrix>> qux;  // S + B'PA (unmasked)
+    std::vector<KMatrix, Eigen::aligned_allocator<KMatrix>> k;    // feedback gain (masked)
+    std::vector<InputWeight, Eigen::aligned_allocator<InputWeight>> quu;  // R + B'PB
+    std::vector<Eigen::LLT<InputWeight>, Eigen::aligned_allocator<Eigen::LLT<InputWeight>>> llt;
+    Eigen::Matrix<double, NZ, Eigen::Dynamic> pvec;  // p_k of the vector pass
+    void allocate(int n);
+  };
+  template <int NZ>
+  bool factorize_impl(Factor<NZ>& f) noexcept;
+  template <int NZ>
+  void subproblem_impl(Factor<NZ>& f, const Eigen::Ref<const Eigen::VectorXd>& lb,
+                       const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept;
+  bool factorize_working_set() noexcept;
+  // Solves the subproblem with the working set at its bounds: us_ (solution), grad_ (dJ/dU).
+  bool solve_subproblem(const Eigen::Ref<const Eigen::VectorXd>& lb,
+                        const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept;
+  double bound_value(int var, const Eigen::Ref<const Eigen::VectorXd>& lb,
+                     const Eigen::Ref<const Eigen::VectorXd>& ub) const noexcept;
+  QpStatus finish(QpStatus status, const Eigen::Ref<const Eigen::VectorXd>& lb,
+                  const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept;
+  bool out_of_time() noexcept;
+  std::uint8_t free_mask(int stage) const noexcept;
+
+  int n_;
+  BoxQpSettings settings_;
+  InputWeight r_;
+  InputWeight r_delta_;
+  bool rate_;  // Rd != 0: augmented recursion
+  const StateMatrix* a_ = nullptr;
+  const InputMatrix* b_ = nullptr;
+  const StateMatrix* q_ = nullptr;
+  // Vector data of the current solve (views copied into owned storage: no aliasing worries).
+  StateVector x0_ = StateVector::Zero();
+  StateTrajectory c_;
+  StateTrajectory ql_;
+  InputTrajectory rl_;
+
+  Factor<NX> f_;    // used when !rate_
+  Factor<kNz> fz_;  // used when rate_
+  std::vector<std::uint8_t> factor_mask_;  // free-input mask each stage's factor was built for
+  int factor_from_ = 0;                    // stages <= this must be refactorised (-1: none)
+  bool factor_ok_ = false;
+  int stage_factorizations_ = 0;
+
+  Eigen::VectorXd u_;      // iterate / solution
+  Eigen::VectorXd us_;     // subproblem solution
+  Eigen::VectorXd grad_;   // dJ/dU at us_ (subproblem) or u_ (finish)
+  Eigen::VectorXd y_;      // multipliers
+  Eigen::VectorXd g0_;     // dJ/dU at 0
+  Eigen::VectorXd zero_;   // U = 0
+  InputTrajectory qu_;     // stage gradients' constant parts of the vector pass
+  StateTrajectory xs_;     // forward simulation
+  StateTrajectory lam_;    // adjoint
+  std::vector<BoundState> state_;
+  std::vector<int> drop_;
+  BoxQpInfo info_;
+  std::chrono::steady_clock::time_point deadline_{};
+  bool has_deadline_ = false;
+};
+
+extern template class RiccatiBoxQp<8, 3>;
+extern template class RiccatiBoxQp<9, 3>;
+
+}  // namespace mavmpc

@@ -1,0 +1,548 @@
+#include "mavmpc/qp/riccati_box_qp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "mavmpc/core/config_error.hpp"
+#include "mavmpc/qp/qp_method.hpp"
+
+namespace mavmpc {
+
+const char* to_string(QpMethod m) {
+  switch (m) {
+    case QpMethod::kAuto:
+      return "auto";
+    case QpMethod::kCondensed:
+      return "condensed";
+    case QpMethod::kRiccati:
+      return "riccati";
+  }
+  return "unknown";
+}
+
+namespace {
+// Cap on the primal-dual passes before the primal active-set phase takes over (as BoxQpSolver).
+constexpr int kMaxPrimalDualPasses = 12;
+}  // namespace
+
+template <int NX, int NU>
+template <int NZ>
+void RiccatiBoxQp<NX, NU>::Factor<NZ>::allocate(int n) {
+  const auto sz = static_cast<std::size_t>(n);
+  p.assign(sz + 1, ZMatrix::Zero());
+  qux.assign(sz, KMatrix::Zero());
+  k.assign(sz, KMatrix::Zero());
+  quu.assign(sz, InputWeight::Zero());
+  llt.assign(sz, Eigen::LLT<InputWeight>());
+  pvec = Eigen::Matrix<double, NZ, Eigen::Dynamic>::Zero(NZ, n + 1);
+}
+
+template <int NX, int NU>
+RiccatiBoxQp<NX, NU>::RiccatiBoxQp(int horizon, const BoxQpSettings& settings,
+                                   const InputWeight& r, const InputWeight& r_delta)
+    : n_(horizon), settings_(settings), r_(r), r_delta_(r_delta) {
+  require_in_range("riccati_qp", "horizon", horizon, Range::closed(1, 1e5));
+  settings_.validate("riccati_qp");
+  if (!r_.allFinite() || !r_delta_.allFinite() || Eigen::LLT<InputWeight>(r_).info() != Eigen::Success) {
+    throw ConfigError("riccati_qp: the input weight R must be finite and positive definite");
+  }
+  rate_ = !r_delta_.isZero(0.0);
+  if (rate_) {
+    fz_.allocate(n_);
+  } else {
+    f_.allocate(n_);
+  }
+  const int nv = NU * n_;
+  c_ = StateTrajectory::Zero(NX, n_);
+  ql_ = StateTrajectory::Zero(NX, n_ + 1);
+  rl_ = InputTrajectory::Zero(NU, n_);
+  factor_mask_.assign(static_cast<std::size_t>(n_), 0);
+  factor_from_ = n_ - 1;
+  u_ = Eigen::VectorXd::Zero(nv);
+  us_ = Eigen::VectorXd::Zero(nv);
+  grad_ = Eigen::VectorXd::Zero(nv);
+  y_ = Eigen::VectorXd::Zero(nv);
+  g0_ = Eigen::VectorXd::Zero(nv);
+  zero_ = Eigen::VectorXd::Zero(nv);
+  qu_ = InputTrajectory::Zero(NU, n_);
+  xs_ = StateTrajectory::Zero(NX, n_ + 1);
+  lam_ = StateTrajectory::Zero(NX, n_ + 1);
+  state_.assign(static_cast<std::size_t>(nv), BoundState::kFree);
+  drop_.assign(static_cast<std::size_t>(nv), 0);
+}
+
+template <int NX, int NU>
+void RiccatiBoxQp<NX, NU>::set_stage_matrices(const StateMatrix* a, const InputMatrix* b,
+                                              const StateMatrix* q) noexcept {
+  a_ = a;
+  b_ = b;
+  q_ = q;
+  factor_from_ = n_ - 1;
+}
+
+template <int NX, int NU>
+std::uint8_t RiccatiBoxQp<NX, NU>::free_mask(int stage) const noexcept {
+  std::uint8_t m = 0;
+  for (int i = 0; i < NU; ++i) {
+    if (state_[static_cast<std::size_t>(NU * stage + i)] == BoundState::kFree) {
+      m = static_cast<std::uint8_t>(m | (1u << i));
+    }
+  }
+  return m;
+}
+
+template <int NX, int NU>
+template <int NZ>
+bool RiccatiBoxQp<NX, NU>::factorize_impl(Factor<NZ>& f) noexcept {
+  using ZMatrix = typename Factor<NZ>::ZMatrix;
+  using KMatrix = typename Factor<NZ>::KMatrix;
+  using BMatrix = Eigen::Matrix<double, NZ, NU>;
+  // Cost-to-go V_k(z) = 1/2 z' P_k z + p_k' z, backwards from the terminal weight. For the
+  // augmented state z = (x, u_-1) the stage is z+ = (A x + B u + c, u) with the rate term
+  // 1/2 |u - v|^2_Rd: Abar = [A 0; 0 0], Bbar = [B; I], Qbar = blkdiag(Q, Rd), S = [0 -Rd].
+  if (factor_from_ == n_ - 1) {
+    f.p[static_cast<std::size_t>(n_)].setZero();
+    f.p[static_cast<std::size_t>(n_)].template topLeftCorner<NX, NX>() =
+        q_[static_cast<std::size_t>(n_)];
+  }
+  ZMatrix abar = ZMatrix::Zero();
+  BMatrix bbar = BMatrix::Zero();
+  if constexpr (NZ != NX) bbar.template bottomRows<NU>().setIdentity();
+  BMatrix pb;
+  KMatrix qm;
+  ZMatrix pa;
+  for (int k = factor_from_; k >= 0; --k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const ZMatrix& p = f.p[ku + 1];
+    InputWeight& quu = f.quu[ku];
+    KMatrix& qux = f.qux[ku];
+    if constexpr (NZ == NX) {
+      const StateMatrix& a = a_[ku];
+      const InputMatrix& b = b_[ku];
+      pb.noalias() = p * b;
+      quu = r_;
+      quu.noalias() += b.transpose() * pb;
+      qux.noalias() = pb.transpose() * a;
+      if (k > 0) pa.noalias() = p * a;
+      (void)abar;
+      (void)bbar;
+    } else {
+      abar.template topLeftCorner<NX, NX>() = a_[ku];
+      bbar.template topRows<NX>() = b_[ku];
+      pb.noalias() = p * bbar;
+      quu = r_ + r_delta_;
+      quu.noalias() += bbar.transpose() * pb;
+      qux.noalias() = pb.transpose() * abar;
+      qux.template rightCols<NU>() -= r_delta_;
+      if (k > 0) pa.noalias() = p * abar;
+    }
+    // Fixed inputs are eliminated: their rows and columns of the stage Hessian become identity,
+    // their rows of the cross term zero, so their gain rows vanish and u_fixed = bound.
+    const std::uint8_t mask = free_mask(k);
+    factor_mask_[ku] = mask;
+    InputWeight m = quu;
+    qm = qux;
+    for (int i = 0; i < NU; ++i) {
+      if ((mask >> i) & 1u) continue;
+      m.row(i).setZero();
+      m.col(i).setZero();
+      m(i, i) = 1.0;
+      qm.row(i).setZero();
+    }
+    Eigen::LLT<InputWeight>& llt = f.llt[ku];
+    llt.compute(m);
+    if (llt.info() != Eigen::Success) return false;
+    const auto diag = llt.matrixLLT().diagonal();
+    if (!diag.allFinite() || !(diag.minCoeff() > 1e-8 * diag.maxCoeff())) return false;
+    f.k[ku] = -llt.solve(qm);
+    if (k == 0) break;  // P_0 is never needed: x_0 is fixed
+    ZMatrix& pk = f.p[ku];
+    if constexpr (NZ == NX) {
+      pk = q_[ku];
+      pk.noalias() += a_[ku].transpose() * pa;
+    } else {
+      pk.setZero();
+      pk.template topLeftCorner<NX, NX>() = q_[ku];
+      pk.template bottomRightCorner<NU, NU>() = r_delta_;
+      pk.noalias() += abar.transpose() * pa;
+    }
+    pk.noalias() += qm.transpose() * f.k[ku];
+    pk = 0.5 * (pk + pk.transpose()).eval();
+    if (!pk.allFinite()) return false;
+  }
+  stage_factorizations_ += factor_from_ + 1;
+  return true;
+}
+
+template <int NX, int NU>
+bool RiccatiBoxQp<NX, NU>::factorize_working_set() noexcept {
+  if (a_ == nullptr || b_ == nullptr || q_ == nullptr) return false;
+  if (!factor_ok_) factor_from_ = n_ - 1;
+  for (int k = n_ - 1; k > factor_from_; --k) {
+    if (free_mask(k) != factor_mask_[static_cast<std::size_t>(k)]) {
+      factor_from_ = k;
+      break;
+    }
+  }
+  if (factor_from_ < 0) return true;
+  factor_ok_ = rate_ ? factorize_impl(fz_) : factorize_impl(f_);
+  factor_from_ = factor_ok_ ? -1 : n_ - 1;
+  return factor_ok_;
+}
+
+template <int NX, int NU>
+bool RiccatiBoxQp<NX, NU>::factorize() noexcept {
+  stage_factorizations_ = 0;
+  return factorize_working_set();
+}
+
+template <int NX, int NU>
+double RiccatiBoxQp<NX, NU>::bound_value(int var, const Eigen::Ref<const Eigen::VectorXd>& lb,
+                                         const Eigen::Ref<const Eigen::VectorXd>& ub) const
+    noexcept {
+  return state_[static_cast<std::size_t>(var)] == BoundState::kUpper ? ub[var] : lb[var];
+}
+
+template <int NX, int NU>
+template <int NZ>
+void RiccatiBoxQp<NX, NU>::subproblem_impl(Factor<NZ>& f,
+                                           const Eigen::Ref<const Eigen::VectorXd>& lb,
+                                           const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
+  using ZVector = typename Factor<NZ>::ZVector;
+  using UVector = Eigen::Matrix<double, NU, 1>;
+  // Vector pass: p_N = q_N, w = P c + p, qu = r + B'w, u = K z + kff + t with t the fixed
+  // inputs' bounds and kff = -Quu_F^-1 (qu + Quu t)_F; p_k = q_k + A'w + Qux'(t + kff).
+  f.pvec.col(n_).setZero();
+  f.pvec.col(n_).template head<NX>() = ql_.col(n_);
+  ZVector w, cbar = ZVector::Zero(), qbar = ZVector::Zero();
+  UVector t, qum, kff;
+  for (int k = n_ - 1; k >= 0; --k) {
+    const auto ku = static_cast<std::size_t>(k);
+    cbar.template head<NX>() = c_.col(k);
+    w.noalias() = f.p[ku + 1] * cbar;
+    w += f.pvec.col(k + 1);
+    UVector qu = rl_.col(k);
+    if constexpr (NZ == NX) {
+      qu.noalias() += b_[ku].transpose() * w;
+    } else {
+      qu.noalias() += b_[ku].transpose() * w.template head<NX>();
+      qu += w.template tail<NU>();
+    }
+    qu_.col(k) = qu;
+    const std::uint8_t mask = factor_mask_[ku];
+    for (int i = 0; i < NU; ++i) {
+      t[i] = ((mask >> i) & 1u) ? 0.0 : bound_value(NU * k + i, lb, ub);
+    }
+    qum = qu;
+    qum.noalias() += f.quu[ku] * t;
+    for (int i = 0; i < NU; ++i) {
+      if (!((mask >> i) & 1u)) qum[i] = 0.0;
+    }
+    kff = -f.llt[ku].solve(qum);
+    for (int i = 0; i < NU; ++i) {
+      if (!((mask >> i) & 1u)) kff[i] = t[i];  // feed-forward plus the fixed value
+    }
+    us_.template segment<NU>(NU * k) = kff;
+    if (k == 0) break;
+    qbar.template head<NX>() = ql_.col(k);
+    if constexpr (NZ == NX) {
+      f.pvec.col(k).noalias() = qbar + a_[ku].transpose() * w;
+    } else {
+      f.pvec.col(k) = qbar;
+      f.pvec.col(k).template head<NX>().noalias() += a_[ku].transpose() * w.template head<NX>();
+    }
+    f.pvec.col(k).noalias() += f.qux[ku].transpose() * kff;
+  }
+  // Forward pass: u_k = K_k z_k + (kff + t), and the stage gradient Quu u + Qux z + qu (dJ/du_k
+  // with the later free inputs optimal: the multipliers of the fixed ones).
+  ZVector z = ZVector::Zero(), zn;
+  z.template head<NX>() = x0_;
+  UVector u;
+  for (int k = 0; k < n_; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    u = us_.template segment<NU>(NU * k);
+    u.noalias() += f.k[ku] * z;
+    const std::uint8_t mask = factor_mask_[ku];
+    for (int i = 0; i < NU; ++i) {
+      if (!((mask >> i) & 1u)) u[i] = bound_value(NU * k + i, lb, ub);  // exactly at the bound
+    }
+    us_.template segment<NU>(NU * k) = u;
+    UVector gk = qu_.col(k);
+    gk.noalias() += f.quu[ku] * u;
+    gk.noalias() += f.qux[ku] * z;
+    grad_.template segment<NU>(NU * k) = gk;
+    zn.setZero();
+    zn.template head<NX>() = c_.col(k);
+    zn.template head<NX>().noalias() += a_[ku] * z.template head<NX>();
+    zn.template head<NX>().noalias() += b_[ku] * u;
+    if constexpr (NZ != NX) zn.template tail<NU>() = u;
+    z = zn;
+  }
+}
+
+template <int NX, int NU>
+bool RiccatiBoxQp<NX, NU>::solve_subproblem(const Eigen::Ref<const Eigen::VectorXd>& lb,
+                                            const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
+  if (!factorize_working_set()) return false;
+  if (rate_) {
+    subproblem_impl(fz_, lb, ub);
+  } else {
+    subproblem_impl(f_, lb, ub);
+  }
+  return us_.allFinite();
+}
+
+template <int NX, int NU>
+void RiccatiBoxQp<NX, NU>::reduced_gradient(const Eigen::VectorXd& u,
+                                            Eigen::VectorXd* grad) noexcept {
+  using UVector = Eigen::Matrix<double, NU, 1>;
+  // Forward simulation, then the adjoint lambda_N = Q_N x_N + q_N, lambda_k = Q_k x_k + q_k +
+  // A_k' lambda_k+1, and dJ/du_k = R u_k + r_k + B_k' lambda_k+1 + the rate terms.
+  xs_.col(0) = x0_;
+  for (int k = 0; k < n_; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    xs_.col(k + 1) = c_.col(k);
+    xs_.col(k + 1).noalias() += a_[ku] * xs_.col(k);
+    xs_.col(k + 1).noalias() += b_[ku] * u.template segment<NU>(NU * k);
+  }
+  StateVector lam = ql_.col(n_);
+  lam.noalias() += q_[static_cast<std::size_t>(n_)] * xs_.col(n_);
+  StateVector next;
+  UVector gk;
+  for (int k = n_ - 1; k >= 0; --k) {
+    const auto ku = static_cast<std::size_t>(k);
+    lam_.col(k + 1) = lam;
+    gk = rl_.col(k);
+    gk.noalias() += r_ * u.template segment<NU>(NU * k);
+    gk.noalias() += b_[ku].transpose() * lam;
+    if (rate_) {
+      const UVector prev = k > 0 ? UVector(u.template segment<NU>(NU * (k - 1))) : UVector::Zero();
+      gk.noalias() += r_delta_ * (u.template segment<NU>(NU * k) - prev);
+      if (k + 1 < n_) {
+        gk.noalias() -=
+            r_delta_ * (u.template segment<NU>(NU * (k + 1)) - u.template segment<NU>(NU * k));
+      }
+    }
+    grad->template segment<NU>(NU * k) = gk;
+    if (k == 0) break;
+    next = ql_.col(k);
+    next.noalias() += q_[ku] * xs_.col(k);
+    next.noalias() += a_[ku].transpose() * lam;
+    lam = next;
+  }
+}
+
+template <int NX, int NU>
+void RiccatiBoxQp<NX, NU>::shift_warm_start(int block, int steps) noexcept {
+  const int nv = NU * n_;
+  if (block <= 0 || steps <= 0 || nv % block != 0) return;
+  const long shift = static_cast<long>(block) * steps;
+  for (int i = 0; i < nv; ++i) {
+    long src = i + shift;
+    if (src >= nv) src = nv - block + (i % block);
+    state_[static_cast<std::size_t>(i)] = state_[static_cast<std::size_t>(src)];
+  }
+}
+
+template <int NX, int NU>
+void RiccatiBoxQp<NX, NU>::reset_warm_start() noexcept {
+  std::fill(state_.begin(), state_.end(), BoundState::kFree);
+}
+
+template <int NX, int NU>
+bool RiccatiBoxQp<NX, NU>::out_of_time() noexcept {
+  if (!has_deadline_ || std::chrono::steady_clock::now() < deadline_) return false;
+  info_.deadline_reached = true;
+  return true;
+}
+
+template <int NX, int NU>
+QpStatus RiccatiBoxQp<NX, NU>::solve(const Eigen::Ref<const StateVector>& x0,
+                                     const Eigen::Ref<const StateTrajectory>& c,
+                                     const Eigen::Ref<const StateTrajectory>& q,
+                                     const Eigen::Ref<const InputTrajectory>& r,
+                                     const Eigen::Ref<const Eigen::VectorXd>& lb,
+                                     const Eigen::Ref<const Eigen::VectorXd>& ub,
+                                     bool warm_start) noexcept {
+  info_ = BoxQpInfo{};
+  stage_factorizations_ = 0;
+  const int nv = NU * n_;
+  if (a_ == nullptr || c.cols() != n_ || q.cols() != n_ + 1 || r.cols() != n_ || lb.size() != nv ||
+      ub.size() != nv) {
+    info_.status = QpStatus::kNumericalFailure;
+    return info_.status;
+  }
+  x0_ = x0;
+  c_ = c;
+  ql_ = q;
+  rl_ = r;
+  ql_.col(0).setZero();
+  if (!x0_.allFinite() || !c_.allFinite() || !ql_.allFinite() || !rl_.allFinite()) {
+    info_.status = QpStatus::kNumericalFailure;
+    return info_.status;
+  }
+  for (int i = 0; i < nv; ++i) {
+    if (std::isnan(lb[i]) || std::isnan(ub[i])) {
+      info_.status = QpStatus::kNumericalFailure;
+      return info_.status;
+    }
+    if (lb[i] > ub[i] || lb[i] == std::numeric_limits<double>::infinity() ||
+        ub[i] == -std::numeric_limits<double>::infinity()) {
+      info_.status = QpStatus::kInfeasible;
+      return info_.status;
+    }
+  }
+  // The condensed gradient at U = 0 scales the tolerance as in BoxQpSolver.
+  reduced_gradient(zero_, &g0_);
+  if (!g0_.allFinite()) {
+    info_.status = QpStatus::kNumericalFailure;
+    return info_.status;
+  }
+  const double dual_tol = settings_.tolerance * (1.0 + g0_.lpNorm<Eigen::Infinity>());
+
+  // Initial working set: fixed variables always, plus the warm start's bounds.
+  for (int i = 0; i < nv; ++i) {
+    const auto iu = static_cast<std::size_t>(i);
+    BoundState s = warm_start ? state_[iu] : BoundState::kFree;
+    if (lb[i] == ub[i]) s = BoundState::kLower;
+    if (s == BoundState::kLower && !std::isfinite(lb[i])) s = BoundState::kFree;
+    if (s == BoundState::kUpper && !std::isfinite(ub[i])) s = BoundState::kFree;
+    state_[iu] = s;
+  }
+  // Phase 1: primal-dual active-set passes (all violated bounds in, all wrong-signed out).
+  int passes = 0;
+  while (true) {
+    if (!solve_subproblem(lb, ub)) return finish(QpStatus::kNumericalFailure, lb, ub);
+    ++passes;
+    int n_drop = 0;
+    bool any_add = false;
+    for (int i = 0; i < nv; ++i) {
+      const BoundState s = state_[static_cast<std::size_t>(i)];
+      if (s == BoundState::kFree) {
+        any_add = any_add || us_[i] < lb[i] || us_[i] > ub[i];
+      } else if (lb[i] != ub[i]) {
+        const double v = s == BoundState::kLower ? -grad_[i] : grad_[i];
+        if (v > dual_tol) drop_[static_cast<std::size_t>(n_drop++)] = i;
+      }
+    }
+    if (n_drop == 0 && !any_add) {
+      u_ = us_;
+      info_.iterations += passes - 1;
+      return finish(QpStatus::kOptimal, lb, ub);
+    }
+    const bool stop = passes > kMaxPrimalDualPasses ||
+                      info_.iterations + passes > settings_.max_iterations || out_of_time();
+    if (stop) n_drop = 0;  // keep the additions only: the primal phase needs u_W at its bounds
+    for (int d = 0; d < n_drop; ++d) {
+      state_[static_cast<std::size_t>(drop_[static_cast<std::size_t>(d)])] = BoundState::kFree;
+      ++info_.working_set_changes;
+    }
+    for (int i = 0; i < nv; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      if (state_[iu] != BoundState::kFree) continue;
+      if (us_[i] < lb[i]) {
+        state_[iu] = BoundState::kLower;
+      } else if (us_[i] > ub[i]) {
+        state_[iu] = BoundState::kUpper;
+      } else {
+        continue;
+      }
+      ++info_.working_set_changes;
+    }
+    if (stop) break;
+  }
+  info_.iterations += passes - 1;
+  for (int i = 0; i < nv; ++i) {
+    const BoundState s = state_[static_cast<std::size_t>(i)];
+    u_[i] = s == BoundState::kFree ? std::clamp(us_[i], lb[i], ub[i]) : bound_value(i, lb, ub);
+  }
+  // Phase 2: primal active set, one bound per iteration (monotone, finite).
+  while (info_.iterations < settings_.max_iterations && !out_of_time()) {
+    if (!solve_subproblem(lb, ub)) return finish(QpStatus::kNumericalFailure, lb, ub);
+    ++info_.iterations;
+    double alpha = 1.0;
+    int block = -1;
+    BoundState block_side = BoundState::kFree;
+    for (int i = 0; i < nv; ++i) {
+      if (state_[static_cast<std::size_t>(i)] != BoundState::kFree) continue;
+      const double p = us_[i] - u_[i];
+      if (p < 0.0 && us_[i] < lb[i]) {
+        const double a = std::max(0.0, (lb[i] - u_[i]) / p);
+        if (a < alpha) {
+          alpha = a;
+          block = i;
+          block_side = BoundState::kLower;
+        }
+      } else if (p > 0.0 && us_[i] > ub[i]) {
+        const double a = std::max(0.0, (ub[i] - u_[i]) / p);
+        if (a < alpha) {
+          alpha = a;
+          block = i;
+          block_side = BoundState::kUpper;
+        }
+      }
+    }
+    if (block >= 0) {
+      for (int i = 0; i < nv; ++i) {
+        if (state_[static_cast<std::size_t>(i)] == BoundState::kFree) {
+          u_[i] = std::clamp(u_[i] + alpha * (us_[i] - u_[i]), lb[i], ub[i]);
+        }
+      }
+      state_[static_cast<std::size_t>(block)] = block_side;
+      u_[block] = bound_value(block, lb, ub);
+      ++info_.working_set_changes;
+      continue;
+    }
+    u_ = us_;
+    double worst = dual_tol;
+    int drop = -1;
+    for (int i = 0; i < nv; ++i) {
+      const BoundState s = state_[static_cast<std::size_t>(i)];
+      if (s == BoundState::kFree || lb[i] == ub[i]) continue;
+      const double v = s == BoundState::kLower ? -grad_[i] : grad_[i];
+      if (v > worst) {
+        worst = v;
+        drop = i;
+      }
+    }
+    if (drop < 0) return finish(QpStatus::kOptimal, lb, ub);
+    state_[static_cast<std::size_t>(drop)] = BoundState::kFree;
+    ++info_.working_set_changes;
+  }
+  return finish(QpStatus::kIterationLimit, lb, ub);
+}
+
+template <int NX, int NU>
+QpStatus RiccatiBoxQp<NX, NU>::finish(QpStatus status, const Eigen::Ref<const Eigen::VectorXd>& lb,
+                                      const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
+  info_.status = status;
+  const int nv = NU * n_;
+  int active = 0;
+  for (int i = 0; i < nv; ++i) active += state_[static_cast<std::size_t>(i)] != BoundState::kFree;
+  info_.active_bounds = active;
+  if (status == QpStatus::kNumericalFailure) {
+    info_.kkt_residual = 0.0;
+    return status;
+  }
+  // Certificate from an independent gradient (forward simulation and adjoint, not the factor):
+  // y = -dJ/dU on the working set, then the same residual as BoxQpSolver::kkt_residual().
+  reduced_gradient(u_, &grad_);
+  double res = 0.0;
+  for (int i = 0; i < nv; ++i) {
+    y_[i] = state_[static_cast<std::size_t>(i)] == BoundState::kFree ? 0.0 : -grad_[i];
+    res = std::max(res, std::abs(grad_[i] + y_[i]));
+    res = std::max(res, std::max(lb[i] - u_[i], u_[i] - ub[i]));
+    if (lb[i] != ub[i]) {
+      if (y_[i] < 0.0) res = std::max(res, -y_[i] * std::abs(u_[i] - lb[i]));
+      if (y_[i] > 0.0) res = std::max(res, y_[i] * std::abs(ub[i] - u_[i]));
+    }
+  }
+  info_.kkt_residual = res;
+  return status;
+}
+
+template class RiccatiBoxQp<8, 3>;
+template class RiccatiBoxQp<9, 3>;
+
+}  // namespace mavmpc

@@ -1,0 +1,236 @@
+// Stage-wise Riccati box QP against the condensed dense solver on the same problems: random
+// stage data (8 and 9 states, 3 inputs), N = 20 and N = 80, with and without the rate weight,
+// bounds tight enough that many are active, fixed and infinite bounds, warm starts and shifts.
+// The condensed form is built here from scratch (Gamma' Qbar Gamma + R + rate terms), so it is
+// an independent check of the recursion; both must agree to 1e-9 and certify their KKT points.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/StdVector>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "mavmpc/qp/box_qp.hpp"
+#include "mavmpc/qp/riccati_box_qp.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace mavmpc {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+template <int NX>
+struct StageProblem {
+  using Qp = RiccatiBoxQp<NX, 3>;
+  int n = 0;
+  std::vector<typename Qp::StateMatrix, Eigen::aligned_allocator<typename Qp::StateMatrix>> a, q;
+  std::vector<typename Qp::InputMatrix, Eigen::aligned_allocator<typename Qp::InputMatrix>> b;
+  typename Qp::InputWeight r, rd;
+  typename Qp::StateVector x0;
+  typename Qp::StateTrajectory c, ql;
+  typename Qp::InputTrajectory rl;
+  VectorXd lb, ub;
+
+  // Condensed: x = Sx x0 + Gamma U + free(c), J = 1/2 U'HU + g'U + const.
+  void condense(MatrixXd* h, VectorXd* g) const {
+    const int nv = 3 * n;
+    MatrixXd gamma = MatrixXd::Zero(NX * (n + 1), nv);  // rows of x_0..x_N
+    VectorXd xf = VectorXd::Zero(NX * (n + 1));         // free response (U = 0)
+    xf.head(NX) = x0;
+    for (int k = 0; k < n; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      gamma.middleRows(NX * (k + 1), NX) = a[ku] * gamma.middleRows(NX * k, NX);
+      gamma.block(NX * (k + 1), 3 * k, NX, 3) += b[ku];
+      xf.segment(NX * (k + 1), NX) = a[ku] * xf.segment(NX * k, NX) + c.col(k);
+    }
+    *h = MatrixXd::Zero(nv, nv);
+    *g = VectorXd::Zero(nv);
+    for (int k = 1; k <= n; ++k) {
+      const auto gk = gamma.middleRows(NX * k, NX);
+      const MatrixXd qk = q[static_cast<std::size_t>(k)];
+      *h += gk.transpose() * qk * gk;
+      *g += gk.transpose() * (qk * xf.segment(NX * k, NX) + ql.col(k));
+    }
+    for (int k = 0; k < n; ++k) {
+      h->block(3 * k, 3 * k, 3, 3) += r + rd;
+      g->segment(3 * k, 3) += rl.col(k);
+      if (k + 1 < n) {
+        h->block(3 * k, 3 * k, 3, 3) += rd;
+        h->block(3 * k, 3 * (k + 1), 3, 3) -= rd;
+        h->block(3 * (k + 1), 3 * k, 3, 3) -= rd;
+      }
+    }
+    *h = 0.5 * (*h + h->transpose()).eval();
+  }
+};
+
+template <int NX>
+StageProblem<NX> random_problem(std::mt19937& rng, int n, bool rate, double bound) {
+  std::normal_distribution<double> nd(0.0, 1.0);
+  StageProblem<NX> p;
+  p.n = n;
+  const double dt = 2.0 / n;
+  for (int k = 0; k < n; ++k) {
+    typename StageProblem<NX>::Qp::StateMatrix a;
+    for (int i = 0; i < NX; ++i)
+      for (int j = 0; j < NX; ++j) a(i, j) = (i == j ? 1.0 : 0.0) + 0.3 * dt * nd(rng);
+    typename StageProblem<NX>::Qp::InputMatrix b;
+    for (int i = 0; i < NX; ++i)
+      for (int j = 0; j < 3; ++j) b(i, j) = dt * nd(rng);
+    p.a.push_back(a);
+    p.b.push_back(b);
+  }
+  p.q.resize(static_cast<std::size_t>(n) + 1);
+  for (int k = 0; k <= n; ++k) {
+    Eigen::Matrix<double, NX, NX> m;
+    for (int i = 0; i < NX; ++i)
+      for (int j = 0; j < NX; ++j) m(i, j) = nd(rng);
+    p.q[static_cast<std::size_t>(k)] = (k == n ? 5.0 : 1.0) * dt * m * m.transpose() / NX;
+  }
+  p.q[static_cast<std::size_t>(n)](0, 0) += 1.0;
+  p.r = 0.5 * Eigen::Matrix3d::Identity() + 0.1 * Eigen::Matrix3d::Ones();
+  p.rd = rate ? Eigen::Matrix3d(Eigen::Vector3d(2.0, 0.5, 1.0).asDiagonal())
+              : Eigen::Matrix3d::Zero();
+  for (int i = 0; i < NX; ++i) p.x0[i] = 3.0 * nd(rng);
+  p.c = StageProblem<NX>::Qp::StateTrajectory::Zero(NX, n);
+  p.ql = StageProblem<NX>::Qp::StateTrajectory::Zero(NX, n + 1);
+  p.rl = StageProblem<NX>::Qp::InputTrajectory::Zero(3, n);
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < NX; ++i) p.c(i, k) = 0.1 * nd(rng);
+  for (int k = 1; k <= n; ++k)
+    for (int i = 0; i < NX; ++i) p.ql(i, k) = dt * nd(rng);
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < 3; ++i) p.rl(i, k) = nd(rng);
+  p.lb = VectorXd::Constant(3 * n, -bound);
+  p.ub = VectorXd::Constant(3 * n, bound);
+  return p;
+}
+
+template <int NX>
+void expect_agreement(StageProblem<NX>& p, int* active_out) {
+  MatrixXd h;
+  VectorXd g;
+  p.condense(&h, &g);
+  BoxQpSettings settings;
+  settings.max_iterations = 2000;
+  BoxQpSolver dense(3 * p.n, settings);
+  ASSERT_TRUE(dense.set_hessian(h));
+  ASSERT_EQ(dense.solve(g, p.lb, p.ub, false), QpStatus::kOptimal);
+  RiccatiBoxQp<NX, 3> rqp(p.n, settings, p.r, p.rd);
+  rqp.set_stage_matrices(p.a.data(), p.b.data(), p.q.data());
+  ASSERT_EQ(rqp.solve(p.x0, p.c, p.ql, p.rl, p.lb, p.ub, false), QpStatus::kOptimal);
+  const double scale = 1.0 + dense.solution().lpNorm<Eigen::Infinity>();
+  EXPECT_LT(VectorXd(rqp.solution() - dense.solution()).lpNorm<Eigen::Infinity>(), 1e-9 * scale);
+  EXPECT_LT(VectorXd(rqp.condensed_gradient() - g).lpNorm<Eigen::Infinity>(),
+            1e-9 * (1.0 + g.lpNorm<Eigen::Infinity>()));
+  EXPECT_LT(VectorXd(rqp.multipliers() - dense.multipliers()).lpNorm<Eigen::Infinity>(),
+            1e-8 * (1.0 + g.lpNorm<Eigen::Infinity>()));
+  EXPECT_LT(rqp.info().kkt_residual, 1e-8 * (1.0 + g.lpNorm<Eigen::Infinity>()));
+  EXPECT_EQ(rqp.info().active_bounds, dense.info().active_bounds);
+  *active_out = rqp.info().active_bounds;
+}
+
+class RiccatiAgreement : public ::testing::TestWithParam<std::tuple<int, bool>> {};
+
+TEST_P(RiccatiAgreement, MatchesCondensedSolver) {
+  const auto [n, rate] = GetParam();
+  std::mt19937 rng(static_cast<unsigned>(17 * n + rate));
+  int with_active = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const double bound = trial % 3 == 0 ? 1e3 : (trial % 3 == 1 ? 1.0 : 0.3);
+    auto p9 = random_problem<9>(rng, n, rate, bound);
+    int active = 0;
+    expect_agreement(p9, &active);
+    with_active += active > 0;
+    auto p8 = random_problem<8>(rng, n, rate, bound);
+    expect_agreement(p8, &active);
+    with_active += active > 0;
+  }
+  EXPECT_GE(with_active, 6);  // the bounded trials really exercise the working set
+}
+
+INSTANTIATE_TEST_SUITE_P(HorizonsAndRateWeight, RiccatiAgreement,
+                         ::testing::Combine(::testing::Values(20, 80), ::testing::Bool()));
+
+TEST(RiccatiBoxQp, WarmStartsShiftsFixedAndInfiniteBounds) {
+  std::mt19937 rng(5);
+  auto p = random_problem<9>(rng, 40, true, 0.4);
+  const double inf = std::numeric_limits<double>::infinity();
+  p.lb[7] = p.ub[7] = 0.1;  // fixed
+  p.lb[10] = -inf;          // one-sided
+  p.ub[20] = inf;
+  MatrixXd h;
+  VectorXd g;
+  p.condense(&h, &g);
+  BoxQpSolver dense(3 * p.n);
+  ASSERT_TRUE(dense.set_hessian(h));
+  ASSERT_EQ(dense.solve(g, p.lb, p.ub, false), QpStatus::kOptimal);
+  RiccatiBoxQp<9, 3> rqp(p.n, BoxQpSettings{}, p.r, p.rd);
+  rqp.set_stage_matrices(p.a.data(), p.b.data(), p.q.data());
+  ASSERT_EQ(rqp.solve(p.x0, p.c, p.ql, p.rl, p.lb, p.ub, false), QpStatus::kOptimal);
+  EXPECT_LT((rqp.solution() - dense.solution()).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_EQ(rqp.solution()[7], 0.1);
+  // Warm from the optimal working set: no iteration; the factor is reused as is.
+  ASSERT_EQ(rqp.solve(p.x0, p.c, p.ql, p.rl, p.lb, p.ub, true), QpStatus::kOptimal);
+  EXPECT_EQ(rqp.info().iterations, 0);
+  EXPECT_EQ(rqp.stage_factorizations(), 0);
+  // A shifted warm start and a perturbed x0: same answer as a cold dense solve.
+  rqp.shift_warm_start(3, 2);
+  for (int i = 0; i < 9; ++i) p.x0[i] += 0.2;
+  p.condense(&h, &g);
+  ASSERT_TRUE(dense.set_hessian(h));
+  ASSERT_EQ(dense.solve(g, p.lb, p.ub, false), QpStatus::kOptimal);
+  ASSERT_EQ(rqp.solve(p.x0, p.c, p.ql, p.rl, p.lb, p.ub, true), QpStatus::kOptimal);
+  EXPECT_LT((rqp.solution() - dense.solution()).lpNorm<Eigen::Infinity>(), 1e-9);
+  // Bounds are met exactly (no barrier): every active input sits on its bound.
+  for (int i = 0; i < 3 * p.n; ++i) {
+    if (rqp.working_set()[static_cast<std::size_t>(i)] == BoundState::kLower) {
+      EXPECT_EQ(rqp.solution()[i], p.lb[i]);
+    }
+    if (rqp.working_set()[static_cast<std::size_t>(i)] == BoundState::kUpper) {
+      EXPECT_EQ(rqp.solution()[i], p.ub[i]);
+    }
+  }
+}
+
+TEST(RiccatiBoxQp, IterationCapStatusesAndNoAllocation) {
+  std::mt19937 rng(9);
+  auto p = random_problem<8>(rng, 80, false, 0.2);
+  BoxQpSettings capped;
+  capped.max_iterations = 0;
+  RiccatiBoxQp<8, 3> rqp(p.n, capped, p.r, p.rd);
+  rqp.set_stage_matrices(p.a.data(), p.b.data(), p.q.data());
+  EXPECT_EQ(rqp.solve(p.x0, p.c, p.ql, p.rl, p.lb, p.ub, false), QpStatus::kIterationLimit);
+  EXPECT_LE(rqp.solution().maxCoeff(), 0.2);
+  EXPECT_GE(rqp.solution().minCoeff(), -0.2);
+  VectorXd lb = p.lb;
+  lb[4] = 1.0;  // above ub
+  EXPECT_EQ(rqp.solve(p.x0, p.c, p.ql, p.rl, lb, p.ub, false), QpStatus::kInfeasible);
+  auto bad = p.c;
+  bad(2, 3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(rqp.solve(p.x0, bad, p.ql, p.rl, p.lb, p.ub, false), QpStatus::kNumericalFailure);
+
+  RiccatiBoxQp<8, 3> full(p.n, BoxQpSettings{}, p.r, p.rd);
+  full.set_stage_matrices(p.a.data(), p.b.data(), p.q.data());
+  long count = 0;
+  QpStatus s1 = QpStatus::kNumericalFailure, s2 = s1;
+  {
+    test::AllocationScope scope;
+    full.invalidate_factorization();
+    const bool ok = full.factorize();
+    s1 = full.solve(p.x0, p.c, p.ql, p.rl, p.lb, p.ub, false);
+    full.shift_warm_start(3, 1);
+    s2 = full.solve(p.x0, p.c, p.ql, p.rl, p.lb, p.ub, true);
+    count = scope.count();
+    EXPECT_TRUE(ok);
+  }
+  EXPECT_EQ(s1, QpStatus::kOptimal);
+  EXPECT_EQ(s2, QpStatus::kOptimal);
+  EXPECT_EQ(count, 0);
+}
+
+}  // namespace
+}  // namespace mavmpc

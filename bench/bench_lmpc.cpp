@@ -1,6 +1,6 @@
 // Linear MPC timings (N = 20, dt = 0.1 s, NEO): the bare box-QP solve and the full
-// LinearMpc::update with the vehicle at rest at the reference, 2 m and 10 m away (offset along
-// (1, 1, 1) / sqrt(3), so all three axes and all three inputs are involved), warm and cold, plus
+// LinearMpc::update with the vehicle level and at rest at the reference, 2 m and 10 m away in x
+// (the cases of `mavmpc bench`, which times the same bare controller), warm and cold, plus
 // p50/p99/max of many single calls timed with std::chrono, a closed loop over a 10 m step on the
 // hover model, and a dense 60 x 60 Cholesky factor + solve for scale (what an interior-point
 // method pays per iteration).
@@ -30,7 +30,7 @@ ReferenceHorizon hover_reference(const LinearMpcSettings& s) {
 ControllerInput input_at_distance(double distance_m, const ReferenceHorizon& ref) {
   ControllerInput in;
   in.reference = &ref;
-  in.state.position_m = Vec3(0.0, 0.0, 1.0) + Vec3::Ones().normalized() * -distance_m;
+  in.state.position_m = Vec3(0.0, 0.0, 1.0) + Vec3(distance_m, 0.0, 0.0);
   return in;
 }
 
@@ -58,7 +58,7 @@ void BM_LmpcUpdate(benchmark::State& state) {
     iterations = out.info.iterations;
   }
   state.counters["qp_iterations"] = iterations;
-  state.counters["active_bounds"] = c.qp().info().active_bounds;
+  state.counters["active_bounds"] = c.qp_info().active_bounds;
   set_label(state, warm ? "warm" : "cold");
 }
 BENCHMARK(BM_LmpcUpdate)->ArgsProduct({{0, 1, 2}, {1, 0}})->Unit(benchmark::kMicrosecond);

@@ -51,15 +51,14 @@ NonlinearMpcSettings settings_for(int integrator) {
   return s;
 }
 
-// Fixed problem: vehicle 2 m from a hover reference along (1, 1, 1)/sqrt(3), tilted.
+// Fixed problem: `mavmpc bench`'s "2 m away in x": level, at rest, 2 m from a hover reference.
 struct FixedProblem {
   ReferenceHorizon ref;
   ControllerInput in;
   explicit FixedProblem(const NonlinearMpcSettings& s) : ref(s.horizon_steps, s.dt_s) {
     for (auto& pt : ref.points) pt.position_m = Vec3(0.0, 0.0, 1.0);
     in.reference = &ref;
-    in.state.position_m = Vec3(0.0, 0.0, 1.0) - 2.0 * Vec3::Ones().normalized();
-    in.state.attitude = quaternion_from_euler({0.1, -0.1, 0.3});
+    in.state.position_m = Vec3(2.0, 0.0, 1.0);
   }
 };
 

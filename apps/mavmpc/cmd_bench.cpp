@@ -3,6 +3,9 @@
 #include <string>
 
 #include "commands.hpp"
+#include "mavmpc/control/lmpc.hpp"
+#include "mavmpc/control/nmpc.hpp"
+#include "mavmpc/core/config_error.hpp"
 #include "mavmpc/experiment/controller_factory.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 #include "mavmpc/experiment/solve_time_bench.hpp"
@@ -14,15 +17,43 @@ struct BenchOptions {
   std::string controller;
   std::string scenario = "config/scenarios/step_x.yaml";
   int repetitions = 5000;
+  int horizon = 0;                // 0: the scenario's
+  std::string qp_method;          // empty: the scenario's
 };
 
+QpMethod parse_qp_method(const std::string& m) {
+  if (m == "auto") return QpMethod::kAuto;
+  if (m == "condensed") return QpMethod::kCondensed;
+  if (m == "riccati") return QpMethod::kRiccati;
+  throw ConfigError("--qp-method '" + m + "': allowed: auto, condensed, riccati");
+}
+
 void bench_command(const BenchOptions& o) {
-  const Scenario scenario = load_scenario_file(o.scenario);
-  std::unique_ptr<Controller> controller = make_controller(o.controller, scenario);
+  Scenario scenario = load_scenario_file(o.scenario);
+  if (o.horizon > 0) {
+    // Same horizon length, finer or coarser grid: N steps of (N0 dt0) / N.
+    const double length_s = scenario.lmpc.horizon_steps * scenario.lmpc.dt_s;
+    for (auto* s : {&scenario.lmpc.horizon_steps, &scenario.nmpc.horizon_steps}) *s = o.horizon;
+    scenario.lmpc.dt_s = length_s / o.horizon;
+    scenario.nmpc.dt_s = length_s / o.horizon;
+  }
+  if (!o.qp_method.empty()) {
+    scenario.lmpc.qp_method = parse_qp_method(o.qp_method);
+    scenario.nmpc.qp_method = scenario.lmpc.qp_method;
+  }
+  // The bare controller (no reference governor, no stale-state watchdog): the cases time the
+  // problem their labels name (the governor would cut the 10 m offset to its step limit).
+  std::unique_ptr<Controller> controller = make_bare_controller(o.controller, scenario);
   const std::vector<SolveTimeCase> cases = time_controller(*controller, scenario, o.repetitions);
-  std::printf("%s update() wall time, N = %d, dt = %.3f s, %d calls per static case\n",
+  std::string method;
+  if (const auto* l = dynamic_cast<const LinearMpc*>(controller.get())) {
+    method = std::string(", QP ") + to_string(l->qp_method());
+  } else if (const auto* n = dynamic_cast<const NonlinearMpc*>(controller.get())) {
+    method = std::string(", QP ") + to_string(n->qp_method());
+  }
+  std::printf("%s (bare) update() wall time, N = %d, dt = %.4f s%s, %d calls per static case\n",
               controller->name().c_str(), controller->horizon_steps(), controller->horizon_dt_s(),
-              o.repetitions);
+              method.c_str(), o.repetitions);
   std::printf("%-34s %9s %9s %9s %9s | %9s %9s | %9s %9s | %7s\n", "case", "mean[us]", "p50[us]",
               "p99[us]", "max[us]", "fb p50", "fb p99", "prep p50", "prep p99", "iters");
   for (const SolveTimeCase& c : cases) {
@@ -50,6 +81,12 @@ void add_bench_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   bench->add_option("--repetitions", opts->repetitions, "Calls per static case")
       ->check(CLI::Range(10, 10000000));
+  bench
+      ->add_option("--horizon", opts->horizon,
+                   "MPC horizon steps N over the scenario's horizon length (dt = length / N)")
+      ->check(CLI::Range(1, 200));
+  bench->add_option("--qp-method", opts->qp_method, "MPC QP path: auto, condensed or riccati")
+      ->check(CLI::IsMember({"auto", "condensed", "riccati"}));
   bench->callback([opts]() { bench_command(*opts); });
 }
 

@@ -152,6 +152,7 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
   u_ref_ = InputTrajectory::Zero(kNu, n_);
   dx_ = StateTrajectory::Zero(kNx, n_ + 1);
   xs_trial_ = StateTrajectory::Zero(kNx, n_ + 1);
+  soc_ = StateTrajectory::Zero(kNx, n_ + 1);
   us_trial_ = InputTrajectory::Zero(kNu, n_);
   if (method_ == QpMethod::kRiccati) {
     ql_ = StateTrajectory::Zero(kNx, n_ + 1);
@@ -487,12 +488,6 @@ double NonlinearMpc::line_search(const State& x0) noexcept {
   // Armijo backtracking on the l1 merit function with the penalty above the largest costate of
   // the QP solution (its dynamics multipliers), so the Gauss-Newton step is a descent direction.
   const Eigen::VectorXd& du = qp_solution();
-  // Near the solution the full Gauss-Newton step converges locally, while the l1 merit would
-  // reject it (Maratos effect: the second-order growth of the defects outweighs the first-order
-  // cost decrease): small steps are taken in full.
-  double full = du.lpNorm<Eigen::Infinity>();
-  for (int k = 0; k <= n_; ++k) full = std::max(full, dx_.col(k).lpNorm<Eigen::Infinity>());
-  if (full < 1e-3) return 1.0;
   State lam = q_[static_cast<std::size_t>(n_)] * (xs_.col(n_) + dx_.col(n_) - x_ref_.col(n_));
   double lam_max = lam.lpNorm<Eigen::Infinity>();
   for (int k = n_ - 1; k >= 1; --k) {
@@ -518,7 +513,39 @@ double NonlinearMpc::line_search(const State& x0) noexcept {
   }
   slope -= mu * violation;
   const double m0 = merit(xs_, us_, x0, mu);
-  double alpha = 1.0;
+  // Rounding allowance: near the solution the predicted decrease falls below the merit's own
+  // rounding (about 1e-13 of it), and a strict test would reject every step there.
+  const double slack = 1e-13 * (1.0 + std::abs(m0));
+  const double armijo = 1e-4 * std::min(slope, 0.0);
+  // Full step, then (Maratos effect: the l1 merit can reject a good full step because the
+  // defects grow to second order) a second-order correction of the states with the inputs kept:
+  // the trial's states re-simulated from x0 through its inputs, x'_k+1 = F(x'_k, u_k + du_k),
+  // which removes its defects (those of the linearised step are second order in the step).
+  // Only then backtracking.
+  for (int k = 0; k <= n_; ++k) {
+    xs_trial_.col(k) = xs_.col(k) + dx_.col(k);
+    if (k < n_) {
+      us_trial_.col(k) =
+          (us_.col(k) + du.segment<kNu>(kNu * k)).cwiseMax(u_min_).cwiseMin(u_max_);
+    }
+  }
+  if (merit(xs_trial_, us_trial_, x0, mu) <= m0 + armijo + slack) return 1.0;
+  {
+    bool ok = true;
+    for (int k = 0; k < n_ && ok; ++k) {
+      State xn;
+      ok = integrator_.integrate(model_, xs_trial_.col(k), us_trial_.col(k), &xn);
+      soc_.col(k + 1) = xn - xs_trial_.col(k + 1);
+      xs_trial_.col(k + 1) = xn;
+    }
+    if (ok && xs_trial_.allFinite() &&
+        merit(xs_trial_, us_trial_, x0, mu) <= m0 + armijo + slack) {
+      soc_.col(0).setZero();
+      dx_ += soc_;
+      return 1.0;
+    }
+  }
+  double alpha = 0.5;
   for (int it = 0; it < 30; ++it) {
     for (int k = 0; k <= n_; ++k) {
       xs_trial_.col(k) = xs_.col(k) + alpha * dx_.col(k);
@@ -527,7 +554,7 @@ double NonlinearMpc::line_search(const State& x0) noexcept {
             (us_.col(k) + alpha * du.segment<kNu>(kNu * k)).cwiseMax(u_min_).cwiseMin(u_max_);
       }
     }
-    if (merit(xs_trial_, us_trial_, x0, mu) <= m0 + 1e-4 * alpha * std::min(slope, 0.0)) break;
+    if (merit(xs_trial_, us_trial_, x0, mu) <= m0 + alpha * armijo + slack) break;
     alpha *= 0.5;
   }
   return alpha;
@@ -664,10 +691,19 @@ ControllerOutput NonlinearMpc::feedback(const ControllerInput& input) noexcept {
   // Time budget: the QP stops at its deadline; no new SQP iteration starts after it.
   Clock::time_point deadline;
   const bool has_deadline = mpc_detail::tick_deadline(settings_, t_start, &deadline);
-  if (rqp_) {
-    mpc_detail::arm_qp_deadline(settings_, t_start, &*rqp_);
+  if (has_deadline) {
+    // In update() the budget covers the preparation that follows the feedback too: the feedback
+    // gets what is left after the last measured preparation time.
+    deadline -= std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double, std::micro>(preparation_reserve_us_));
+    if (rqp_) {
+      rqp_->set_deadline(deadline);
+    } else {
+      qp_.set_deadline(deadline);
+    }
   } else {
-    mpc_detail::arm_qp_deadline(settings_, t_start, &qp_);
+    qp_.clear_deadline();
+    if (rqp_) rqp_->clear_deadline();
   }
   for (int it = 0; it < max_iter; ++it) {
     if (it > 0 && has_deadline && Clock::now() >= deadline) {
@@ -686,6 +722,11 @@ ControllerOutput NonlinearMpc::feedback(const ControllerInput& input) noexcept {
     have_warm_start_ = true;
     if (settings_.sqp_converge && last_step_norm_ < settings_.sqp_step_tolerance) break;
   }
+  // The converged mode says so when the cap, not the tolerance, ended the iteration.
+  if (solved && settings_.sqp_converge && last_step_norm_ >= settings_.sqp_step_tolerance &&
+      out.status == ControllerStatus::kOk) {
+    out.status = ControllerStatus::kIterationLimit;
+  }
   set_parameters();
   if (!solved) {
     fallback(ControllerStatus::kSolverFailed, yaw_rate, &out);
@@ -702,7 +743,9 @@ ControllerOutput NonlinearMpc::feedback(const ControllerInput& input) noexcept {
 
 ControllerOutput NonlinearMpc::update(const ControllerInput& input) noexcept {
   const auto t_start = Clock::now();
+  preparation_reserve_us_ = settings_.deadline_us ? last_prepare_us_ : 0.0;
   ControllerOutput out = feedback(input);
+  preparation_reserve_us_ = 0.0;
   if (have_iterate_) prepare();
   out.info.solve_time_us = elapsed_us(t_start);
   return out;

@@ -62,9 +62,9 @@ std::vector<SolveTimeCase> time_controller(Controller& controller, const Scenari
     cases.push_back(
         time_static_case(controller, "at the reference" + suffix, Vec3::Zero(), warm, repetitions));
     cases.push_back(
-        time_static_case(controller, "2 m away" + suffix, Vec3(2, 0, 0), warm, repetitions));
+        time_static_case(controller, "2 m away in x" + suffix, Vec3(2, 0, 0), warm, repetitions));
     cases.push_back(
-        time_static_case(controller, "10 m away" + suffix, Vec3(10, 0, 0), warm, repetitions));
+        time_static_case(controller, "10 m away in x" + suffix, Vec3(10, 0, 0), warm, repetitions));
   }
   const RunResult run = run_closed_loop(scenario, controller);
   std::vector<double> update_us, feedback_us;

@@ -160,20 +160,26 @@ class UncondensedMpc : public Ipopt::TNLP {
   std::vector<Triplet> h_, j_;
 };
 
-TEST(LinearMpcVsIpopt, CondensedSolutionEqualsTheUncondensedOne) {
+// horizon 0: the default N = 20 with every fourth instance at N = 12; else that N over 2 s.
+void compare_with_ipopt(QpMethod method, int horizon, int instances) {
   const VehicleParams v = lmpc_test::test_vehicle();
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> ud(-1.0, 1.0);
   int instances_with_active_bounds = 0;
-  const int kInstances = 24;
+  const int kInstances = instances;
   for (int trial = 0; trial < kInstances; ++trial) {
     LinearMpcSettings s;
+    s.qp_method = method;
     if (trial % 3 == 1) s.r_delta_command = Vec3(2.0, 2.0, 0.05);
-    if (trial % 4 == 3) {
+    if (horizon > 0) {
+      s.horizon_steps = horizon;
+      s.dt_s = 2.0 / horizon;
+    } else if (trial % 4 == 3) {
       s.horizon_steps = 12;
       s.dt_s = 0.15;
     }
     LinearMpc c(v, s);
+    ASSERT_EQ(c.qp_method(), method);
     const double spread = trial % 2 == 0 ? 10.0 : 2.0;
     ReferenceHorizon ref(s.horizon_steps, s.dt_s);
     const Vec3 p0(spread * ud(rng), spread * ud(rng), spread * ud(rng));
@@ -199,7 +205,7 @@ TEST(LinearMpcVsIpopt, CondensedSolutionEqualsTheUncondensedOne) {
     in.state.time_s = 0.01;
     const ControllerOutput out = c.update(in);
     ASSERT_EQ(out.status, ControllerStatus::kOk) << trial;
-    if (c.qp().info().active_bounds > 0) ++instances_with_active_bounds;
+    if (c.qp_info().active_bounds > 0) ++instances_with_active_bounds;
 
     Ipopt::SmartPtr<UncondensedMpc> nlp = new UncondensedMpc(c, force);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -221,6 +227,18 @@ TEST(LinearMpcVsIpopt, CondensedSolutionEqualsTheUncondensedOne) {
   }
   // The comparison must exercise the constraints, not only the unconstrained solve.
   EXPECT_GE(instances_with_active_bounds, kInstances / 2);
+}
+
+TEST(LinearMpcVsIpopt, CondensedSolutionEqualsTheUncondensedOne) {
+  compare_with_ipopt(QpMethod::kCondensed, 0, 24);
+}
+TEST(LinearMpcVsIpopt, RiccatiSolutionEqualsTheUncondensedOne) {
+  compare_with_ipopt(QpMethod::kRiccati, 0, 24);
+}
+// N = 80 over the same 2 s: both paths (6 instances each, about 20 s in all, mostly IPOPT).
+TEST(LinearMpcVsIpopt, LongHorizonBothPaths) {
+  compare_with_ipopt(QpMethod::kCondensed, 80, 6);
+  compare_with_ipopt(QpMethod::kRiccati, 80, 6);
 }
 
 }  // namespace

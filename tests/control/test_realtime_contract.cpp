@@ -152,12 +152,24 @@ class RealtimeContract : public ::testing::TestWithParam<std::string> {};
 std::unique_ptr<Controller> make(const std::string& name, const VehicleParams& v) {
   if (name == "pid") return std::make_unique<PidController>(v, PidSettings{});
   if (name == "lmpc") return std::make_unique<LinearMpc>(v, LinearMpcSettings{});
+  if (name == "lmpc_riccati_n80") {
+    LinearMpcSettings l;
+    l.horizon_steps = 80;
+    l.dt_s = 0.025;
+    l.qp_method = QpMethod::kRiccati;
+    return std::make_unique<LinearMpc>(v, l);
+  }
   NonlinearMpcSettings s;
+  if (name.find("riccati_n80") != std::string::npos) {
+    s.horizon_steps = 80;
+    s.dt_s = 0.025;
+    s.qp_method = QpMethod::kRiccati;
+  }
   if (name == "nmpc_sqp") {
     s.sqp_iterations = 4;
     s.deadline_us = 0.0;  // the deadline path too
   }
-  if (name == "nmpc_converge") {
+  if (name == "nmpc_converge" || name == "nmpc_converge_riccati_n80") {
     s.sqp_iterations = 10;
     s.sqp_converge = true;
   }
@@ -187,7 +199,9 @@ TEST_P(RealtimeContract, BehindTheGovernorAndTheWatchdog) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllControllers, RealtimeContract,
-                         ::testing::Values("pid", "lmpc", "nmpc", "nmpc_sqp", "nmpc_converge"));
+                         ::testing::Values("pid", "lmpc", "nmpc", "nmpc_sqp", "nmpc_converge",
+                                           "lmpc_riccati_n80", "nmpc_riccati_n80",
+                                           "nmpc_converge_riccati_n80"));
 
 TEST(RealtimeContract, Observer) {
   const VehicleParams v = lmpc_test::test_vehicle();

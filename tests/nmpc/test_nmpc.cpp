@@ -389,7 +389,13 @@ TEST(NonlinearMpc, HorizonAndStepAreSetAtConstruction) {
     NonlinearMpc c(v, s);
     EXPECT_EQ(c.horizon_steps(), n);
     EXPECT_DOUBLE_EQ(c.horizon_dt_s(), dt);
-    EXPECT_EQ(c.condensed_hessian().rows(), 3 * n);
+    if (c.qp_method() == QpMethod::kCondensed) {
+      EXPECT_EQ(c.condensed_hessian().rows(), 3 * n);
+    } else {
+      EXPECT_GE(n, kNmpcRiccatiFrom);  // auto: the Riccati path for long horizons
+      ASSERT_NE(c.riccati_qp(), nullptr);
+      EXPECT_EQ(c.riccati_qp()->size(), 3 * n);
+    }
     const ReferenceHorizon ref = hover_reference(n, dt, Vec3(1.0, 0.0, 0.0));
     ControllerInput in;
     in.reference = &ref;

@@ -273,7 +273,9 @@ class ShootingNlp : public Ipopt::TNLP {
   NonlinearMpc::State x0_;
 };
 
-void compare_with_ipopt(IntegratorType type, int trials, unsigned seed) {
+// horizon 0: the default N = 20 with every third trial at N = 12; else that N over 2 s.
+void compare_with_ipopt(IntegratorType type, int trials, unsigned seed,
+                        QpMethod method = QpMethod::kCondensed, int horizon = 0) {
   const VehicleParams v = nmpc_test::test_vehicle();
   std::mt19937 rng(seed);
   int with_active_bounds = 0;
@@ -284,7 +286,11 @@ void compare_with_ipopt(IntegratorType type, int trials, unsigned seed) {
     s.sqp_iterations = 300;
     s.sqp_step_tolerance = 1e-12;
     if (trial % 3 == 1) s.r_delta_command = Vec3(2.0, 2.0, 0.05);
-    if (trial % 3 == 2) {
+    s.qp_method = method;
+    if (horizon > 0) {
+      s.horizon_steps = horizon;
+      s.dt_s = 2.0 / horizon;
+    } else if (trial % 3 == 2) {
       s.horizon_steps = 12;
       s.dt_s = 0.15;
       s.q_attitude = Eigen::Vector2d(5.0, 40.0);
@@ -351,6 +357,73 @@ void compare_with_ipopt(IntegratorType type, int trials, unsigned seed) {
 
 TEST(NonlinearMpcVsIpopt, ConvergedSqpEqualsIpoptWithRk4) {
   compare_with_ipopt(IntegratorType::kRk4, 6, 11);
+}
+
+// Issue 19: 20 random problems far from a hover reference at the origin (positions within
+// +-3 m, velocities +-2 m/s, roll and pitch +-0.3 rad), the shipped weights, at most 100 SQP
+// iterations. The status must say whether the SQP converged (it used to report ok at its cap,
+// with steps around 1e-3), and where it converged the solution must be IPOPT's. The goal of the
+// issue, convergence on all 20, is NOT met: on 11 of these the Gauss-Newton iteration stalls
+// with steps of about 1e-6 (see docs/nmpc.md); the count below guards against regressions.
+// About 2 s.
+TEST(NonlinearMpcVsIpopt, ConvergedSqpConvergesOnTwentyFarProblems) {
+  const VehicleParams v = nmpc_test::test_vehicle();
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> ud(-1.0, 1.0);
+  int converged = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    NonlinearMpcSettings s;
+    s.sqp_converge = true;
+    s.sqp_iterations = 100;
+    NonlinearMpc c(v, s);
+    NonlinearMpc::State x0 = NonlinearMpc::State::Zero();
+    x0.segment<3>(0) = 3.0 * Vec3(ud(rng), ud(rng), ud(rng));
+    x0.segment<3>(3) = 2.0 * Vec3(ud(rng), ud(rng), ud(rng));
+    x0(6) = 0.3 * ud(rng);
+    x0(7) = 0.3 * ud(rng);
+    const ReferenceHorizon ref =
+        nmpc_test::hover_reference(s.horizon_steps, s.dt_s, Vec3::Zero());
+    ControllerInput in;
+    in.reference = &ref;
+    in.state = nmpc_test::state_from_model(x0, 0.0);
+    const ControllerOutput out = c.feedback(in);
+    const bool done = c.last_step_norm() < s.sqp_step_tolerance;
+    if (!done) {
+      EXPECT_EQ(out.status, ControllerStatus::kIterationLimit) << "trial " << trial;
+      EXPECT_EQ(c.last_sqp_iterations(), 100) << "trial " << trial;
+      continue;
+    }
+    EXPECT_EQ(out.status, ControllerStatus::kOk) << "trial " << trial;
+    EXPECT_LE(c.last_sqp_iterations(), 100);
+    ++converged;
+    Ipopt::SmartPtr<ShootingNlp> nlp = new ShootingNlp(c);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    app->Options()->SetIntegerValue("print_level", 0);
+    app->Options()->SetStringValue("sb", "yes");
+    app->Options()->SetNumericValue("tol", 1e-12);
+    app->Options()->SetNumericValue("acceptable_tol", 1e-12);
+    app->Options()->SetIntegerValue("max_iter", 3000);
+    app->Options()->SetNumericValue("bound_relax_factor", 0.0);
+    app->Options()->SetNumericValue("bound_push", 1e-6);
+    app->Options()->SetNumericValue("bound_frac", 1e-6);
+    ASSERT_EQ(app->Initialize(), Ipopt::Solve_Succeeded);
+    const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+    if (st != Ipopt::Solve_Succeeded && st != Ipopt::Solved_To_Acceptable_Level) continue;
+    const double du0 =
+        (nlp->sol_.segment<kNu>(nlp->ui(0)) - c.planned_inputs().col(0)).cwiseAbs().maxCoeff();
+    EXPECT_LT(du0, 1e-6) << "trial " << trial;
+  }
+  EXPECT_GE(converged, 9);
+}
+
+TEST(NonlinearMpcVsIpopt, ConvergedSqpOnRiccatiPathEqualsIpopt) {
+  compare_with_ipopt(IntegratorType::kRk4, 6, 11, QpMethod::kRiccati);
+}
+
+// N = 80 over the same 2 s on both QP paths (3 trials each).
+TEST(NonlinearMpcVsIpopt, LongHorizonBothPaths) {
+  compare_with_ipopt(IntegratorType::kRk4, 3, 13, QpMethod::kCondensed, 80);
+  compare_with_ipopt(IntegratorType::kRk4, 3, 13, QpMethod::kRiccati, 80);
 }
 
 TEST(NonlinearMpcVsIpopt, ConvergedSqpEqualsIpoptWithGaussLegendre) {

@@ -75,8 +75,10 @@ struct NonlinearMpcSettings {
   /// Optional time budget of the feedback phase [us], in [0, 1e6] (YAML `controller.deadline_us`,
   /// shared with the linear MPC): once it has passed, the QP stops at its next iteration
   /// boundary and no further SQP iteration starts; the iterate so far gives the command, with
-  /// status kDeadline. The first QP step always runs, so 0 means "one step". The preparation for
-  /// the next tick (after the command is out) is not counted.
+  /// status kDeadline. The first QP step always runs, so 0 means "one step". In update() the
+  /// budget covers the whole tick, the preparation for the next tick included: the feedback then
+  /// stops at deadline_us minus the last measured preparation time (feedback() alone has the
+  /// whole budget).
   std::optional<double> deadline_us;
 
   /// Throws ConfigError "<where>: '<field>' = <value>: must be <range>".
@@ -221,6 +223,7 @@ class NonlinearMpc final : public Controller {
   InputTrajectory u_ref_;
   StateTrajectory dx_;        // state step / free response
   StateTrajectory xs_trial_;  // line-search candidates (converged mode)
+  StateTrajectory soc_;       // second-order correction of the states (converged mode)
   InputTrajectory us_trial_;
   double merit_penalty_ = 0.0;
   Eigen::Matrix<double, kNu, Eigen::Dynamic>
@@ -248,6 +251,7 @@ class NonlinearMpc final : public Controller {
   double last_step_norm_ = 0.0;
   int last_sqp_iterations_ = 0;
   double last_prepare_us_ = 0.0;
+  double preparation_reserve_us_ = 0.0;  // update(): budget kept for the preparation
   bool force_qp_failure_ = false;
 };
 

@@ -76,10 +76,16 @@ if(NOT has_plot EQUAL -1)
   expect_file(${WORK_DIR}/compare/plots/step_x.png)
 endif()
 
-# bench prints the static and closed-loop cases.
+# bench prints the static and closed-loop cases of the bare controller.
 expect_run(0 ${MAVMPC} bench --controller lmpc --repetitions 200)
-expect_contains("10 m away, cold")
+expect_contains("10 m away in x, cold")
+expect_contains("lmpc (bare)")
 expect_contains("closed loop: step_x")
+# --horizon keeps the horizon length (2 s) on a finer grid; --qp-method picks the QP path.
+expect_run(0 ${MAVMPC} bench --controller nmpc --horizon 40 --qp-method riccati --repetitions 20)
+expect_contains("N = 40, dt = 0.0500 s, QP riccati")
+expect_run(105 ${MAVMPC} bench --controller lmpc --qp-method dense --repetitions 20)
+expect_contains("--qp-method: dense not in {auto,condensed,riccati}")
 # sysid on the simulator writes a vehicle-file snippet; a missing log is a clear error.
 expect_run(0 ${MAVMPC} sysid --simulate config/vehicles/neo.yaml --signal steps --out ${WORK_DIR}/sysid)
 expect_file(${WORK_DIR}/sysid/attitude_model.yaml)

@@ -18,6 +18,10 @@ DIR/plots/, printing one line per file written:
   aggressive_wind_error.png Fig. 7  position error norm and per-axis error vs time (seed 1)
   solve_time.png            Fig. 9  solve time per tick vs time, aggressive trajectory (seed 1)
 
+The hover figures use every seed: where `mavmpc compare` kept only seed 1's full log
+(--keep-logs one, the default), the other seeds have seed<k>/xy.csv with the columns those
+figures need (HOVER_REQUIRED), read instead.
+
 Columns are read by name from the header row. Exit codes: 0 success (also when there is
 nothing to plot), 1 malformed input (the message names the file), 2 usage error,
 3 matplotlib/numpy not importable (plots skipped).
@@ -55,6 +59,11 @@ REQUIRED = (
     "time_s", "x_m", "y_m", "z_m", "ref_x_m", "ref_y_m", "ref_z_m",
     "cmd_thrust_n", "wind_x_mps", "wind_y_mps", "wind_z_mps", "status", "solve_time_us",
 )
+# The columns of the compact per-seed xy.csv the hover figures read when log.csv was not kept.
+HOVER_REQUIRED = (
+    "time_s", "x_m", "y_m", "ref_x_m", "ref_y_m", "wind_x_mps", "wind_y_mps", "wind_z_mps",
+)
+HOVER_SCENARIOS = ("hover_no_wind", "hover_wind")
 TEXT_COLUMNS = ("status",)
 
 
@@ -78,7 +87,8 @@ def label_of(name):
 
 
 def read_log(path):
-    """Return {column: numpy array (float) or list (text)} of one log.csv."""
+    """Return {column: numpy array (float) or list (text)} of one log.csv (or xy.csv)."""
+    required = HOVER_REQUIRED if os.path.basename(path) == "xy.csv" else REQUIRED
     try:
         with open(path, newline="") as f:
             reader = csv.reader(f)
@@ -86,7 +96,7 @@ def read_log(path):
                 header = [h.strip() for h in next(reader)]
             except StopIteration:
                 raise InputError("%s: empty file (no header row)" % path)
-            missing = [c for c in REQUIRED if c not in header]
+            missing = [c for c in required if c not in header]
             if missing:
                 raise InputError("%s: missing column(s) %s" % (path, ", ".join(missing)))
             if len(set(header)) != len(header):
@@ -136,6 +146,9 @@ def discover(root):
             for entry in os.listdir(cdir):
                 m = re.fullmatch(r"seed(\d+)", entry)
                 path = os.path.join(cdir, entry, "log.csv")
+                compact = os.path.join(cdir, entry, "xy.csv")
+                if scen in HOVER_SCENARIOS and not os.path.isfile(path) and os.path.isfile(compact):
+                    path = compact
                 if m and os.path.isfile(path):
                     runs.setdefault(scen, {}).setdefault(ctrl, {})[int(m.group(1))] = path
     return runs

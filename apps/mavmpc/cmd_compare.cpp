@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "mavmpc/experiment/fault_campaign.hpp"
 #include "mavmpc/experiment/results_io.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/experiment/sweeps.hpp"
 
 namespace mavmpc::cli {
 namespace {
@@ -26,6 +28,7 @@ struct CompareOptions {
   std::string out;
   std::string config_dir = "config/scenarios";
   std::string plot_script = "scripts/plot_compare.py";
+  std::string sweep_plot_script = "scripts/plot_sweeps.py";
   std::vector<std::string> controllers;
   int seeds = 10;
   int jobs = 0;
@@ -33,6 +36,9 @@ struct CompareOptions {
   bool no_plots = false;
   bool faults = false;
   std::string faults_dir = "config/faults";
+  bool sweep_only = false;        ///< only the aggressiveness sweep
+  bool no_sweeps = false;         ///< only the paper's experiments
+  std::string keep_logs = "one";  ///< "one": log.csv of seed 1 per case; "all": every seed
 };
 
 const std::vector<std::string> kExperiments = {"hover_no_wind", "hover_wind", "step_x",
@@ -44,9 +50,55 @@ void write_text(const fs::path& path, const std::string& text) {
   f << text;
 }
 
-// Runs the plot script; returns the note for the report.
+// The hover plots (paper Fig. 3-4) show every seed: when a seed's full log is not kept, the
+// columns they need are, in log.csv's format, so the figures do not depend on --keep-logs.
+const std::vector<std::string> kAllSeedPlotScenarios = {"hover_no_wind", "hover_wind"};
+
+void write_hover_xy_csv(const fs::path& path, const RunResult& run) {
+  std::ofstream f(path);
+  if (!f) throw ConfigError(path.string() + ": cannot write file");
+  f << "time_s,x_m,y_m,ref_x_m,ref_y_m,wind_x_mps,wind_y_mps,wind_z_mps\n";
+  char buf[256];
+  for (const TickRecord& t : run.ticks) {
+    std::snprintf(buf, sizeof(buf), "%.4f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f\n", t.time_s,
+                  t.truth.position_m.x(), t.truth.position_m.y(), t.reference.position_m.x(),
+                  t.reference.position_m.y(), t.wind_mps.x(), t.wind_mps.y(), t.wind_mps.z());
+    f << buf;
+  }
+}
+
+// runs/<scenario>/<controller>/seed<k>/: results.json always, log.csv for seed 1 (every seed
+// with --keep-logs all).
+void write_run_files(const fs::path& out, const std::vector<RunResult>& runs, bool keep_all) {
+  std::error_code ec;
+  for (const RunResult& r : runs) {
+    const fs::path dir =
+        out / "runs" / r.scenario / r.controller / ("seed" + std::to_string(r.seed));
+    fs::create_directories(dir, ec);
+    if (ec) throw ConfigError(dir.string() + ": cannot create directory: " + ec.message());
+    if (keep_all || r.seed == 1) {
+      std::ofstream log(dir / "log.csv");
+      if (!log) throw ConfigError((dir / "log.csv").string() + ": cannot write file");
+      write_log_csv(log, r);
+    } else if (std::find(kAllSeedPlotScenarios.begin(), kAllSeedPlotScenarios.end(), r.scenario) !=
+               kAllSeedPlotScenarios.end()) {
+      write_hover_xy_csv(dir / "xy.csv", r);
+    }
+    write_text(dir / "results.json", results_json(r) + "\n");
+  }
+}
+
+int run_script(const std::string& script, const fs::path& out) {
+  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out.string() + "' >> '" +
+                          (out / "plots.log").string() + "' 2>&1";
+  return std::system(cmd.c_str());
+}
+
+// Runs the plot scripts (the paper's figures when there are paper runs, the sweeps' when there
+// are sweeps); returns the note for the report and sets *sweep_plots when those were drawn.
 std::string make_plots(const CompareOptions& o, const fs::path& out,
-                       const std::vector<Scenario>& scenarios) {
+                       const std::vector<Scenario>& scenarios, bool sweeps, bool* sweep_plots) {
+  *sweep_plots = false;
   if (o.no_plots) return "Plots were not requested (--no-plots).";
   if (!fs::exists(o.plot_script)) {
     return "Plots were skipped: the plot script " + o.plot_script + " was not found.";
@@ -54,6 +106,15 @@ std::string make_plots(const CompareOptions& o, const fs::path& out,
   if (!fs::exists("/usr/bin/python3")) {
     return "Plots were skipped: /usr/bin/python3 is not installed (apt-get install "
            "python3-matplotlib).";
+  }
+  fs::remove(out / "plots.log");
+  if (sweeps && fs::exists(o.sweep_plot_script)) {
+    *sweep_plots = run_script(o.sweep_plot_script, out) == 0;
+  }
+  if (scenarios.empty()) {
+    return *sweep_plots ? "PNG plots in plots/ (see the sections above)."
+                        : "Plots were skipped: the sweep plot script " + o.sweep_plot_script +
+                              " failed or was not found (see plots.log).";
   }
   std::string meta =
       "{\"thrust_min_n\": " + std::to_string(scenarios[0].vehicle.limits.thrust_min_n) +
@@ -64,16 +125,16 @@ std::string make_plots(const CompareOptions& o, const fs::path& out,
             "\": " + std::to_string(scenarios[i].metrics_start_s);
   }
   write_text(out / "plots_meta.json", meta + "}}\n");
-  const std::string cmd = "/usr/bin/python3 '" + o.plot_script + "' '" + out.string() + "' > '" +
-                          (out / "plots.log").string() + "' 2>&1";
-  const int rc = std::system(cmd.c_str());
+  const int rc = run_script(o.plot_script, out);
   if (rc != 0) {
     return "Plots were skipped: the plot script failed (exit status " + std::to_string(rc) +
            "; matplotlib missing? see plots.log).";
   }
   std::vector<std::string> pngs;
   for (const auto& e : fs::directory_iterator(out / "plots")) {
-    if (e.path().extension() == ".png") pngs.push_back(e.path().filename().string());
+    const std::string name = e.path().filename().string();
+    // The sweeps' plots (sweep_*.png) are linked from their own sections.
+    if (e.path().extension() == ".png" && name.rfind("sweep_", 0) != 0) pngs.push_back(name);
   }
   std::sort(pngs.begin(), pngs.end());
   std::string list;
@@ -146,14 +207,63 @@ void fault_campaign_command(const CompareOptions& o) {
   }
 }
 
+// The sweeps (docs/sweeps.md): the aggressiveness sweep, and unless --sweep-only the step sweep
+// and the weight ablation, on the shipped scenarios of --config-dir.
+SweepResults run_sweeps(const CompareOptions& o, const std::vector<std::string>& controllers,
+                        int seeds, int threads) {
+  auto load = [&](const std::string& name) {
+    return load_scenario_file((fs::path(o.config_dir) / (name + ".yaml")).string());
+  };
+  const Scenario aggressive = load("aggressive_wind");
+  std::vector<SweepPoint> points =
+      aggressiveness_sweep(aggressive, default_sweep_peak_accelerations(o.quick), controllers);
+  if (!o.sweep_only) {
+    const Scenario step = load("step_x");
+    for (SweepPoint& p : step_sweep(step, default_step_sizes(o.quick), controllers)) {
+      points.push_back(std::move(p));
+    }
+    const bool mpcs = std::count(controllers.begin(), controllers.end(), "lmpc") +
+                          std::count(controllers.begin(), controllers.end(), "nmpc") ==
+                      2;
+    if (mpcs) {
+      for (SweepPoint& p : ablation({step, aggressive, load("hover_wind")})) {
+        points.push_back(std::move(p));
+      }
+    }
+  }
+  std::size_t total = 0;
+  for (const SweepPoint& p : points)
+    total += p.controllers.size() * static_cast<std::size_t>(seeds);
+  std::fprintf(stderr, "mavmpc compare: sweeps, %zu runs (%zu points) on %d threads\n", total,
+               points.size(), threads);
+  SweepResults r =
+      run_sweep(points, seeds, threads, [](int done, int total_runs, const RunResult& run) {
+        std::fprintf(stderr, "\r[%3d/%3d] done %-32s %-5s seed %-3llu      ", done, total_runs,
+                     run.scenario.c_str(), run.controller.c_str(),
+                     static_cast<unsigned long long>(run.seed));
+        std::fflush(stderr);
+      });
+  std::fprintf(stderr, "\n");
+  return r;
+}
+
 void compare_command(const CompareOptions& o) {
   if (o.faults) {
     fault_campaign_command(o);
     return;
   }
+  if (o.keep_logs != "one" && o.keep_logs != "all") {
+    throw ConfigError("--keep-logs = '" + o.keep_logs + "': allowed: one, all");
+  }
+  if (o.sweep_only && o.no_sweeps) {
+    throw ConfigError("--sweep-only and --no-sweeps exclude each other");
+  }
+  const bool keep_all = o.keep_logs == "all";
   std::vector<Scenario> scenarios;
-  for (const std::string& name : kExperiments) {
-    scenarios.push_back(load_scenario_file((fs::path(o.config_dir) / (name + ".yaml")).string()));
+  if (!o.sweep_only) {
+    for (const std::string& name : kExperiments) {
+      scenarios.push_back(load_scenario_file((fs::path(o.config_dir) / (name + ".yaml")).string()));
+    }
   }
   const std::vector<std::string> controllers =
       o.controllers.empty() ? controller_names() : o.controllers;
@@ -168,30 +278,38 @@ void compare_command(const CompareOptions& o) {
   if (ec) throw ConfigError(o.out + ": cannot create output directory: " + ec.message());
   fs::create_directories(out / "plots", ec);
 
-  std::fprintf(stderr,
-               "mavmpc compare: %zu runs (%zu experiments x %zu controllers x %d seeds) "
-               "on %d threads\n",
-               jobs.size(), scenarios.size(), controllers.size(), seeds, threads);
-  const std::vector<RunResult> runs =
-      run_comparison(scenarios, jobs, threads, [](int done, int total, const RunResult& r) {
-        std::fprintf(stderr, "\r[%3d/%3d] done %-16s %-5s seed %-3llu  (%d left)      ", done,
-                     total, r.scenario.c_str(), r.controller.c_str(),
-                     static_cast<unsigned long long>(r.seed), total - done);
-        std::fflush(stderr);
-      });
-  std::fprintf(stderr, "\n");
-
-  for (const RunResult& r : runs) {
-    const fs::path dir =
-        out / "runs" / r.scenario / r.controller / ("seed" + std::to_string(r.seed));
-    fs::create_directories(dir, ec);
-    std::ofstream log(dir / "log.csv");
-    if (!log) throw ConfigError((dir / "log.csv").string() + ": cannot write file");
-    write_log_csv(log, r);
-    write_text(dir / "results.json", results_json(r) + "\n");
+  std::vector<RunResult> runs;
+  if (!jobs.empty()) {
+    std::fprintf(stderr,
+                 "mavmpc compare: %zu runs (%zu experiments x %zu controllers x %d seeds) "
+                 "on %d threads\n",
+                 jobs.size(), scenarios.size(), controllers.size(), seeds, threads);
+    runs = run_comparison(scenarios, jobs, threads, [](int done, int total, const RunResult& r) {
+      std::fprintf(stderr, "\r[%3d/%3d] done %-16s %-5s seed %-3llu  (%d left)      ", done, total,
+                   r.scenario.c_str(), r.controller.c_str(),
+                   static_cast<unsigned long long>(r.seed), total - done);
+      std::fflush(stderr);
+    });
+    std::fprintf(stderr, "\n");
   }
+  write_run_files(out, runs, keep_all);
   const std::vector<ComparisonAggregate> aggregates = aggregate_runs(runs);
-  write_text(out / "results.json", comparison_json(runs, aggregates) + "\n");
+
+  const bool sweeps = !o.no_sweeps;
+  SweepResults sweep;
+  if (sweeps) {
+    sweep = run_sweeps(o, controllers, seeds, threads);
+    write_run_files(out, sweep.runs, keep_all);
+  }
+  nlohmann::json results = nlohmann::json::parse(comparison_json(runs, aggregates));
+  if (sweeps) {
+    for (const RunResult& r : sweep.runs) {
+      results["runs"].push_back(nlohmann::json::parse(results_json(r, -1)));
+    }
+    results["sweeps"] = nlohmann::json::parse(sweeps_json(sweep));
+  }
+  write_text(out / "results.json", results.dump(2) + "\n");
+
   // The computation table needs runs that do not share the cores: one per controller, alone.
   std::vector<RunResult> timing_runs;
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
@@ -201,14 +319,30 @@ void compare_command(const CompareOptions& o) {
       timing_runs.push_back(run_comparison(scenarios, {{i, c, 1}}, 1).front());
     }
   }
-  const std::string plots = make_plots(o, out, scenarios);
-  write_text(out / "report.md", comparison_report(aggregates, seeds, plots, timing_runs));
+  bool sweep_plots = false;
+  const std::string plots = make_plots(o, out, scenarios, sweeps, &sweep_plots);
+  const std::string sweep_sections =
+      sweeps ? sweeps_report(sweep, aggregates, sweep_plots) : std::string();
+  std::string report;
+  if (o.sweep_only) {
+    report = "# mavmpc compare --sweep-only: the aggressiveness sweep\n" + sweep_sections +
+             "\n## Plots\n\n" + plots + "\n";
+  } else {
+    report = comparison_report(aggregates, seeds, plots, timing_runs);
+    // The sweeps' sections go after the paper's experiments and their discussion, before the
+    // list of plots, leaving the paper's sections as they are.
+    const std::size_t at = report.rfind("\n## Plots\n");
+    report.insert(at == std::string::npos ? report.size() : at, sweep_sections);
+  }
+  write_text(out / "report.md", report);
 
   int crashed = 0;
   for (const RunResult& r : runs) crashed += r.summary.crashed ? 1 : 0;
   std::printf("report: %s\nresults: %s\nlogs: %s\n", (out / "report.md").c_str(),
               (out / "results.json").c_str(), (out / "runs").c_str());
   std::printf("%s\n", plots.substr(0, plots.find('\n')).c_str());
+  // Crashes in the paper's experiments fail the command; in the sweeps they are findings (the
+  // sweep goes beyond what the vehicle can follow on purpose) and are tabulated.
   if (crashed > 0) {
     std::printf("%d of %zu runs crashed (see report.md)\n", crashed, runs.size());
     set_exit_code(1);
@@ -225,7 +359,20 @@ void add_compare_command(CLI::App& app) {
       "results.json, logs and plots");
   c->add_option("--out", opts->out, "Output directory")->required();
   c->add_option("--seeds", opts->seeds, "Seeds per experiment")->check(CLI::Range(1, 1000));
-  c->add_flag("--quick", opts->quick, "One seed per experiment, for a fast look");
+  c->add_flag("--quick", opts->quick,
+              "One seed per experiment and a reduced sweep (4 peak accelerations, 3 step sizes), "
+              "for a fast look");
+  c->add_flag("--sweep-only", opts->sweep_only,
+              "Run only the aggressiveness sweep (not the paper's experiments, the step sweep or "
+              "the ablation)");
+  c->add_flag("--no-sweeps", opts->no_sweeps,
+              "Run only the paper's experiments (no aggressiveness sweep, step sweep or ablation)");
+  c->add_option("--keep-logs", opts->keep_logs,
+                "Which per-run log.csv files to write: one (seed 1 of every case, the default) "
+                "or all")
+      ->check(CLI::IsMember({"one", "all"}));
+  c->add_option("--sweep-plot-script", opts->sweep_plot_script,
+                "The matplotlib script that draws the sweeps' plots");
   c->add_option("--jobs", opts->jobs, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
   c->add_option("--controllers", opts->controllers, "Controllers to compare (default: all)");

@@ -1,5 +1,6 @@
 #include "mavmpc/experiment/closed_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -196,7 +197,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
 RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ticks) {
   RunSummary s;
   const std::size_t n = ticks.size();
-  std::vector<double> t(n), ex(n), ey(n), ez(n), solve(n);
+  std::vector<double> t(n), ex(n), ey(n), ez(n), solve(n), roll(n), pitch(n), thrust(n);
   std::vector<bool> sat(n);
   for (std::size_t i = 0; i < n; ++i) {
     const TickRecord& r = ticks[i];
@@ -206,6 +207,9 @@ RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ti
     ey[i] = e.y();
     ez[i] = e.z();
     solve[i] = r.info.solve_time_us;
+    roll[i] = r.command.roll_rad;
+    pitch[i] = r.command.pitch_rad;
+    thrust[i] = r.command.thrust_n;
     sat[i] = r.saturated;
     if (r.status == ControllerStatus::kSolverFailed) ++s.solver_failures;
     if (r.status == ControllerStatus::kInvalidInput) ++s.invalid_inputs;
@@ -228,6 +232,13 @@ RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ti
         step_metrics(t, y, scenario.step->step_time_s, scenario.step->from_m, scenario.step->to_m);
   }
   s.solve_time_us = timing_stats(solve);
+  s.command_smoothness =
+      command_smoothness(t, roll, pitch, thrust, scenario.metrics_start_s, t_end);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (t[i] >= scenario.metrics_start_s) {
+      s.max_tilt_rad = std::max(s.max_tilt_rad, tilt_rad(ticks[i].truth));
+    }
+  }
   if (scenario.observer_enabled) {
     std::vector<double> fx(n), fy(n), fz(n);
     for (std::size_t i = 0; i < n; ++i) {

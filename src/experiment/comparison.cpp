@@ -118,11 +118,16 @@ std::vector<ComparisonAggregate> aggregate_runs(const std::vector<RunResult>& ru
     a.solve_max_us = collect([](const RunSummary& s) { return s.solve_time_us.max; });
     a.saturation_fraction = collect([](const RunSummary& s) { return s.saturation_fraction; });
     a.force_error_n = collect([](const RunSummary& s) { return s.force_error_n.xyz; });
+    a.roll_pitch_jitter_rad =
+        collect([](const RunSummary& s) { return s.command_smoothness.roll_pitch_rad; });
+    a.thrust_jitter_n = collect([](const RunSummary& s) { return s.command_smoothness.thrust_n; });
+    a.max_tilt_rad = collect([](const RunSummary& s) { return s.max_tilt_rad; });
     a.reference_peak_speed_mps = g.front()->summary.reference_peak_speed_mps;
     a.reference_peak_acceleration_mps2 = g.front()->summary.reference_peak_acceleration_mps2;
     for (const RunResult* r : g) {
       a.crashed += r->summary.crashed ? 1 : 0;
       a.solver_failures += r->summary.solver_failures;
+      a.reference_limited_ticks += r->summary.reference_limited_ticks;
     }
     out.push_back(a);
   }
@@ -222,7 +227,11 @@ std::string comparison_json(const std::vector<RunResult>& runs,
                                  {"p99", ms_json(a.solve_p99_us)},
                                  {"max", ms_json(a.solve_max_us)}}},
                                {"saturation_fraction", ms_json(a.saturation_fraction)},
-                               {"force_error_n", ms_json(a.force_error_n)}});
+                               {"force_error_n", ms_json(a.force_error_n)},
+                               {"command_smoothness",
+                                {{"roll_pitch_rad", ms_json(a.roll_pitch_jitter_rad)},
+                                 {"thrust_n", ms_json(a.thrust_jitter_n)}}},
+                               {"max_tilt_rad", ms_json(a.max_tilt_rad)}});
   }
   return j.dump(2);
 }

@@ -123,6 +123,39 @@ StepMetrics step_metrics(const std::vector<double>& time_s, const std::vector<do
   return m;
 }
 
+CommandSmoothness command_smoothness(const std::vector<double>& time_s,
+                                     const std::vector<double>& roll_rad,
+                                     const std::vector<double>& pitch_rad,
+                                     const std::vector<double>& thrust_n, double t_begin,
+                                     double t_end) {
+  require_same_size("command_smoothness", time_s.size(), roll_rad.size());
+  require_same_size("command_smoothness", time_s.size(), pitch_rad.size());
+  require_same_size("command_smoothness", time_s.size(), thrust_n.size());
+  double sr = 0.0, sp = 0.0, st = 0.0;
+  int n = 0;
+  for (std::size_t k = 1; k < time_s.size(); ++k) {
+    if (time_s[k - 1] < t_begin || time_s[k] > t_end) continue;
+    const double dr = roll_rad[k] - roll_rad[k - 1];
+    const double dp = pitch_rad[k] - pitch_rad[k - 1];
+    const double dt = thrust_n[k] - thrust_n[k - 1];
+    sr += dr * dr;
+    sp += dp * dp;
+    st += dt * dt;
+    ++n;
+  }
+  CommandSmoothness c;
+  c.pairs = n;
+  if (n == 0) {
+    c.roll_rad = c.pitch_rad = c.roll_pitch_rad = c.thrust_n = kNaN;
+    return c;
+  }
+  c.roll_rad = std::sqrt(sr / n);
+  c.pitch_rad = std::sqrt(sp / n);
+  c.roll_pitch_rad = std::sqrt((sr + sp) / (2.0 * n));
+  c.thrust_n = std::sqrt(st / n);
+  return c;
+}
+
 double saturation_fraction(const std::vector<bool>& saturated) {
   if (saturated.empty()) return kNaN;
   const auto n = std::count(saturated.begin(), saturated.end(), true);

@@ -84,6 +84,11 @@ std::string results_json(const RunResult& run, int indent) {
                         {"p99", num(s.solve_time_us.p99)},
                         {"max", num(s.solve_time_us.max)}};
   j["saturation_fraction"] = num(s.saturation_fraction);
+  j["command_smoothness"] = {{"roll_rad", num(s.command_smoothness.roll_rad)},
+                             {"pitch_rad", num(s.command_smoothness.pitch_rad)},
+                             {"roll_pitch_rad", num(s.command_smoothness.roll_pitch_rad)},
+                             {"thrust_n", num(s.command_smoothness.thrust_n)}};
+  j["max_tilt_rad"] = num(s.max_tilt_rad);
   j["solver_failures"] = s.solver_failures;
   j["invalid_inputs"] = s.invalid_inputs;
   j["stale_state_ticks"] = s.stale_state_ticks;

@@ -93,8 +93,18 @@ LinearMpcSettings lmpc_from_yaml(const detail::YamlMap& m) {
   return l;
 }
 
-// Only the method settings: horizon and weights come from the linear MPC's section.
+// The method settings, and optionally the NMPC's own cost. By default the horizon and the weights
+// come from the linear MPC's section (identical costs, as in the paper); a weight given here
+// replaces that one weight for the NMPC only (the per-controller ablation, docs/sweeps.md).
 void nmpc_from_yaml(const detail::YamlMap& m, NonlinearMpcSettings* n) {
+  n->q_position = m.vec3_or("q_position", n->q_position, Range::non_negative());
+  n->q_velocity = m.vec3_or("q_velocity", n->q_velocity, Range::non_negative());
+  if (m.has("q_attitude")) {
+    const std::vector<double> q = m.numbers("q_attitude", 2, 2, Range::non_negative());
+    n->q_attitude = Eigen::Vector2d(q[0], q[1]);
+  }
+  n->r_command = m.vec3_or("r_command", n->r_command, Range::positive());
+  n->r_delta_command = m.vec3_or("r_delta_command", n->r_delta_command, Range::non_negative());
   const std::string integrator = m.choice_or("integrator", "rk4", {"rk4", "gauss_legendre4"});
   n->integrator = integrator == "rk4" ? IntegratorType::kRk4 : IntegratorType::kGaussLegendre4;
   n->integrator_substeps = m.integer_or("integrator_substeps", n->integrator_substeps, 1, 100);

@@ -43,6 +43,9 @@ struct RunSummary {
   /// NaN without an observer.
   RmseResult force_error_n;
   double saturation_fraction = 0.0;
+  /// RMS tick-to-tick change of the roll/pitch and thrust commands over the metrics window.
+  CommandSmoothness command_smoothness;
+  double max_tilt_rad = 0.0;        ///< largest true tilt (body z from world z) in the window [rad]
   int solver_failures = 0;          ///< ticks with kSolverFailed
   int invalid_inputs = 0;           ///< ticks with kInvalidInput
   int stale_state_ticks = 0;        ///< ticks with kStaleState (the watchdog held a safe hover)

@@ -54,7 +54,10 @@ struct ComparisonAggregate {
   MeanStd rise_time_s, overshoot_pct, settling_time_s;  ///< step scenarios
   MeanStd solve_mean_us, solve_p99_us, solve_max_us;
   MeanStd saturation_fraction, force_error_n;
+  /// RMS tick-to-tick command change (RunSummary::command_smoothness) and the flown peak tilt.
+  MeanStd roll_pitch_jitter_rad, thrust_jitter_n, max_tilt_rad;
   int solver_failures = 0;
+  int reference_limited_ticks = 0;        ///< summed over the runs (the governor acted)
   double reference_peak_speed_mps = 0.0;  ///< of the scenario's reference
   double reference_peak_acceleration_mps2 = 0.0;
 };

@@ -53,6 +53,24 @@ struct StepMetrics {
 StepMetrics step_metrics(const std::vector<double>& time_s, const std::vector<double>& y,
                          double step_time_s, double y0, double target, double band_fraction = 0.02);
 
+/// Tick-to-tick jitter of the attitude commands: what the motors feel as noise on a real vehicle.
+struct CommandSmoothness {
+  double roll_rad = 0.0;        ///< sqrt(mean((phi_k - phi_k-1)^2)) [rad]
+  double pitch_rad = 0.0;       ///< the same of the pitch command [rad]
+  double roll_pitch_rad = 0.0;  ///< pooled over both: sqrt((roll^2 + pitch^2) / 2) [rad]
+  double thrust_n = 0.0;        ///< sqrt(mean((T_k - T_k-1)^2)) [N]
+  int pairs = 0;                ///< consecutive sample pairs used
+};
+
+/// RMS change between consecutive command samples over the pairs (k - 1, k) with both times in
+/// [t_begin, t_end] (the runner samples once per control tick, so this is per tick). No pair:
+/// every figure NaN, pairs = 0.
+CommandSmoothness command_smoothness(const std::vector<double>& time_s,
+                                     const std::vector<double>& roll_rad,
+                                     const std::vector<double>& pitch_rad,
+                                     const std::vector<double>& thrust_n, double t_begin,
+                                     double t_end);
+
 /// Fraction of ticks whose command was saturated, in [0, 1]; NaN for no ticks.
 double saturation_fraction(const std::vector<bool>& saturated);
 

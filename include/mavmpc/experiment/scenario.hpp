@@ -67,7 +67,8 @@ struct Scenario {
   PidSettings pid;
   LinearMpcSettings lmpc;
   /// The NMPC's horizon and weights are the linear MPC's (identical costs, as in the paper);
-  /// `controller: nmpc:` sets only the NMPC's own method settings.
+  /// `controller: nmpc:` sets the NMPC's own method settings and may override single weights
+  /// (q_position, q_velocity, q_attitude, r_command, r_delta_command) for the NMPC only.
   NonlinearMpcSettings nmpc;
   /// The disturbance observer (§6) gives the controllers F_ext; off, they get zero.
   bool observer_enabled = true;

@@ -491,8 +491,11 @@ void aggressiveness_section(const SweepResults& r, bool plots, std::ostringstrea
       << "![RMSE and NMPC/LMPC ratio against reference peak tilt](plots/sweep_tilt.png)\n";
   }
   o << "\nFindings (computed from the table):\n\n";
+  const bool both = has(first, "lmpc") && has(first, "nmpc");
   const double from = clearly_better_from_mps2(r);
-  if (std::isfinite(from)) {
+  if (!both) {
+    o << "- The NMPC/LMPC comparison needs both MPCs in --controllers.\n";
+  } else if (std::isfinite(from)) {
     const SweepPoint* at = nullptr;
     for (const SweepPoint* p : pts) {
       if (p->value == from) at = p;
@@ -565,7 +568,7 @@ void step_section(const SweepResults& r, bool plots, std::ostringstream& o) {
     }
   }
   if (plots) o << "\n![Step sweep](plots/sweep_step.png)\n";
-  o << "\nNMPC rise time against the LMPC's (negative: the NMPC is faster): ";
+  std::ostringstream cmp;
   bool first = true;
   double best = 0.0, best_at = kNaN;
   for (const SweepPoint* p : pts) {
@@ -575,15 +578,17 @@ void step_section(const SweepResults& r, bool plots, std::ostringstream& o) {
       continue;
     }
     const double d = 100 * (n->rise_time_s.mean / l->rise_time_s.mean - 1);
-    o << (first ? "" : ", ") << fixed(p->value, 1) << " m: " << (d >= 0 ? "+" : "") << fixed(d, 1)
-      << " %";
+    cmp << (first ? "" : ", ") << fixed(p->value, 1) << " m: " << (d >= 0 ? "+" : "") << fixed(d, 1)
+        << " %";
     first = false;
     if (d < best) {
       best = d;
       best_at = p->value;
     }
   }
-  o << ". The paper's NMPC is " << fixed(100 * (1 - kPaperRiseNmpcS / kPaperRiseLmpcS), 0)
+  if (first) return;  // needs both MPCs
+  o << "\nNMPC rise time against the LMPC's (negative: the NMPC is faster): " << cmp.str()
+    << ". The paper's NMPC is " << fixed(100 * (1 - kPaperRiseNmpcS / kPaperRiseLmpcS), 0)
     << " % faster";
   if (std::isfinite(best_at)) {
     o << "; ours at most " << fixed(-best, 1) << " % (" << fixed(best_at, 1) << " m step).\n";
@@ -743,54 +748,58 @@ void paper_section(const SweepResults& r, std::ostringstream& o) {
     const MeanStd q = nmpc_lmpc_rmse_ratio(r, *p);
     if (paper_like == nullptr && q.count > 0 && q.mean <= paper_ratio) paper_like = p;
   }
-  o << "- Aggressiveness. ";
-  if (shipped != nullptr) {
-    const MeanStd q = nmpc_lmpc_rmse_ratio(r, *shipped);
-    o << "At our shipped trajectory (" << fixed(shipped->value, 2) << " m/s², reference tilt "
-      << fixed(shipped->reference_peak_tilt_rad * kDeg, 0) << "°) the NMPC/LMPC ratio is "
-      << fixed(q.mean, 2) << ", where the paper reports " << fixed(paper_ratio, 2) << ". ";
-  }
-  if (std::isfinite(from)) {
-    for (const SweepPoint* p : pts) {
-      if (p->value != from) continue;
-      o << "The NMPC pulls at least " << fixed(100 * (1 - kClearlyBetterRatio), 0)
-        << " % ahead from " << fixed(from, 2) << " m/s² on (reference tilt "
-        << fixed(p->reference_peak_tilt_rad * kDeg, 0)
-        << "°): where the reference asks for tilts near or beyond the "
-        << fixed(std::acos(std::min(1.0, p->scenario.vehicle.hover_thrust_n() /
-                                             p->scenario.vehicle.limits.thrust_max_n)) *
-                     kDeg,
-                 0)
-        << "° at which the NEO can still hold its height at T_max, the small-angle, decoupled "
-           "thrust of the linear model is wrong and the nonlinear model is not. ";
+  if (!has(*pts.front(), "lmpc") || !has(*pts.front(), "nmpc")) {
+    o << "- Aggressiveness: the comparison with the paper needs both MPCs in --controllers.\n";
+  } else {
+    o << "- Aggressiveness. ";
+    if (shipped != nullptr) {
+      const MeanStd q = nmpc_lmpc_rmse_ratio(r, *shipped);
+      o << "At our shipped trajectory (" << fixed(shipped->value, 2) << " m/s², reference tilt "
+        << fixed(shipped->reference_peak_tilt_rad * kDeg, 0) << "°) the NMPC/LMPC ratio is "
+        << fixed(q.mean, 2) << ", where the paper reports " << fixed(paper_ratio, 2) << ". ";
     }
-  } else {
-    o << "The NMPC is not clearly (" << fixed(100 * (1 - kClearlyBetterRatio), 0)
-      << " %) better from any point on. ";
+    if (std::isfinite(from)) {
+      for (const SweepPoint* p : pts) {
+        if (p->value != from) continue;
+        o << "The NMPC pulls at least " << fixed(100 * (1 - kClearlyBetterRatio), 0)
+          << " % ahead from " << fixed(from, 2) << " m/s² on (reference tilt "
+          << fixed(p->reference_peak_tilt_rad * kDeg, 0)
+          << "°): where the reference asks for tilts near or beyond the "
+          << fixed(std::acos(std::min(1.0, p->scenario.vehicle.hover_thrust_n() /
+                                               p->scenario.vehicle.limits.thrust_max_n)) *
+                       kDeg,
+                   0)
+          << "° at which the NEO can still hold its height at T_max, the small-angle, decoupled "
+             "thrust of the linear model is wrong and the nonlinear model is not. ";
+      }
+    } else {
+      o << "The NMPC is not clearly (" << fixed(100 * (1 - kClearlyBetterRatio), 0)
+        << " %) better from any point on. ";
+    }
+    if (paper_like != nullptr) {
+      o << "The paper's ratio is reached at " << fixed(paper_like->value, 2) << " m/s²"
+        << (follows(r, *paper_like, "lmpc") && follows(r, *paper_like, "nmpc")
+                ? ", where both MPCs still follow"
+                : ", where at least one MPC no longer follows")
+        << ". ";
+    } else {
+      o << "The paper's ratio is not reached anywhere in the sweep. ";
+    }
+    const double al = rmse_crossing_mps2(r, "lmpc", kPaperAggressiveLmpcCm / 100);
+    const double an = rmse_crossing_mps2(r, "nmpc", kPaperAggressiveNmpcCm / 100);
+    o << "Our errors are smaller than the real NEO's (no vibration, no unmodelled aerodynamics): "
+         "our LMPC reaches the paper's "
+      << fixed(kPaperAggressiveLmpcCm, 1) << " cm "
+      << (std::isfinite(al) ? "at about " + fixed(al, 1) + " m/s²" : std::string("nowhere"))
+      << ", our NMPC the paper's " << fixed(kPaperAggressiveNmpcCm, 1) << " cm "
+      << (std::isfinite(an) ? "at about " + fixed(an, 1) + " m/s²" : std::string("nowhere")) << ". "
+      << (paper_like != nullptr && (shipped == nullptr || paper_like->value > shipped->value)
+              ? "So the reproduction does not contradict the paper: our simulator shows the "
+                "paper's advantage for a trajectory that asks for more tilt than our shipped one. "
+                "Whether the paper's trajectory was that aggressive cannot be checked; it is not "
+                "published.\n"
+              : "The sweep does not settle the difference from the paper.\n");
   }
-  if (paper_like != nullptr) {
-    o << "The paper's ratio is reached at " << fixed(paper_like->value, 2) << " m/s²"
-      << (follows(r, *paper_like, "lmpc") && follows(r, *paper_like, "nmpc")
-              ? ", where both MPCs still follow"
-              : ", where at least one MPC no longer follows")
-      << ". ";
-  } else {
-    o << "The paper's ratio is not reached anywhere in the sweep. ";
-  }
-  const double al = rmse_crossing_mps2(r, "lmpc", kPaperAggressiveLmpcCm / 100);
-  const double an = rmse_crossing_mps2(r, "nmpc", kPaperAggressiveNmpcCm / 100);
-  o << "Our errors are smaller than the real NEO's (no vibration, no unmodelled aerodynamics): "
-       "our LMPC reaches the paper's "
-    << fixed(kPaperAggressiveLmpcCm, 1) << " cm "
-    << (std::isfinite(al) ? "at about " + fixed(al, 1) + " m/s²" : std::string("nowhere"))
-    << ", our NMPC the paper's " << fixed(kPaperAggressiveNmpcCm, 1) << " cm "
-    << (std::isfinite(an) ? "at about " + fixed(an, 1) + " m/s²" : std::string("nowhere")) << ". "
-    << (paper_like != nullptr && (shipped == nullptr || paper_like->value > shipped->value)
-            ? "So the reproduction does not contradict the paper: our simulator shows the "
-              "paper's advantage for a trajectory that asks for more tilt than our shipped one. "
-              "Whether the paper's trajectory was that aggressive cannot be checked; it is not "
-              "published.\n"
-            : "The sweep does not settle the difference from the paper.\n");
 
   const std::vector<const SweepPoint*> steps = section_points(r, "step");
   if (!steps.empty()) {

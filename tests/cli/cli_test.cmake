@@ -76,6 +76,43 @@ if(NOT has_plot EQUAL -1)
   expect_file(${WORK_DIR}/compare/plots/step_x.png)
 endif()
 
+# compare --quick also runs the reduced sweeps: their sections are in the report and the sweep
+# results in results.json.
+foreach(section "## Aggressiveness sweep" "## Step sweep" "## Ablation" "## Command smoothness"
+        "## What the sweeps show against the paper")
+  string(FIND "${report}" "${section}" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "report.md lacks '${section}'")
+  endif()
+endforeach()
+file(READ ${WORK_DIR}/compare/results.json results)
+string(FIND "${results}" "\"aggressiveness\"" pos)
+if(pos EQUAL -1)
+  message(FATAL_ERROR "results.json lacks the sweeps")
+endif()
+
+# compare --sweep-only: only the aggressiveness sweep; by default log.csv of seed 1 only (every
+# seed's results.json), with --keep-logs all every seed's log.
+expect_run(0 ${MAVMPC} compare --sweep-only --seeds 2 --controllers nmpc --no-plots
+           --out ${WORK_DIR}/sweep)
+expect_file(${WORK_DIR}/sweep/runs/sweep_aggressive_a4.55/nmpc/seed1/log.csv)
+expect_file(${WORK_DIR}/sweep/runs/sweep_aggressive_a4.55/nmpc/seed2/results.json)
+if(EXISTS ${WORK_DIR}/sweep/runs/sweep_aggressive_a4.55/nmpc/seed2/log.csv)
+  message(FATAL_ERROR "--keep-logs one (the default) kept the log of seed 2")
+endif()
+if(EXISTS ${WORK_DIR}/sweep/runs/step_x)
+  message(FATAL_ERROR "--sweep-only ran the paper's experiments")
+endif()
+file(READ ${WORK_DIR}/sweep/report.md sweep_report)
+string(FIND "${sweep_report}" "## Aggressiveness sweep" pos)
+string(FIND "${sweep_report}" "## Step sweep" step_pos)
+if(pos EQUAL -1 OR NOT step_pos EQUAL -1)
+  message(FATAL_ERROR "--sweep-only report is not the aggressiveness sweep alone:\n${sweep_report}")
+endif()
+expect_run(0 ${MAVMPC} compare --sweep-only --seeds 2 --controllers nmpc --no-plots
+           --keep-logs all --out ${WORK_DIR}/sweep_all)
+expect_file(${WORK_DIR}/sweep_all/runs/sweep_aggressive_a4.55/nmpc/seed2/log.csv)
+
 # bench prints the static and closed-loop cases.
 expect_run(0 ${MAVMPC} bench --controller lmpc --repetitions 200)
 expect_contains("10 m away, cold")

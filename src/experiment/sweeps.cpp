@@ -812,11 +812,15 @@ void paper_section(const SweepResults& r, std::ostringstream& o) {
       }
     }
     if (best < 1e300) {
-      o << "- Step. With identical weights the NMPC's rise time is within "
-        << fixed(std::abs(100 * (1 - best)), 1)
-        << " % of the LMPC's or worse at every step size from " << fixed(steps.front()->value, 1)
-        << " to " << fixed(steps.back()->value, 1)
-        << " m; the paper's 38 % is not a matter of step size in our simulator.\n";
+      const double paper_gain = 1 - kPaperRiseNmpcS / kPaperRiseLmpcS;
+      o << "- Step. With identical weights the NMPC rises "
+        << (best < 1 ? "at most " + fixed(100 * (1 - best), 1) + " % faster than the LMPC"
+                     : std::string("no faster than the LMPC"))
+        << " at any step size from " << fixed(steps.front()->value, 1) << " to "
+        << fixed(steps.back()->value, 1) << " m; the paper's " << fixed(100 * paper_gain, 0)
+        << " % "
+        << (1 - best < 0.5 * paper_gain ? "is not a matter of step size in our simulator.\n"
+                                        : "is approached at some step size.\n");
     }
   }
   const ComparisonAggregate* lr = find_aggregate(r, "ablation_released_step_x", "lmpc");

@@ -14,6 +14,7 @@
 #include "mavmpc/experiment/comparison.hpp"
 #include "mavmpc/experiment/controller_factory.hpp"
 #include "mavmpc/experiment/fault_campaign.hpp"
+#include "mavmpc/experiment/latency_experiment.hpp"
 #include "mavmpc/experiment/results_io.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 
@@ -33,6 +34,8 @@ struct CompareOptions {
   bool no_plots = false;
   bool faults = false;
   std::string faults_dir = "config/faults";
+  bool no_latency = false;
+  std::string latency_plot_script = "scripts/plot_latency.py";
 };
 
 const std::vector<std::string> kExperiments = {"hover_no_wind", "hover_wind", "step_x",
@@ -79,6 +82,34 @@ std::string make_plots(const CompareOptions& o, const fs::path& out,
   std::string list;
   for (const std::string& p : pngs) list += "- ![" + p + "](plots/" + p + ")\n";
   return "PNG plots in plots/:\n\n" + list;
+}
+
+// The latency experiment (latency_experiment.hpp): circle_latency.yaml at 0, 20 and 40 ms of
+// odometry latency with the predictor on and off; returns its report section.
+std::string latency_experiment(const CompareOptions& o, const fs::path& out,
+                               const std::vector<std::string>& controllers, int threads) {
+  const fs::path file = fs::path(o.config_dir) / "circle_latency.yaml";
+  if (o.no_latency) return "";
+  if (!fs::exists(file)) {
+    return "\n## Odometry latency and the state predictor\n\nSkipped: " + file.string() +
+           " not found.\n";
+  }
+  std::vector<LatencyCase> cases;
+  const std::vector<Scenario> scenarios =
+      latency_scenarios(load_scenario_file(file.string()), {0.0, 0.02, 0.04}, &cases);
+  const std::vector<ComparisonJob> jobs = latency_jobs(controllers, cases.size(), 1);
+  std::fprintf(stderr, "latency experiment: %zu runs\n", jobs.size());
+  const std::vector<RunResult> runs = run_comparison(scenarios, jobs, threads);
+  write_text(out / "latency.json", latency_json(runs, cases) + "\n");
+  std::string note = "Plot: not requested (--no-plots).";
+  if (!o.no_plots) {
+    const std::string cmd = "/usr/bin/python3 '" + o.latency_plot_script + "' '" + out.string() +
+                            "' >> '" + (out / "plots.log").string() + "' 2>&1";
+    note = fs::exists(o.latency_plot_script) && std::system(cmd.c_str()) == 0
+               ? "![latency](plots/latency.png)"
+               : "Plot skipped: " + o.latency_plot_script + " failed or is missing (plots.log).";
+  }
+  return latency_report(runs, cases, note);
 }
 
 // `compare --faults`: every fault scenario for every controller, judged and tabulated.
@@ -202,7 +233,8 @@ void compare_command(const CompareOptions& o) {
     }
   }
   const std::string plots = make_plots(o, out, scenarios);
-  write_text(out / "report.md", comparison_report(aggregates, seeds, plots, timing_runs));
+  const std::string latency = latency_experiment(o, out, controllers, threads);
+  write_text(out / "report.md", comparison_report(aggregates, seeds, plots, timing_runs) + latency);
 
   int crashed = 0;
   for (const RunResult& r : runs) crashed += r.summary.crashed ? 1 : 0;
@@ -238,6 +270,8 @@ void add_compare_command(CLI::App& app) {
               "controller) and write faults.md and faults.json");
   c->add_option("--faults-dir", opts->faults_dir, "Folder with the fault scenario files")
       ->check(CLI::ExistingDirectory);
+  c->add_flag("--no-latency", opts->no_latency,
+              "Skip the latency experiment (circle_latency.yaml at 0/20/40 ms, predictor on/off)");
   c->callback([opts]() { compare_command(*opts); });
 }
 

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "mavmpc/control/land_detector.hpp"
 #include "mavmpc/estimation/disturbance_observer.hpp"
+#include "mavmpc/estimation/force_engagement.hpp"
+#include "mavmpc/estimation/state_predictor.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
 #include "mavmpc/trajectory/trajectory_stats.hpp"
@@ -21,15 +24,22 @@ double tilt_rad(const VehicleState& s) {
   return std::acos(std::clamp(body_z.z(), -1.0, 1.0));
 }
 
-// The wind's share of the rotor drag (eq. 3b is linear in v_rel, so drag(v - w) - drag(v) =
-// R f_T K R^T w) plus the direct force: what the controllers' model does not contain.
-Vec3 true_disturbance_n(const MultirotorSim& plant, const Vec3& direct_force_n) {
-  const VehicleState s = plant.state();
-  const Mat3 r = s.attitude.toRotationMatrix();
-  const double f_t = plant.allocation().matrix().row(0).dot(plant.rotor_speeds().cwiseAbs2());
-  const double kd = plant.vehicle().rotor_drag_coefficient;
-  const Vec3 wind_body = r.transpose() * plant.wind_velocity();
-  return r * (f_t * Vec3(kd * wind_body.x(), kd * wind_body.y(), 0.0)) + direct_force_n;
+// Where and how the run starts: the scenario's initial_state, or (default) hovering at rest at the
+// reference's start point. A trajectory with a take-off starts on the ground by default.
+VehicleState initial_state(const Scenario& scenario, bool* on_ground) {
+  const ReferencePoint start = scenario.trajectory->sample(0.0);
+  VehicleState initial;
+  initial.position_m = start.position_m;
+  initial.attitude = quaternion_from_euler({0.0, 0.0, start.yaw_rad});
+  *on_ground = scenario.trajectory->phase(0.0) == TrajectoryPhase::kTakeoff;
+  if (scenario.initial_state) {
+    const InitialState& is = *scenario.initial_state;
+    if (is.position_m) initial.position_m = *is.position_m;
+    if (is.velocity_mps) initial.velocity_mps = *is.velocity_mps;
+    if (is.attitude) initial.attitude = quaternion_from_euler(*is.attitude);
+    *on_ground = is.on_ground;
+  }
+  return initial;
 }
 
 bool command_within_limits(const AttitudeCommand& c, const CommandLimits& l) {
@@ -43,17 +53,23 @@ bool command_within_limits(const AttitudeCommand& c, const CommandLimits& l) {
 }  // namespace
 
 RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
+  MultirotorSim plant(scenario.vehicle, scenario.sim, scenario.wind, scenario.seed);
+  return run_closed_loop(scenario, controller, plant);
+}
+
+RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plant& plant) {
   RunResult result;
   result.controller = controller.name();
   result.scenario = scenario.name;
   result.seed = scenario.seed;
 
-  MultirotorSim plant(scenario.vehicle, scenario.sim, scenario.wind, scenario.seed);
-  const ReferencePoint start = scenario.trajectory->sample(0.0);
-  VehicleState initial;
-  initial.position_m = start.position_m;
-  initial.attitude = quaternion_from_euler({0.0, 0.0, start.yaw_rad});
-  plant.reset(initial);
+  bool on_ground = false;
+  const VehicleState initial = initial_state(scenario, &on_ground);
+  if (on_ground) {
+    plant.reset_on_ground(initial);
+  } else {
+    plant.reset(initial);
+  }
   plant.set_external_force(scenario.external_force_n);
   // The observer shares the controllers' (possibly wrong) model; the plant keeps the true one.
   const VehicleParams model = model_vehicle(scenario.vehicle, scenario.faults);
@@ -66,6 +82,14 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
   bool rotor_failed = false;
   bool rotor_failure_detected = false;
   controller.reset();
+  // Delay compensation (estimation/state_predictor.hpp) with the controllers' model of the delay.
+  StatePredictor predictor(model, scenario.predictor, tick_s);
+  const AttitudeCommand hover_command{0.0, 0.0, 0.0, scenario.vehicle.hover_thrust_n()};
+  predictor.reset(on_ground ? AttitudeCommand{} : hover_command);
+  const double lead_s = predictor.enabled() ? predictor.delay_s() : 0.0;
+  ForceEngagementRamp engagement(scenario.engagement);
+  LandDetector land_detector(scenario.land_detector);
+  bool landed = false;
 
   VehicleState odometry = plant.state();
   sensor.update(plant.state(), &odometry);
@@ -96,17 +120,21 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
     rec.truth = plant.state();
     rec.odometry_fresh = fresh;
     rec.wind_mps = plant.wind_velocity();
+    // The controller plans from the state at t + delay (the predictor's target): its reference
+    // starts there too.
     if (scenario.reference_preview) {
-      scenario.trajectory->sample_horizon(rec.time_s, horizon);
+      scenario.trajectory->sample_horizon(rec.time_s + lead_s, horizon);
     } else {
-      const ReferencePoint now = scenario.trajectory->sample(rec.time_s);
+      const ReferencePoint now = scenario.trajectory->sample(rec.time_s + lead_s);
       for (ReferencePoint& p : horizon.points) p = now;
     }
-    rec.reference = horizon.now();
-    rec.external_force_true_n = true_disturbance_n(plant, scenario.external_force_n);
+    rec.reference = scenario.trajectory->sample(rec.time_s);
+    rec.external_force_true_n = plant.model_disturbance_force_n();
     if (fresh) {
       bool ok = is_finite(odometry);
       if (scenario.observer_enabled) {
+        // The observer's prediction over the last interval runs on the command that acted then.
+        if (predictor.enabled()) observer.set_command(predictor.command_acting_at(observer.time_s()));
         const ObserverStatus st = observer.update(odometry);
         ok = st != ObserverStatus::kRejectedNonFinite && st != ObserverStatus::kRejectedOutlier &&
              st != ObserverStatus::kRejectedOutOfOrder;
@@ -115,37 +143,52 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
       if (ok) accepted = odometry;
       rec.odometry_rejected = !ok;
     }
-    rec.estimate = accepted;
-    if (scenario.observer_enabled) rec.external_force_est_n = observer.external_force_n();
+    if (scenario.observer_enabled) {
+      rec.external_force_est_n = engagement.apply(observer.external_force_n(), tick_s);
+    }
     if (scenario.integral_action.enabled) {
       rec.external_force_est_n +=
           integral.update(accepted.position_m - rec.reference.position_m, tick_s);
     }
+    // What the controller sees: the accepted message brought forward to t + delay.
+    rec.estimate = predictor.predict(accepted, rec.time_s + lead_s, rec.external_force_est_n);
 
-    ControllerInput input;
-    input.state = accepted;
-    input.state_age_s = rec.time_s - accepted.time_s;
-    input.reference = &horizon;
-    input.external_force_n = rec.external_force_est_n;
-    const auto t0 = std::chrono::steady_clock::now();
-    const ControllerOutput out = controller.update(input);
-    const auto t1 = std::chrono::steady_clock::now();
+    ControllerOutput out;
+    if (!landed) {
+      ControllerInput input;
+      input.state = rec.estimate;
+      input.state_age_s = rec.time_s - accepted.time_s;
+      input.reference = &horizon;
+      input.external_force_n = rec.external_force_est_n;
+      const auto t0 = std::chrono::steady_clock::now();
+      out = controller.update(input);
+      const auto t1 = std::chrono::steady_clock::now();
+      // The runner times every controller the same way: wall time of update().
+      out.info.solve_time_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    }
     rec.command = out.command;
     rec.status = out.status;
     rec.info = out.info;
-    // The runner times every controller the same way: wall time of update().
-    rec.info.solve_time_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
     rec.saturated = out.saturated;
+    rec.landed = landed;
     result.ticks.push_back(rec);
 
-    if (!command_within_limits(out.command, scenario.vehicle.limits)) {
+    if (!landed && !command_within_limits(out.command, scenario.vehicle.limits)) {
       result.summary.crashed = true;
       result.summary.crash_reason = "controller sent a non-finite or out-of-limit command at t = " +
                                     std::to_string(rec.time_s) + " s";
       break;
     }
-    plant.set_command(out.command);
+    plant.set_command(out.command);  // after the landing: zero thrust, the rotors idle
     observer.set_command(out.command);
+    predictor.record_command(rec.time_s, out.command);
+    // Landing: once the vehicle no longer follows the reference down, cut the thrust to idle.
+    if (!landed && scenario.trajectory->phase(rec.time_s) == TrajectoryPhase::kLanding &&
+        land_detector.update(rec.estimate, rec.reference.position_m.z(), tick_s)) {
+      landed = true;
+      result.summary.landed = true;
+      result.summary.landed_time_s = rec.time_s + tick_s;
+    }
     fresh = false;
     for (int i = 0; i < steps_per_tick; ++i) {
       plant.step();
@@ -158,8 +201,14 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
     }
 
     const VehicleState now = plant.state();
+    const GroundContactState ground = plant.ground_contact();
     char reason[200] = {0};
-    if (!is_finite(now)) {
+    if (ground.crashed) {
+      std::snprintf(reason, sizeof(reason),
+                    "crashed on touchdown: %.2f m/s down, tilt %.0f deg at t = %.2f s",
+                    ground.last_touchdown_speed_mps, ground.last_touchdown_tilt_rad * 180.0 / kPi,
+                    ground.last_touchdown_time_s);
+    } else if (!is_finite(now)) {
       std::snprintf(reason, sizeof(reason), "non-finite vehicle state at t = %.2f s",
                     plant.time_s());
     } else if (tilt_rad(now) > scenario.safety.max_tilt_rad) {
@@ -169,7 +218,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
                now.position_m.z() < *scenario.safety.min_altitude_m) {
       std::snprintf(reason, sizeof(reason), "hit the ground (z = %.2f m) at t = %.2f s",
                     now.position_m.z(), plant.time_s());
-    } else {
+    } else if (!landed) {
       const double err =
           (now.position_m - scenario.trajectory->sample(plant.time_s()).position_m).norm();
       if (err > scenario.safety.max_position_error_m) {
@@ -185,11 +234,16 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
     }
   }
 
-  const bool crashed = result.summary.crashed;
-  const std::string reason = result.summary.crash_reason;
+  const RunSummary flown = result.summary;
   result.summary = summarize(scenario, result.ticks);
-  result.summary.crashed = crashed;
-  result.summary.crash_reason = reason;
+  result.summary.crashed = flown.crashed;
+  result.summary.crash_reason = flown.crash_reason;
+  result.summary.landed = flown.landed;
+  result.summary.landed_time_s = flown.landed_time_s;
+  const GroundContactState ground = plant.ground_contact();
+  result.summary.touchdowns = ground.touchdowns;
+  result.summary.touchdown_speed_mps = ground.last_touchdown_speed_mps;
+  result.summary.touchdown_tilt_rad = ground.last_touchdown_tilt_rad;
   return result;
 }
 
@@ -216,7 +270,15 @@ RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ti
     if (r.odometry_rejected) ++s.odometry_rejected;
     if (r.odometry_outlier) ++s.odometry_outliers;
   }
-  const double t_end = n > 0 ? t.back() : 0.0;
+  double t_end = n > 0 ? t.back() : 0.0;
+  // After a landing the vehicle sits on the ground under a reference that aims below it: the
+  // tracking figures cover the flight up to the landing.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ticks[i].landed) {
+      t_end = i > 0 ? t[i - 1] : t[0];
+      break;
+    }
+  }
   s.rmse = rmse(t, ex, ey, ez, scenario.metrics_start_s, t_end);
   s.max_error_m = max_error_norm(t, ex, ey, ez, scenario.metrics_start_s, t_end);
   const std::vector<double> zero(n, 0.0);
@@ -242,7 +304,7 @@ RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ti
     s.force_error_n = RmseResult{nan, nan, nan, nan, 0};
   }
   s.saturation_fraction = n > 0 ? saturation_fraction(sat) : 0.0;
-  s.duration_s = n > 0 ? t_end + 1.0 / scenario.control_rate_hz : 0.0;
+  s.duration_s = n > 0 ? t.back() + 1.0 / scenario.control_rate_hz : 0.0;
   const TrajectoryPeaks peaks = trajectory_peaks(*scenario.trajectory, scenario.duration_s);
   s.reference_peak_speed_mps = peaks.max_speed_mps;
   s.reference_peak_acceleration_mps2 = peaks.max_acceleration_mps2;

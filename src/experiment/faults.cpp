@@ -20,6 +20,7 @@ class JumpTrajectory final : public Trajectory {
     return p;
   }
   double duration_s() const override { return base_->duration_s(); }
+  TrajectoryPhase phase(double t) const override { return base_->phase(t); }
 
  private:
   std::shared_ptr<const Trajectory> base_;

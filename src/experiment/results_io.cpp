@@ -97,6 +97,14 @@ std::string results_json(const RunResult& run, int indent) {
   j["duration_s"] = num(s.duration_s);
   j["reference"] = {{"peak_speed_mps", num(s.reference_peak_speed_mps)},
                     {"peak_acceleration_mps2", num(s.reference_peak_acceleration_mps2)}};
+  // Only for runs that met the ground (take-off/landing, a fall): the paper's runs keep their keys.
+  if (s.touchdowns > 0 || s.landed) {
+    j["ground"] = {{"touchdowns", s.touchdowns},
+                   {"touchdown_speed_mps", num(s.touchdown_speed_mps)},
+                   {"touchdown_tilt_deg", num(s.touchdown_tilt_rad * 180.0 / kPi)},
+                   {"landed", s.landed},
+                   {"landed_time_s", s.landed ? num(s.landed_time_s) : nlohmann::json()}};
+  }
   return j.dump(indent);
 }
 
@@ -125,6 +133,13 @@ std::string summary_table(const std::vector<const RunResult*>& runs) {
       o << buf;
     }
     if (s.crashed) o << "    crash: " << s.crash_reason << "\n";
+    if (s.touchdowns > 0 || s.landed) {
+      std::snprintf(buf, sizeof(buf),
+                    "%-22s %-6s ground: %d touchdown(s), last at %.2f m/s, tilt %.1f deg; %s\n", "",
+                    "", s.touchdowns, s.touchdown_speed_mps, s.touchdown_tilt_rad * 180.0 / kPi,
+                    s.landed ? "landed, rotors idle" : "not landed");
+      o << buf;
+    }
   }
   return o.str();
 }

@@ -6,6 +6,7 @@
 
 #include "core/yaml_map.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/trajectory/mission_trajectory.hpp"
 #include "mavmpc/trajectory/step_trajectory.hpp"
 #include "model/vehicle_yaml.hpp"
 #include "sim/sim_yaml.hpp"
@@ -32,6 +33,9 @@ void Scenario::validate() const {
   integral_action.validate(source + ": observer.integral");
   watchdog.validate(source + ": controller");
   reference_governor.validate(source + ": controller.reference_governor");
+  predictor.validate(source + ": predictor");
+  engagement.validate(source + ": observer");
+  land_detector.validate(source + ": landing_detector");
   faults.validate(source, static_cast<int>(vehicle.rotors.size()));
   require_in_range(source, "duration_s", duration_s, Range::positive());
   require_in_range(source, "control_rate_hz", control_rate_hz, Range::closed(1.0, sim.rate_hz));
@@ -51,9 +55,49 @@ void Scenario::validate() const {
   }
   require_in_range(source, "metrics.start_s", metrics_start_s, {0.0, duration_s, true, false});
   if (!trajectory) throw ConfigError(source + ": no trajectory");
+  if (initial_state) {
+    const InitialState& is = *initial_state;
+    const double ground = sim.ground.height_m;
+    if (is.on_ground && !sim.ground.enabled) {
+      throw ConfigError(source + ": 'initial_state.on_ground' = true needs a ground "
+                        "(simulation.ground.enabled: true)");
+    }
+    if (is.on_ground && is.position_m && std::abs(is.position_m->z() - ground) > 1e-9) {
+      throw ConfigError(source + ": 'initial_state.position_m' z = " +
+                        format_number(is.position_m->z()) +
+                        " with on_ground: true: must be the ground height " +
+                        format_number(ground) + " m (or leave position_m out)");
+    }
+    if (!is.on_ground && sim.ground.enabled && is.position_m && is.position_m->z() < ground) {
+      throw ConfigError(source + ": 'initial_state.position_m' z = " +
+                        format_number(is.position_m->z()) + ": must not be below the ground (z = " +
+                        format_number(ground) + " m)");
+    }
+  }
 }
 
 namespace {
+
+TakeoffSettings takeoff_from_yaml(const detail::YamlMap& m) {
+  TakeoffSettings t;
+  t.speed_mps = m.number_or("speed_mps", t.speed_mps, Range::open_closed(0.0, 5.0));
+  t.acceleration_mps2 =
+      m.number_or("acceleration_mps2", t.acceleration_mps2, Range::open_closed(0.0, 5.0));
+  t.hold_s = m.number_or("hold_s", t.hold_s, Range::closed(0.0, 60.0));
+  m.finish();
+  return t;
+}
+
+LandingSettings landing_from_yaml(const detail::YamlMap& m) {
+  LandingSettings l;
+  l.speed_mps = m.number_or("speed_mps", l.speed_mps, Range::open_closed(0.0, 2.0));
+  l.acceleration_mps2 =
+      m.number_or("acceleration_mps2", l.acceleration_mps2, Range::open_closed(0.0, 5.0));
+  l.hold_s = m.number_or("hold_s", l.hold_s, Range::closed(0.0, 60.0));
+  l.below_ground_m = m.number_or("below_ground_m", l.below_ground_m, Range::open_closed(0.0, 1.0));
+  m.finish();
+  return l;
+}
 
 PidSettings pid_from_yaml(const detail::YamlMap& m) {
   PidSettings p;
@@ -134,6 +178,8 @@ void observer_from_yaml(const detail::YamlMap& m, Scenario* s) {
   o.calibration_duration_s =
       m.number_or("calibration_duration_s", o.calibration_duration_s, Range::non_negative());
   o.force_offset_n = m.vec3_or("force_offset_n", o.force_offset_n, Range::any());
+  s->engagement.ramp_s =
+      m.number_or("engagement_ramp_s", s->engagement.ramp_s, Range::closed(0.0, 10.0));
   if (m.has("integral")) {
     const detail::YamlMap im = m.map("integral");
     IntegralActionSettings& i = s->integral_action;
@@ -281,6 +327,28 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   m.finish();
 }
 
+// `initial_state:`. On the ground the vehicle rests level: a velocity or a tilt is contradictory.
+InitialState initial_state_from_yaml(const detail::YamlMap& m) {
+  InitialState is;
+  if (m.has("position_m")) is.position_m = m.vec3("position_m", Range::closed(-1e5, 1e5));
+  if (m.has("velocity_mps")) is.velocity_mps = m.vec3("velocity_mps", Range::closed(-100, 100));
+  if (m.has("attitude_deg")) {
+    const std::vector<double> a = m.numbers("attitude_deg", 3, 3, Range::closed(-180.0, 180.0));
+    if (std::abs(a[1]) >= 90.0) m.fail("attitude_deg", "pitch = " + format_number(a[1]) +
+                                                           " deg: must be in (-90, 90)");
+    is.attitude = EulerAngles{a[0] * kPi / 180.0, a[1] * kPi / 180.0, a[2] * kPi / 180.0};
+  }
+  is.on_ground = m.boolean_or("on_ground", false);
+  if (is.on_ground && is.velocity_mps && is.velocity_mps->norm() > 0.0) {
+    m.fail("velocity_mps", "must be zero (or left out) with on_ground: true");
+  }
+  if (is.on_ground && is.attitude && (is.attitude->roll_rad != 0.0 || is.attitude->pitch_rad != 0.0)) {
+    m.fail("attitude_deg", "roll and pitch must be 0 with on_ground: true (only the yaw is free)");
+  }
+  m.finish();
+  return is;
+}
+
 std::string resolve(const std::string& base_dir, const std::string& file) {
   const std::filesystem::path p(file);
   if (p.is_absolute() || base_dir.empty()) return file;
@@ -308,7 +376,12 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
     s.vehicle = vehicle_from_map(m.map("vehicle"));
   }
 
-  s.trajectory = trajectory_from_yaml(m.map("trajectory"), base_dir);
+  const detail::YamlMap tm = m.map("trajectory");
+  std::optional<TakeoffSettings> takeoff;
+  std::optional<LandingSettings> land;
+  if (tm.has("takeoff")) takeoff = takeoff_from_yaml(tm.map("takeoff"));
+  if (tm.has("land")) land = landing_from_yaml(tm.map("land"));
+  s.trajectory = trajectory_from_yaml(tm, base_dir);
   if (const auto* step = dynamic_cast<const StepTrajectory*>(s.trajectory.get())) {
     int axis = 0;
     step->amplitude_m().cwiseAbs().maxCoeff(&axis);
@@ -320,7 +393,37 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
   s.seed = static_cast<std::uint64_t>(m.integer_or("seed", 1, 0, 2147483647));
   s.control_rate_hz = m.number_or("control_rate_hz", s.control_rate_hz, Range::positive());
   s.reference_preview = m.boolean_or("reference_preview", true);
-  if (m.has("simulation")) s.sim = sim_from_yaml(m.map("simulation"));
+  if (m.has("simulation")) s.sim = sim_from_yaml(m.map("simulation"), s.sim);
+  if (takeoff || land) {
+    if (takeoff && s.step) tm.fail("takeoff", "cannot precede a step trajectory (step metrics)");
+    if (!s.sim.ground.enabled) {
+      tm.fail(takeoff ? "takeoff" : "land", "needs a ground (simulation.ground.enabled: true)");
+    }
+    try {
+      s.trajectory = std::make_shared<MissionTrajectory>(s.trajectory, s.sim.ground.height_m,
+                                                         takeoff, land);
+    } catch (const ConfigError& e) {
+      tm.fail(takeoff ? "takeoff" : "land", e.what());
+    }
+  }
+  if (m.has("initial_state")) s.initial_state = initial_state_from_yaml(m.map("initial_state"));
+  if (m.has("predictor")) {
+    const detail::YamlMap pm = m.map("predictor");
+    s.predictor.enabled = pm.boolean_or("enabled", s.predictor.enabled);
+    s.predictor.max_prediction_s = pm.number_or("max_prediction_s", s.predictor.max_prediction_s,
+                                                Range::open_closed(0.0, 1.0));
+    pm.finish();
+  }
+  if (m.has("landing_detector")) {
+    const detail::YamlMap lm = m.map("landing_detector");
+    LandDetectorSettings& l = s.land_detector;
+    l.max_vertical_speed_mps =
+        lm.number_or("max_vertical_speed_mps", l.max_vertical_speed_mps, Range::positive());
+    l.min_reference_below_m =
+        lm.number_or("min_reference_below_m", l.min_reference_below_m, Range::positive());
+    l.hold_s = lm.number_or("hold_s", l.hold_s, Range::open_closed(0.0, 10.0));
+    lm.finish();
+  }
   if (m.has("wind")) s.wind = wind_from_yaml(m.map("wind"));
   if (m.has("sensor")) s.sensor = sensor_from_yaml(m.map("sensor"));
   if (m.has("metrics")) {

@@ -87,6 +87,7 @@ void VehicleParams::validate(const std::string& where) const {
                    Range::positive());
   require_in_range(where, "attitude_model.roll_gain", a.roll_gain, Range::open_closed(0.0, 2.0));
   require_in_range(where, "attitude_model.pitch_gain", a.pitch_gain, Range::open_closed(0.0, 2.0));
+  require_in_range(where, "attitude_model.delay_s", a.delay_s, Range::closed(0.0, 0.5));
 
   const CommandLimits& l = limits;
   const Range tilt_deg{0.0, 90.0, false, false};
@@ -189,6 +190,7 @@ VehicleParams vehicle_from_map(const detail::YamlMap& m) {
   p.attitude_model.pitch_time_constant_s = a.number("pitch_time_constant_s", Range::positive());
   p.attitude_model.roll_gain = a.number("roll_gain", Range::open_closed(0.0, 2.0));
   p.attitude_model.pitch_gain = a.number("pitch_gain", Range::open_closed(0.0, 2.0));
+  p.attitude_model.delay_s = a.number_or("delay_s", 0.0, Range::closed(0.0, 0.5));
   a.finish();
 
   const detail::YamlMap l = m.map("limits");

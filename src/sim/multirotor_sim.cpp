@@ -41,6 +41,8 @@ MultirotorSim::MultirotorSim(const VehicleParams& vehicle, const SimSettings& se
   direct_rotor_speed_cmd_ = RotorVector::Zero(n);
   body_.n = RotorVector::Zero(n);
   for (Body* b : {&k1_, &k2_, &k3_, &k4_, &tmp_}) b->n = RotorVector::Zero(n);
+  delay_steps_ = static_cast<int>(std::lround(settings_.command_delay_s / step_s_));
+  delay_line_.assign(static_cast<std::size_t>(delay_steps_) + 1, AttitudeCommand{});
   reset(VehicleState{});
 }
 
@@ -65,15 +67,54 @@ void MultirotorSim::reset(const VehicleState& initial) {
   direct_rotor_speed_cmd_ = rotor_speed_;
   command_ = AttitudeCommand{};
   command_.thrust_n = vehicle_.hover_thrust_n();
+  fill_delay_line(command_);
   direct_rotor_mode_ = false;
   armed_ = true;
   saturated_ = false;
   controller_.reset();
   wind_.reset(seed_, initial.time_s);
+  ground_ = GroundContactState{};
+  ground_.has_ground = settings_.ground.enabled;
+  ground_.height_m = settings_.ground.height_m;
+  ground_.in_contact = settings_.ground.enabled && body_.p.z() <= settings_.ground.height_m;
+}
+
+void MultirotorSim::fill_delay_line(const AttitudeCommand& command) {
+  pending_command_ = command;
+  for (AttitudeCommand& c : delay_line_) c = command;
+  delay_head_ = 0;
+}
+
+void MultirotorSim::reset_on_ground(const VehicleState& initial) {
+  reset(initial);
+  if (!settings_.ground.enabled) return;
+  body_.p.z() = settings_.ground.height_m;
+  body_.v.setZero();
+  body_.w.setZero();
+  const Quat level =
+      quaternion_from_euler({0.0, 0.0, euler_from_quaternion(initial.attitude).yaw_rad});
+  body_.q = Eigen::Vector4d(level.w(), level.x(), level.y(), level.z());
+  // Rotors idle until a command asks for thrust: zero thrust maps to the idle rotor speed.
+  rotor_speed_ = RotorVector::Constant(rotor_speed_.size(), vehicle_.rotor_speed_min_radps);
+  body_.n = rotor_speed_;
+  rotor_speed_cmd_ = rotor_speed_;
+  direct_rotor_speed_cmd_ = rotor_speed_;
+  command_ = AttitudeCommand{};
+  fill_delay_line(command_);
+  ground_.in_contact = true;
+}
+
+Vec3 MultirotorSim::model_disturbance_force_n() const {
+  const Mat3 r = Quat(body_.q(0), body_.q(1), body_.q(2), body_.q(3)).toRotationMatrix();
+  const double f_t = allocation().matrix().row(0).dot(rotor_speed_.cwiseAbs2());
+  const double kd = vehicle_.rotor_drag_coefficient;
+  const Vec3 wind_body = r.transpose() * wind_.velocity();
+  return r * (f_t * Vec3(kd * wind_body.x(), kd * wind_body.y(), 0.0)) + external_force_n_;
 }
 
 void MultirotorSim::set_command(const AttitudeCommand& command) {
-  command_ = command;
+  pending_command_ = command;
+  if (delay_steps_ == 0) command_ = command;
   direct_rotor_mode_ = false;
   armed_ = true;
 }
@@ -161,7 +202,53 @@ void MultirotorSim::axpy(const Body& s, double h, const Body& k, Body* out) {
   out->n = s.n + h * k.n;
 }
 
+void MultirotorSim::apply_ground_contact() {
+  const GroundSettings& g = settings_.ground;
+  // Contact ends only once the vehicle is clearly off (1 mm), so resting is not a chain of
+  // touchdowns from round-off.
+  constexpr double kReleaseHeightM = 1e-3;
+  if (body_.p.z() > g.height_m) {
+    if (body_.p.z() > g.height_m + kReleaseHeightM) ground_.in_contact = false;
+    return;
+  }
+  const Quat q(body_.q(0), body_.q(1), body_.q(2), body_.q(3));
+  if (!ground_.in_contact) {
+    const Vec3 body_z = q * Vec3::UnitZ();
+    ground_.in_contact = true;
+    ++ground_.touchdowns;
+    ground_.last_touchdown_speed_mps = std::max(0.0, -body_.v.z());
+    ground_.last_touchdown_tilt_rad = std::acos(std::clamp(body_z.z(), -1.0, 1.0));
+    ground_.last_touchdown_time_s = time_s_;
+    if (ground_.last_touchdown_speed_mps > g.max_touchdown_speed_mps ||
+        ground_.last_touchdown_tilt_rad > g.max_touchdown_tilt_rad) {
+      ground_.crashed = true;
+    }
+  }
+  // Fully inelastic normal contact: the downward velocity is the normal impulse per unit mass.
+  const double normal_impulse_mps = std::max(0.0, -body_.v.z());
+  body_.p.z() = g.height_m;
+  body_.v.z() = std::max(0.0, body_.v.z());
+  // Coulomb friction: the tangential impulse is at most friction x the normal impulse; it only
+  // ever slows the slide (never reverses it), so it removes energy.
+  const double slide = std::hypot(body_.v.x(), body_.v.y());
+  const double stop = g.friction * normal_impulse_mps;
+  const double scale = slide > stop ? (slide - stop) / slide : 0.0;
+  body_.v.x() *= scale;
+  body_.v.y() *= scale;
+  // The landing gear holds the airframe level on its heading.
+  const Quat level = quaternion_from_euler({0.0, 0.0, euler_from_quaternion(q).yaw_rad});
+  body_.q = Eigen::Vector4d(level.w(), level.x(), level.y(), level.z());
+  body_.w.setZero();
+}
+
 void MultirotorSim::step() {
+  if (delay_steps_ > 0) {
+    // The attitude loop acts on the command sent delay_steps_ steps ago.
+    const std::size_t n = delay_line_.size();
+    delay_head_ = (delay_head_ + 1) % n;
+    delay_line_[delay_head_] = pending_command_;
+    command_ = delay_line_[(delay_head_ + n - static_cast<std::size_t>(delay_steps_)) % n];
+  }
   if (!armed_) {
     rotor_speed_cmd_.setZero();
   } else if (direct_rotor_mode_) {
@@ -188,6 +275,7 @@ void MultirotorSim::step() {
   body_.q.normalize();  // keep R_IB on SO(3)
   body_.n = body_.n.cwiseMax(0.0);
   rotor_speed_ = body_.n;
+  if (settings_.ground.enabled) apply_ground_contact();
   ++step_count_;
   time_s_ = start_time_s_ + static_cast<double>(step_count_) * step_s_;
   wind_.advance(h);

@@ -48,9 +48,22 @@ OdometrySettings sensor_from_yaml(const detail::YamlMap& m) {
   return s;
 }
 
-SimSettings sim_from_yaml(const detail::YamlMap& m) {
-  SimSettings s;
+SimSettings sim_from_yaml(const detail::YamlMap& m, const SimSettings& base) {
+  SimSettings s = base;
   s.rate_hz = m.number_or("rate_hz", s.rate_hz, Range::closed(10.0, 100000.0));
+  s.command_delay_s = m.number_or("command_delay_s", s.command_delay_s, Range::closed(0.0, 0.5));
+  if (m.has("ground")) {
+    const detail::YamlMap g = m.map("ground");
+    GroundSettings& gs = s.ground;
+    gs.enabled = g.boolean_or("enabled", gs.enabled);
+    gs.height_m = g.number_or("height_m", gs.height_m, Range::closed(-1e4, 1e4));
+    gs.friction = g.number_or("friction", gs.friction, Range::closed(0.0, 10.0));
+    gs.max_touchdown_speed_mps =
+        g.number_or("max_touchdown_speed_mps", gs.max_touchdown_speed_mps, Range::positive());
+    gs.max_touchdown_tilt_rad = g.angle_deg_or("max_touchdown_tilt_deg", gs.max_touchdown_tilt_rad,
+                                               Range::open_closed(0.0, 90.0));
+    g.finish();
+  }
   m.finish();
   s.validate(m.source());
   return s;

@@ -19,6 +19,7 @@ WindSettings wind_from_yaml(const detail::YamlMap& map);
 /// body_rate_bias_radps [3].
 OdometrySettings sensor_from_yaml(const detail::YamlMap& map);
 /// `sim:` rate_hz.
-SimSettings sim_from_yaml(const detail::YamlMap& map);
+/// Keys not given keep their value in `base` (a scenario passes default_scenario_sim()).
+SimSettings sim_from_yaml(const detail::YamlMap& map, const SimSettings& base = SimSettings{});
 
 }  // namespace mavmpc

@@ -449,6 +449,8 @@ AttitudeLoopModel AttitudeIdentification::attitude_model() const {
   m.pitch_time_constant_s = pitch.time_constant_s;
   m.roll_gain = roll.gain;
   m.pitch_gain = pitch.gain;
+  // One delay key for the whole command path: the mean of the two axes' delays (0 unless fitted).
+  m.delay_s = 0.5 * (roll.delay_s + pitch.delay_s);
   return m;
 }
 
@@ -512,6 +514,13 @@ std::string attitude_model_yaml(const AttitudeIdentification& id) {
             id.pitch, true);
   s += line("roll_gain", id.roll.gain, id.roll.gain_ci95, id.roll, false);
   s += line("pitch_gain", id.pitch.gain, id.pitch.gain_ci95, id.pitch, false);
+  // The vehicle-file delay key: the mean of the axes' fitted delays (0 when no delay was fitted),
+  // used by the simulator and by the state predictor that compensates it.
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), "  delay_s: %.6g", id.attitude_model().delay_s);
+  std::string d = buf;
+  d.resize(std::max<std::size_t>(d.size() + 1, 32), ' ');
+  s += d + "# mean of the roll and pitch delays\n";
   return s;
 }
 

@@ -8,6 +8,7 @@
 #include "mavmpc/control/controller.hpp"
 #include "mavmpc/experiment/metrics.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/sim/plant.hpp"
 
 namespace mavmpc {
 
@@ -30,6 +31,7 @@ struct TickRecord {
   bool odometry_rejected =
       false;                      ///< it was rejected (observer: non-finite, out of order, outlier)
   bool odometry_outlier = false;  ///< it was rejected by the observer's outlier gate
+  bool landed = false;  ///< the land detector had fired: the rotors idle, no controller update
 };
 
 /// The figures of one run (the results.json keys of DESIGN.md).
@@ -53,6 +55,15 @@ struct RunSummary {
   int odometry_outliers = 0;        ///< of those, rejected by the observer's outlier gate
   bool crashed = false;
   std::string crash_reason;  ///< empty unless crashed
+  /// Ground contact (plants with a ground): touchdowns since the start, and the downward speed
+  /// [m/s] and tilt [rad] of the last one.
+  int touchdowns = 0;
+  double touchdown_speed_mps = 0.0;
+  double touchdown_tilt_rad = 0.0;
+  /// The land detector fired (a trajectory with `land:`) and the rotors were cut to idle at
+  /// landed_time_s [s]; the tracking figures cover the flight up to then.
+  bool landed = false;
+  double landed_time_s = 0.0;
   double duration_s = 0.0;   ///< simulated time actually flown [s]
   double reference_peak_speed_mps = 0.0;
   double reference_peak_acceleration_mps2 = 0.0;
@@ -66,12 +77,21 @@ struct RunResult {
   RunSummary summary;
 };
 
-/// Runs the scenario with the given controller from the trajectory's start point (at rest, in
-/// hover), with the scenario's faults injected. The controller gets the latest odometry message
-/// the observer accepted (every finite one without an observer) and its age
-/// (ControllerInput::state_age_s). Never throws once the scenario is valid; a vehicle that leaves
-/// the safety limits or produces a non-finite state ends the run with crashed = true.
+/// Runs the scenario with the given controller on the full simulator (MultirotorSim built from
+/// the scenario's vehicle, simulation settings, wind and seed): run_closed_loop(s, c, plant).
 RunResult run_closed_loop(const Scenario& scenario, Controller& controller);
+
+/// Runs the scenario on any plant. The run starts from the scenario's initial_state, or by
+/// default at rest in hover at the trajectory's start point (on the ground, rotors idle, when the
+/// trajectory starts with a take-off), with the scenario's faults injected. The controller gets
+/// the latest odometry message the observer accepted (every finite one without an observer)
+/// brought forward by the state predictor to the tick time plus the attitude delay (unless
+/// `predictor.enabled: false`), its age (ControllerInput::state_age_s), the reference from that
+/// time on, and the observer's F_ext through the engagement ramp. During a landing the land
+/// detector cuts the thrust to idle. Never throws once the scenario is valid; a vehicle that
+/// leaves the safety limits, crashes on touchdown or produces a non-finite state ends the run
+/// with crashed = true. The plant must have been built for the scenario's vehicle.
+RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plant& plant);
 
 /// Recomputes the summary from the ticks (used by run_closed_loop; exposed for tests).
 RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ticks);

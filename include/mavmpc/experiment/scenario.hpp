@@ -7,12 +7,15 @@
 #include <optional>
 #include <string>
 
+#include "mavmpc/control/land_detector.hpp"
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/control/nmpc.hpp"
 #include "mavmpc/control/pid_controller.hpp"
 #include "mavmpc/control/reference_governor.hpp"
 #include "mavmpc/control/stale_state_watchdog.hpp"
 #include "mavmpc/estimation/disturbance_observer.hpp"
+#include "mavmpc/estimation/force_engagement.hpp"
+#include "mavmpc/estimation/state_predictor.hpp"
 #include "mavmpc/experiment/faults.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
@@ -41,6 +44,18 @@ struct StepSpec {
   double to_m = 1.0;         ///< set point after the step [m]
 };
 
+/// Where a run starts (YAML `initial_state:`); every field is optional. Unset, the runner starts at
+/// rest in hover at the reference's start point (on the ground if the trajectory takes off).
+struct InitialState {
+  std::optional<Vec3> position_m;    ///< world [m] (`position_m`; default: the reference's start)
+  std::optional<Vec3> velocity_mps;  ///< world [m/s] (`velocity_mps`; default zero)
+  /// ZYX Euler angles (`attitude_deg: [roll, pitch, yaw]`; default level at the reference yaw).
+  std::optional<EulerAngles> attitude;
+  /// At rest on the ground below position_m, rotors idle (`on_ground`); then velocity and a
+  /// tilted attitude are errors.
+  bool on_ground = false;
+};
+
 /// Most control ticks (duration_s x control_rate_hz) a scenario may have: each is logged, so a run
 /// of 1e6 ticks (2.8 h at 100 Hz) already needs several hundred MB.
 constexpr double kMaxScenarioControlTicks = 1e6;
@@ -51,7 +66,7 @@ struct Scenario {
   std::string source;       ///< file it came from ("<string>" when parsed from text)
   VehicleParams vehicle;    ///< the airframe (plant and controllers)
   std::shared_ptr<const Trajectory> trajectory;
-  SimSettings sim;
+  SimSettings sim = default_scenario_sim();  ///< with the ground on (simulation.ground.enabled)
   WindSettings wind;
   OdometrySettings sensor;
   double duration_s = 10.0;        ///< simulated time [s]
@@ -63,6 +78,13 @@ struct Scenario {
   /// experiment, where the step is not known before it happens). YAML `reference_preview`.
   bool reference_preview = true;
   SafetyLimits safety;
+  std::optional<InitialState> initial_state;  ///< `initial_state:`; unset: see InitialState
+  /// Delay compensation for every controller (`predictor:`, estimation/state_predictor.hpp).
+  StatePredictorSettings predictor;
+  /// The ramp that blends the observer's F_ext in at engagement (`observer.engagement_ramp_s`).
+  ForceEngagementSettings engagement;
+  /// Touchdown detection during a landing (`landing_detector:`).
+  LandDetectorSettings land_detector;
   std::optional<StepSpec> step;  ///< set for step trajectories (step metrics are reported)
   PidSettings pid;
   LinearMpcSettings lmpc;

@@ -26,6 +26,12 @@ struct AttitudeLoopModel {
   double pitch_time_constant_s = 0.1721;  ///< tau_theta [s]
   double roll_gain = 0.91;                ///< k_phi [-]
   double pitch_gain = 0.96;               ///< k_theta [-]
+  /// Pure delay between sending a command and the attitude loop responding [s], in [0, 0.5]
+  /// (`attitude_model.delay_s`, optional, default 0; `mavmpc sysid --delay` fits it). Part of the
+  /// identified model, like tau and k: the state predictor (estimation/state_predictor.hpp)
+  /// compensates it for every controller. The simulator's own extra delay is
+  /// SimSettings::command_delay_s.
+  double delay_s = 0.0;
 };
 
 /// Command limits (the set U of eq. 7 plus the yaw-rate limit).

@@ -44,7 +44,7 @@ class AttitudeLoopPlant : public Plant {
   /// The model input held over the next step (phi_cmd, theta_cmd, T [m/s^2]).
   const Dynamics::Input& model_input() const { return u_; }
   const Dynamics& dynamics() const { return dynamics_; }
-  Vec3 wind_velocity() const { return wind_.velocity(); }
+  Vec3 wind_velocity() const override { return wind_.velocity(); }
 
  private:
   Dynamics dynamics_;

@@ -4,6 +4,7 @@
 /// attitude controller, integrated with fixed-step RK4.
 
 #include <cstdint>
+#include <vector>
 
 #include "mavmpc/core/types.hpp"
 #include "mavmpc/model/allocation.hpp"
@@ -29,6 +30,17 @@ namespace mavmpc {
 ///  - gravity -m g e_z, direct external force (world), gyroscopic -omega x J omega, eq. (3d);
 ///  - motors n_dot = (n_cmd - n) / tau_m with n_cmd clamped to [n_min, n_max].
 ///
+/// Command delay: with settings.command_delay_s > 0 every command reaches the attitude
+/// controller that much later (rounded to whole steps; a fixed delay line, no allocation).
+///
+/// Ground contact (settings.ground, docs/simulator.md): a plane at height_m under the centre of
+/// mass. After each step a vehicle at or below it is put back on it with its downward velocity
+/// removed (a fully inelastic contact: no bounce, no energy gain), its horizontal velocity reduced
+/// by Coulomb friction (impulse friction x the normal impulse), and held level (heading kept,
+/// body rates zero) by its landing gear; it leaves the ground when the thrust lifts it. Each
+/// airborne -> contact transition is a touchdown whose downward speed and tilt are recorded;
+/// beyond max_touchdown_speed_mps or max_touchdown_tilt_rad it is a crash (ground_contact()).
+///
 /// Deterministic: the same vehicle, settings and seed give bit-identical states. step() never
 /// allocates or throws.
 class MultirotorSim : public Plant {
@@ -52,6 +64,14 @@ class MultirotorSim : public Plant {
   /// seed, external force and rotor efficiencies kept.
   void reset(const VehicleState& initial) override;
   void set_external_force(const Vec3& force_n) override { external_force_n_ = force_n; }
+  /// At rest on the ground below initial.position_m (z = ground height), level with initial's
+  /// heading, rotors at idle (rotor_speed_min) and a zero-thrust command until the next
+  /// set_command(). Without a ground (settings.ground.enabled false) it is reset(initial).
+  void reset_on_ground(const VehicleState& initial) override;
+  GroundContactState ground_contact() const override { return ground_; }
+  /// The wind's share of the rotor drag (eq. 3b is linear in v_rel, so drag(v - w) - drag(v) =
+  /// R f_T K R^T w) plus the direct external force: what the controllers' model lacks [N].
+  Vec3 model_disturbance_force_n() const override;
 
   /// Bypasses the attitude controller: commands rotor speeds [rad/s] directly (size N_r; clamped
   /// to [n_min, n_max] by the motors) until the next set_command(). Arms the motors.
@@ -68,14 +88,14 @@ class MultirotorSim : public Plant {
   /// if detected (detected = true), the attitude controller's allocation re-solved over the
   /// remaining rotors (AttitudeController::set_rotor_lost). Returns false for an invalid index
   /// or a geometry the remaining rotors cannot control (the efficiency is still set to 0).
-  bool fail_rotor(int rotor_index, bool detected = true);
+  bool fail_rotor(int rotor_index, bool detected = true) override;
   /// Hover rotor speeds of this vehicle [rad/s].
   RotorVector hover_rotor_speeds() const;
 
   const RotorVector& rotor_speeds() const { return rotor_speed_; }
   const RotorVector& rotor_speed_commands() const { return rotor_speed_cmd_; }
   /// Wind velocity held over the last (or next) step, world frame [m/s].
-  Vec3 wind_velocity() const { return wind_.velocity(); }
+  Vec3 wind_velocity() const override { return wind_.velocity(); }
   /// True if the attitude controller's last tick saturated the rotors.
   bool attitude_controller_saturated() const { return saturated_; }
   /// Rotor-drag force on the body at the current state and wind, world frame [N]:
@@ -99,6 +119,8 @@ class MultirotorSim : public Plant {
   };
   void derivative(const Body& s, const Vec3& wind, Body* d) const;
   static void axpy(const Body& s, double h, const Body& k, Body* out);
+  void apply_ground_contact();
+  void fill_delay_line(const AttitudeCommand& command);
 
   VehicleParams vehicle_;
   SimSettings settings_;
@@ -113,7 +135,12 @@ class MultirotorSim : public Plant {
   RotorVector rotor_speed_;
   RotorVector rotor_speed_cmd_;         // applied to the motors over the step
   RotorVector direct_rotor_speed_cmd_;  // set_rotor_speed_command()
-  AttitudeCommand command_;
+  AttitudeCommand command_;          // what the attitude controller acts on (after the delay)
+  AttitudeCommand pending_command_;  // last set_command(), entering the delay line
+  int delay_steps_ = 0;
+  std::vector<AttitudeCommand> delay_line_;  // ring of delay_steps_ + 1, sized once
+  std::size_t delay_head_ = 0;
+  GroundContactState ground_;
   bool direct_rotor_mode_ = false;
   bool armed_ = true;
   bool saturated_ = false;

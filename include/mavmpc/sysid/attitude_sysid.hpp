@@ -85,7 +85,8 @@ struct AttitudeIdentification {
 
   /// True if either axis carries a warning (poor excitation or fit).
   bool has_warnings() const { return !roll.warnings.empty() || !pitch.warnings.empty(); }
-  /// The identified values as the vehicle files' attitude_model (eq. 5 without delay).
+  /// The identified values as the vehicle files' attitude_model (eq. 5); delay_s is the mean of
+  /// the two axes' delays (0 unless fit_delay).
   AttitudeLoopModel attitude_model() const;
 };
 

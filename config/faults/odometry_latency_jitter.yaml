@@ -1,5 +1,5 @@
 # Fault campaign (docs/faults.md): odometry latency and jitter.
-description: "Odometry 30 ms later than nominal (35 ms in all) with up to 20 ms of jitter per message (stamps may go backwards; the observer drops those) on a 2 m circle at 1.5 m/s. Expected: keeps flying with a somewhat larger tracking error; no controller models the delay."
+description: "Odometry 30 ms later than nominal (35 ms in all) with up to 20 ms of jitter per message (stamps may go backwards; the observer drops those) on a 2 m circle at 1.5 m/s. Expected: keeps flying with a somewhat larger tracking error; the state predictor brings each accepted message forward by its own stamp, so the latency costs little and the jitter (reordered stamps dropped by the observer) the rest."
 vehicle: ../vehicles/neo.yaml
 duration_s: 12
 seed: 1

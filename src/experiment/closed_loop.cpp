@@ -90,6 +90,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
   ForceEngagementRamp engagement(scenario.engagement);
   LandDetector land_detector(scenario.land_detector);
   bool landed = false;
+  int touchdowns_seen = 0;
 
   VehicleState odometry = plant.state();
   sensor.update(plant.state(), &odometry);
@@ -202,6 +203,14 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
 
     const VehicleState now = plant.state();
     const GroundContactState ground = plant.ground_contact();
+    // An unplanned touchdown (not while taking off or landing) at or below the safety floor is
+    // the old "hit the ground": with a ground the vehicle can no longer sink below it.
+    const bool new_touchdown = ground.touchdowns > touchdowns_seen;
+    touchdowns_seen = ground.touchdowns;
+    const bool hit_floor =
+        new_touchdown && scenario.safety.min_altitude_m &&
+        now.position_m.z() <= *scenario.safety.min_altitude_m &&
+        scenario.trajectory->phase(plant.time_s()) == TrajectoryPhase::kFlight;
     char reason[200] = {0};
     if (ground.crashed) {
       std::snprintf(reason, sizeof(reason),
@@ -214,8 +223,8 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
     } else if (tilt_rad(now) > scenario.safety.max_tilt_rad) {
       std::snprintf(reason, sizeof(reason), "flipped: tilt %.0f deg at t = %.2f s",
                     tilt_rad(now) * 180.0 / kPi, plant.time_s());
-    } else if (scenario.safety.min_altitude_m &&
-               now.position_m.z() < *scenario.safety.min_altitude_m) {
+    } else if (hit_floor || (scenario.safety.min_altitude_m &&
+                             now.position_m.z() < *scenario.safety.min_altitude_m)) {
       std::snprintf(reason, sizeof(reason), "hit the ground (z = %.2f m) at t = %.2f s",
                     now.position_m.z(), plant.time_s());
     } else if (!landed) {

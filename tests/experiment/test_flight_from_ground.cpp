@@ -121,17 +121,17 @@ TEST(InitialState, ContradictionsAreErrorsNamingTheKey) {
 }
 
 TEST(GroundInTheRunner, AFallOntoTheGroundIsACrashNamingTheTouchdown) {
-  // A reference 1 m below the ground: the LMPC drives the vehicle down at its limits.
-  const Scenario s = from_text(R"(duration_s: 6
-trajectory: {type: step, position_m: [0, 0, 3], amplitude_m: [0, 0, -4], step_time_s: 0.5}
-reference_preview: false
-controller: {reference_governor: {enabled: false}}
-safety: {max_position_error_m: 100}
+  // 0.3 m up and falling at 4 m/s: even full thrust (about 2 m/s^2 up on the NEO) cannot stop it.
+  const Scenario s = from_text(R"(duration_s: 2
+trajectory: {type: hover, position_m: [0, 0, 1]}
+initial_state: {position_m: [0, 0, 0.3], velocity_mps: [0, 0, -4]}
 )");
   const RunResult r = fly("lmpc", s);
   ASSERT_TRUE(r.summary.crashed);
   EXPECT_THAT(r.summary.crash_reason, ::testing::HasSubstr("crashed on touchdown"));
-  EXPECT_GT(r.summary.touchdown_speed_mps, 2.0);
+  EXPECT_GT(r.summary.touchdown_speed_mps, 3.0);
+  EXPECT_LT(r.summary.touchdown_speed_mps, 4.0);
+  EXPECT_EQ(r.summary.touchdowns, 1);
 }
 
 // The kick of issue 15: no disturbance, the NEO hovering, the LMPC engaging at t = 0. Without the

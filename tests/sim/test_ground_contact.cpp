@@ -4,6 +4,7 @@
 // the thrust exceeds its weight; a delayed plant is the undelayed one shifted by the delay.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "mavmpc/sim/multirotor_sim.hpp"

@@ -29,8 +29,9 @@ namespace mavmpc {
 struct SafetyLimits {
   double max_position_error_m = 10.0;  ///< distance from the reference [m]
   double max_tilt_rad = 1.4;           ///< angle of body z from world z [rad] (80 deg: flipped)
-  /// Optional ground: the vehicle crashes below this height [m] (`safety.min_altitude_m`); unset,
-  /// the simulated world has no ground.
+  /// Optional floor: the vehicle crashes below this height, or on a touchdown at or below it
+  /// outside a take-off or landing (the simulated ground stops it from sinking further) [m]
+  /// (`safety.min_altitude_m`). The ground itself is `simulation: ground:`.
   std::optional<double> min_altitude_m;
 
   void validate(const std::string& where) const;

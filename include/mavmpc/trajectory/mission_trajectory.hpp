@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "mavmpc/trajectory/trajectory.hpp"
 

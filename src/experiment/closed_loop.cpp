@@ -209,7 +209,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
     touchdowns_seen = ground.touchdowns;
     const bool hit_floor =
         new_touchdown && scenario.safety.min_altitude_m &&
-        now.position_m.z() <= *scenario.safety.min_altitude_m &&
+        ground.height_m <= *scenario.safety.min_altitude_m &&
         scenario.trajectory->phase(plant.time_s()) == TrajectoryPhase::kFlight;
     char reason[200] = {0};
     if (ground.crashed) {

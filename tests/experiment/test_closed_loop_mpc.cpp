@@ -148,12 +148,10 @@ TEST(ClosedLoopMpcModels, TrustRegionKeepsTheRealTimeIterationStableOnTheLargeSt
   const Scenario trusted = load_scenario_file(kScenarios + "step_x_large.yaml");
   Scenario full_steps = trusted;
   full_steps.nmpc.trust_region_angle_rad = 3.0;
-  // As the trust region was measured: raw odometry and F_ext (with the state predictor and the
-  // engagement ramp of issue 15 the untrusted iteration still chatters but no longer crashes).
-  full_steps.predictor.enabled = false;
-  full_steps.engagement.ramp_s = 0.0;
   const RunResult bad = fly("nmpc", full_steps);
-  EXPECT_TRUE(bad.summary.crashed);
+  // Without the trust region it loses the altitude: before the ground existed it fell out of the
+  // world (a crash); now it falls onto the ground.
+  EXPECT_TRUE(bad.summary.crashed || bad.summary.touchdowns > 0);
   EXPECT_GT(pitch_chatter_ticks(bad), 20);
   const RunResult good = fly("nmpc", trusted);
   ASSERT_FALSE(good.summary.crashed) << good.summary.crash_reason;

@@ -65,6 +65,7 @@ install(TARGETS mavmpc EXPORT mavmpcTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/mavmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavmpc/config)
+install(FILES scripts/plot_compare.py scripts/plot_sysid.py DESTINATION ${CMAKE_INSTALL_DATADIR}/mavmpc/scripts)
 install(EXPORT mavmpcTargets NAMESPACE mavmpc::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mavmpc)
 configure_package_config_file(cmake/mavmpcConfig.cmake.in

@@ -5,3 +5,5 @@ set_target_properties(mavmpc_cli PROPERTIES OUTPUT_NAME mavmpc RUNTIME_OUTPUT_DI
 target_link_libraries(mavmpc_cli PRIVATE mavmpc::mavmpc CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(mavmpc_cli PRIVATE ${MAVMPC_WARNINGS})
 install(TARGETS mavmpc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The source tree: the last place the program looks for its shipped configs (apps/mavmpc/data_files).
+target_compile_definitions(mavmpc_cli PRIVATE MAVMPC_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")

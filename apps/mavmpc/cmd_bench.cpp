@@ -3,6 +3,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "data_files.hpp"
 #include "mavmpc/experiment/controller_factory.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 #include "mavmpc/experiment/solve_time_bench.hpp"
@@ -17,7 +18,8 @@ struct BenchOptions {
 };
 
 void bench_command(const BenchOptions& o) {
-  const Scenario scenario = load_scenario_file(o.scenario);
+  const Scenario scenario = load_scenario_file(
+      o.scenario == BenchOptions().scenario ? find_shipped_file(o.scenario) : o.scenario);
   std::unique_ptr<Controller> controller = make_controller(o.controller, scenario);
   const std::vector<SolveTimeCase> cases = time_controller(*controller, scenario, o.repetitions);
   std::printf("%s update() wall time, N = %d, dt = %.3f s, %d calls per static case\n",
@@ -43,11 +45,9 @@ void add_bench_command(CLI::App& app) {
   CLI::App* bench = app.add_subcommand(
       "bench", "Solve-time statistics of a controller (static cases and a closed-loop run)");
   bench->add_option("--controller", opts->controller, "Controller: pid, lmpc or nmpc")->required();
-  bench
-      ->add_option("--scenario", opts->scenario,
-                   "Scenario for the closed-loop case and the "
-                   "vehicle/controller settings")
-      ->check(CLI::ExistingFile);
+  bench->add_option("--scenario", opts->scenario,
+                    "Scenario for the closed-loop case and the vehicle/controller settings "
+                    "(default: the shipped config/scenarios/step_x.yaml)");
   bench->add_option("--repetitions", opts->repetitions, "Calls per static case")
       ->check(CLI::Range(10, 10000000));
   bench->callback([opts]() { bench_command(*opts); });

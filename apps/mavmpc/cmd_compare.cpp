@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "data_files.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/core/output_files.hpp"
 #include "mavmpc/experiment/comparison.hpp"
 #include "mavmpc/experiment/controller_factory.hpp"
 #include "mavmpc/experiment/fault_campaign.hpp"
@@ -38,17 +40,38 @@ struct CompareOptions {
 const std::vector<std::string> kExperiments = {"hover_no_wind", "hover_wind", "step_x",
                                                "step_x_large", "aggressive_wind"};
 
+// Every output is written whole under a temporary name and renamed into place.
 void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream f(path);
-  if (!f) throw ConfigError(path.string() + ": cannot write file");
-  f << text;
+  write_file_atomically(path, text);
+}
+
+void write_run(const fs::path& dir, const RunResult& r) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw ConfigError(dir.string() + ": cannot create output directory: " + ec.message());
+  AtomicFile log(dir / "log.csv");
+  write_log_csv(log.stream(), r);
+  log.commit();
+  write_text(dir / "results.json", results_json(r) + "\n");
+}
+
+// What compare writes into --out; an earlier run's copies are removed before a new run starts,
+// so the directory never holds a new results.json beside a stale report.md.
+const std::vector<std::string> kCompareOutputs = {"report.md", "results.json",    "runs",
+                                                  "plots",     "plots_meta.json", "plots.log"};
+const std::vector<std::string> kFaultOutputs = {"faults.md", "faults.json", "runs"};
+
+// A default path (not given on the command line) is looked up where the shipped files are.
+std::string shipped_or_given(const std::string& value, const std::string& default_value) {
+  return value == default_value ? find_shipped_file(value) : value;
 }
 
 // Runs the plot script; returns the note for the report.
 std::string make_plots(const CompareOptions& o, const fs::path& out,
                        const std::vector<Scenario>& scenarios) {
   if (o.no_plots) return "Plots were not requested (--no-plots).";
-  if (!fs::exists(o.plot_script)) {
+  std::error_code exists_ec;
+  if (!fs::exists(o.plot_script, exists_ec)) {
     return "Plots were skipped: the plot script " + o.plot_script + " was not found.";
   }
   if (!fs::exists("/usr/bin/python3")) {
@@ -83,6 +106,8 @@ std::string make_plots(const CompareOptions& o, const fs::path& out,
 
 // `compare --faults`: every fault scenario for every controller, judged and tabulated.
 void fault_campaign_command(const CompareOptions& o) {
+  const OutputDirectoryLock lock(o.out, "mavmpc compare --faults");
+  remove_outputs(lock.dir(), kFaultOutputs);
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(o.faults_dir)) {
     if (e.path().extension() == ".yaml") files.push_back(e.path());
@@ -117,15 +142,10 @@ void fault_campaign_command(const CompareOptions& o) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunResult& r = runs[i];
     assessments.push_back(assess_fault_run(scenarios[jobs[i].scenario_index], r));
-    const fs::path dir = out / "runs" / r.scenario / r.controller;
-    fs::create_directories(dir, ec);
-    std::ofstream log(dir / "log.csv");
-    if (!log) throw ConfigError((dir / "log.csv").string() + ": cannot write file");
-    write_log_csv(log, r);
-    write_text(dir / "results.json", results_json(r) + "\n");
+    write_run(out / "runs" / r.scenario / r.controller, r);
   }
-  write_text(out / "faults.md", fault_campaign_markdown(scenarios, assessments));
   write_text(out / "faults.json", fault_campaign_json(assessments) + "\n");
+  write_text(out / "faults.md", fault_campaign_markdown(scenarios, assessments));  // last
 
   int unexpected = 0;
   for (const FaultRunAssessment& a : assessments) {
@@ -146,11 +166,23 @@ void fault_campaign_command(const CompareOptions& o) {
   }
 }
 
-void compare_command(const CompareOptions& o) {
+void compare_command(const CompareOptions& given) {
+  CompareOptions o = given;
+  o.config_dir = shipped_or_given(o.config_dir, CompareOptions().config_dir);
+  o.faults_dir = shipped_or_given(o.faults_dir, CompareOptions().faults_dir);
+  if (o.plot_script == CompareOptions().plot_script) {
+    try {
+      o.plot_script = find_shipped_file(o.plot_script);
+    } catch (const ConfigError&) {
+      // make_plots says in the report that the script was not found.
+    }
+  }
   if (o.faults) {
     fault_campaign_command(o);
     return;
   }
+  const OutputDirectoryLock lock(o.out, "mavmpc compare");
+  remove_outputs(lock.dir(), kCompareOutputs);
   std::vector<Scenario> scenarios;
   for (const std::string& name : kExperiments) {
     scenarios.push_back(load_scenario_file((fs::path(o.config_dir) / (name + ".yaml")).string()));
@@ -182,13 +214,7 @@ void compare_command(const CompareOptions& o) {
   std::fprintf(stderr, "\n");
 
   for (const RunResult& r : runs) {
-    const fs::path dir =
-        out / "runs" / r.scenario / r.controller / ("seed" + std::to_string(r.seed));
-    fs::create_directories(dir, ec);
-    std::ofstream log(dir / "log.csv");
-    if (!log) throw ConfigError((dir / "log.csv").string() + ": cannot write file");
-    write_log_csv(log, r);
-    write_text(dir / "results.json", results_json(r) + "\n");
+    write_run(out / "runs" / r.scenario / r.controller / ("seed" + std::to_string(r.seed)), r);
   }
   const std::vector<ComparisonAggregate> aggregates = aggregate_runs(runs);
   write_text(out / "results.json", comparison_json(runs, aggregates) + "\n");
@@ -202,6 +228,7 @@ void compare_command(const CompareOptions& o) {
     }
   }
   const std::string plots = make_plots(o, out, scenarios);
+  // Last: a report.md is there only when everything it describes is.
   write_text(out / "report.md", comparison_report(aggregates, seeds, plots, timing_runs));
 
   int crashed = 0;

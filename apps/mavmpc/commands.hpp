@@ -12,7 +12,8 @@ void add_bench_command(CLI::App& app);
 /// `mavmpc compare --out DIR`: the paper's experiment suite, report and plots.
 void add_compare_command(CLI::App& app);
 
-/// Exit code set by the command that ran (0 success, 1 a run crashed, 2 bad input).
+/// Exit code set by the command that ran (0 success, 1 a run crashed or failed, 2 bad input,
+/// 3 a run could not follow its reference, 128 + signal a run stopped by a signal).
 int exit_code();
 void set_exit_code(int code);
 

@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "mavmpc/core/config_error.hpp"
@@ -16,6 +18,23 @@ int main(int argc, char** argv) {
   mavmpc::cli::add_sysid_command(app);
   mavmpc::cli::add_bench_command(app);
   mavmpc::cli::add_compare_command(app);
+  // An unknown word where the command goes: say which commands exist (CLI11 would only say "A
+  // subcommand is required").
+  const std::vector<const CLI::App*> commands =
+      static_cast<const CLI::App&>(app).get_subcommands([](const CLI::App*) { return true; });
+  bool known = false;
+  std::string names;
+  for (const CLI::App* sub : commands) {
+    known = known || (argc >= 2 && sub->check_name(argv[1]));
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  if (argc >= 2 && argv[1][0] != '-' && !known) {
+    std::fprintf(stderr,
+                 "mavmpc: error: unknown command '%s'; the commands are: %s (see mavmpc "
+                 "--help)\n",
+                 argv[1], names.c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

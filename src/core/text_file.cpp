@@ -1,5 +1,7 @@
 #include "core/text_file.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,7 +14,10 @@ std::string read_text_file(const std::string& path, const std::string& what) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) throw ConfigError(path + ": cannot open " + what);
+  // The reason matters: "no such file" and "too many levels of symbolic links" need different
+  // fixes.
+  if (ec) throw ConfigError(path + ": cannot open " + what + ": " + ec.message());
+  if (!fs::exists(st)) throw ConfigError(path + ": cannot open " + what + ": no such file");
   if (!fs::is_regular_file(st)) {
     throw ConfigError(path + ": cannot open " + what + ": not a regular file");
   }
@@ -24,7 +29,7 @@ std::string read_text_file(const std::string& path, const std::string& what) {
                       " MiB an input file may have");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open " + what);
+  if (!in) throw ConfigError(path + ": cannot open " + what + ": " + std::strerror(errno));
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

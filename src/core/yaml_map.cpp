@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/text_file.hpp"
 
@@ -58,11 +59,24 @@ YamlMap::YamlMap(const YAML::Node& node, std::string source, std::string path)
     : node_(node),
       source_(std::move(source)),
       path_(std::move(path)),
-      used_(std::make_shared<std::set<std::string>>()) {
+      used_(std::make_shared<std::set<std::string>>()),
+      known_(std::make_shared<std::set<std::string>>()) {
   if (!node_.IsMap()) {
     throw ConfigError(source_ + line_of(node_) + ": " +
                       (path_.empty() ? std::string("document") : "'" + path_ + "'") +
                       " must be a mapping of keys to values, found " + kind_of(node_));
+  }
+  // yaml-cpp keeps the first of two equal keys and drops the second without a word.
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node_) {
+    const std::string k = key_text(kv.first, source_);
+    const int line = kv.first.Mark().line + 1;
+    const auto [it, inserted] = first_line.emplace(k, line);
+    if (!inserted) {
+      throw ConfigError(source_ + ":" + std::to_string(line) + ": duplicate key '" + full_key(k) +
+                        "': already given on line " + std::to_string(it->second) +
+                        "; give each key once");
+    }
   }
 }
 
@@ -95,6 +109,7 @@ void YamlMap::fail(const std::string& key, const std::string& message) const {
 }
 
 bool YamlMap::has(const std::string& key) const {
+  known_->insert(key);
   const YAML::Node n = node_[key];
   return n.IsDefined() && !n.IsNull();
 }
@@ -270,8 +285,10 @@ void YamlMap::finish() const {
   for (const auto& kv : node_) {
     const std::string k = key_text(kv.first, source_);
     if (used_->count(k) == 0) {
+      std::set<std::string> accepted = *known_;
+      accepted.insert(used_->begin(), used_->end());
       std::string allowed;
-      for (const auto& u : *used_) allowed += (allowed.empty() ? "" : ", ") + u;
+      for (const auto& u : accepted) allowed += (allowed.empty() ? "" : ", ") + u;
       throw ConfigError(source_ + line_of(kv.first) + ": unknown key '" + full_key(k) +
                         "'; allowed here: " + allowed);
     }

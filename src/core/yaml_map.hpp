@@ -19,6 +19,7 @@ namespace mavmpc::detail {
 class YamlMap {
  public:
   /// node must be a mapping; source names the file (or "<string>"); path is the key prefix.
+  /// A key given twice is an error naming both lines (YAML would keep the first silently).
   YamlMap(const YAML::Node& node, std::string source, std::string path = "");
 
   /// Parses text (throws ConfigError naming source and line on a YAML syntax error).
@@ -26,6 +27,8 @@ class YamlMap {
   /// Reads and parses a file (throws ConfigError if it cannot be read).
   static YamlMap load_file(const std::string& path);
 
+  /// Whether the key is present; also records it as a key this mapping accepts (listed by
+  /// finish() when it meets an unknown key).
   bool has(const std::string& key) const;
   std::vector<std::string> keys() const;
 
@@ -70,7 +73,8 @@ class YamlMap {
   YAML::Node node_;
   std::string source_;
   std::string path_;
-  std::shared_ptr<std::set<std::string>> used_;
+  std::shared_ptr<std::set<std::string>> used_;   // keys read
+  std::shared_ptr<std::set<std::string>> known_;  // keys asked about: read or tested with has()
 };
 
 }  // namespace mavmpc::detail

@@ -3,7 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
+#include "core/text_format.hpp"
+#include "mavmpc/core/config_error.hpp"
 #include "mavmpc/estimation/disturbance_observer.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
@@ -32,6 +35,19 @@ Vec3 true_disturbance_n(const MultirotorSim& plant, const Vec3& direct_force_n) 
   return r * (f_t * Vec3(kd * wind_body.x(), kd * wind_body.y(), 0.0)) + direct_force_n;
 }
 
+// The value that crossed a bound, with as many significant digits as it takes to tell it from
+// the bound (a 0.4 mm dip below 0 prints as -0.0004, not -0.00).
+std::string crossing_text(double value, double bound) {
+  for (int digits = 3; digits < 17; ++digits) {
+    const std::string v = detail::format_text("%.*g", digits, value);
+    if (std::strtod(v.c_str(), nullptr) != bound) {
+      const std::string b = detail::format_text("%.*g", digits, bound);
+      if (v != b) return v;
+    }
+  }
+  return detail::format_text("%.17g", value);
+}
+
 bool command_within_limits(const AttitudeCommand& c, const CommandLimits& l) {
   const double eps = 1e-9;
   return is_finite(c) && std::abs(c.roll_rad) <= l.roll_max_rad + eps &&
@@ -42,7 +58,8 @@ bool command_within_limits(const AttitudeCommand& c, const CommandLimits& l) {
 
 }  // namespace
 
-RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
+RunResult run_closed_loop(const Scenario& scenario, Controller& controller,
+                          const std::atomic<bool>* stop_request) {
   RunResult result;
   result.controller = controller.name();
   result.scenario = scenario.name;
@@ -81,7 +98,17 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
   const long ticks = static_cast<long>(std::floor(scenario.duration_s * scenario.control_rate_hz));
   result.ticks.reserve(static_cast<std::size_t>(ticks));
 
+  // The lowest height the reference has asked for so far: sinking further than
+  // safety.max_altitude_loss_m below it is a failure (a vehicle that cannot hold its height).
+  double lowest_reference_z = start.position_m.z();
+
   for (long k = 0; k < ticks; ++k) {
+    if (stop_request != nullptr && stop_request->load()) {
+      result.summary.complete = false;
+      result.summary.stop_reason =
+          detail::format_text("stopped by request at t = %.2f s", plant.time_s());
+      break;
+    }
     TickRecord rec;
     rec.time_s = plant.time_s();
     if (rotor_failure && !rotor_failed && rec.time_s >= rotor_failure->time_s - 1e-9) {
@@ -103,6 +130,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
       for (ReferencePoint& p : horizon.points) p = now;
     }
     rec.reference = horizon.now();
+    lowest_reference_z = std::min(lowest_reference_z, rec.reference.position_m.z());
     rec.external_force_true_n = true_disturbance_n(plant, scenario.external_force_n);
     if (fresh) {
       bool ok = is_finite(odometry);
@@ -140,8 +168,8 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
 
     if (!command_within_limits(out.command, scenario.vehicle.limits)) {
       result.summary.crashed = true;
-      result.summary.crash_reason = "controller sent a non-finite or out-of-limit command at t = " +
-                                    std::to_string(rec.time_s) + " s";
+      result.summary.crash_reason = detail::format_text(
+          "controller sent a non-finite or out-of-limit command at t = %.2f s", rec.time_s);
       break;
     }
     plant.set_command(out.command);
@@ -158,38 +186,51 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller) {
     }
 
     const VehicleState now = plant.state();
-    char reason[200] = {0};
+    // %.3g-style digits where a bound is crossed by a hair: "z = -0.00 m" says nothing.
+    std::string reason;
     if (!is_finite(now)) {
-      std::snprintf(reason, sizeof(reason), "non-finite vehicle state at t = %.2f s",
-                    plant.time_s());
+      reason = detail::format_text("non-finite vehicle state at t = %.2f s", plant.time_s());
     } else if (tilt_rad(now) > scenario.safety.max_tilt_rad) {
-      std::snprintf(reason, sizeof(reason), "flipped: tilt %.0f deg at t = %.2f s",
-                    tilt_rad(now) * 180.0 / kPi, plant.time_s());
+      reason = detail::format_text("flipped: tilt %.1f deg (limit %.1f deg) at t = %.2f s",
+                                   tilt_rad(now) * 180.0 / kPi,
+                                   scenario.safety.max_tilt_rad * 180.0 / kPi, plant.time_s());
     } else if (scenario.safety.min_altitude_m &&
                now.position_m.z() < *scenario.safety.min_altitude_m) {
-      std::snprintf(reason, sizeof(reason), "hit the ground (z = %.2f m) at t = %.2f s",
-                    now.position_m.z(), plant.time_s());
+      reason =
+          "hit the ground (z = " +
+          crossing_text(now.position_m.z(), *scenario.safety.min_altitude_m) +
+          " m, below safety.min_altitude_m = " + format_number(*scenario.safety.min_altitude_m) +
+          " m) at t = " + detail::format_text("%.2f", plant.time_s()) + " s";
+    } else if (lowest_reference_z - now.position_m.z() > scenario.safety.max_altitude_loss_m) {
+      reason = detail::format_text(
+          "lost altitude: z = %.3f m is %.3f m below the lowest reference height %.3f m (limit "
+          "safety.max_altitude_loss_m = %s m) at t = %.2f s: the vehicle cannot hold its height",
+          now.position_m.z(), lowest_reference_z - now.position_m.z(), lowest_reference_z,
+          format_number(scenario.safety.max_altitude_loss_m).c_str(), plant.time_s());
     } else {
       const double err =
           (now.position_m - scenario.trajectory->sample(plant.time_s()).position_m).norm();
       if (err > scenario.safety.max_position_error_m) {
-        std::snprintf(reason, sizeof(reason),
-                      "left the safety box: %.2f m from the reference at t = %.2f s", err,
-                      plant.time_s());
+        reason =
+            "left the safety box: " + crossing_text(err, scenario.safety.max_position_error_m) +
+            " m from the reference (limit safety.max_position_error_m = " +
+            format_number(scenario.safety.max_position_error_m) +
+            " m) at t = " + detail::format_text("%.2f", plant.time_s()) + " s";
       }
     }
-    if (reason[0] != '\0') {
+    if (!reason.empty()) {
       result.summary.crashed = true;
       result.summary.crash_reason = reason;
       break;
     }
   }
 
-  const bool crashed = result.summary.crashed;
-  const std::string reason = result.summary.crash_reason;
+  const RunSummary flown = result.summary;
   result.summary = summarize(scenario, result.ticks);
-  result.summary.crashed = crashed;
-  result.summary.crash_reason = reason;
+  result.summary.crashed = flown.crashed;
+  result.summary.crash_reason = flown.crash_reason;
+  result.summary.complete = flown.complete;
+  result.summary.stop_reason = flown.stop_reason;
   return result;
 }
 

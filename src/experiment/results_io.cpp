@@ -5,18 +5,18 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/text_format.hpp"
+
 namespace mavmpc {
 namespace {
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
-void put_state(std::ostream& out, const VehicleState& s) {
+void put_state(std::string* row, const VehicleState& s) {
   const EulerAngles e = euler_from_quaternion(s.attitude);
-  char buf[512];
-  std::snprintf(buf, sizeof(buf), ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", s.position_m.x(),
-                s.position_m.y(), s.position_m.z(), s.velocity_mps.x(), s.velocity_mps.y(),
-                s.velocity_mps.z(), e.roll_rad, e.pitch_rad, e.yaw_rad);
-  out << buf;
+  detail::append_format(row, ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", s.position_m.x(),
+                        s.position_m.y(), s.position_m.z(), s.velocity_mps.x(), s.velocity_mps.y(),
+                        s.velocity_mps.z(), e.roll_rad, e.pitch_rad, e.yaw_rad);
 }
 
 }  // namespace
@@ -32,29 +32,29 @@ void write_log_csv(std::ostream& out, const RunResult& run) {
          ",fext_est_x_n,fext_est_y_n,fext_est_z_n,fext_true_x_n,fext_true_y_n,fext_true_z_n"
          ",wind_x_mps,wind_y_mps,wind_z_mps"
          ",status,iterations,solve_time_us,saturated,odometry_fresh\n";
-  char buf[512];
+  // Rows are formatted into a string that grows to fit: a value that prints long (1e299 with
+  // %.6f) must never cut a row short of the header's columns.
+  std::string row;
   for (const TickRecord& t : run.ticks) {
-    std::snprintf(buf, sizeof(buf), "%.4f", t.time_s);
-    out << buf;
-    put_state(out, t.truth);
-    put_state(out, t.estimate);
+    row.clear();
+    detail::append_format(&row, "%.4f", t.time_s);
+    put_state(&row, t.truth);
+    put_state(&row, t.estimate);
     const ReferencePoint& r = t.reference;
-    std::snprintf(buf, sizeof(buf), ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f",
-                  r.position_m.x(), r.position_m.y(), r.position_m.z(), r.velocity_mps.x(),
-                  r.velocity_mps.y(), r.velocity_mps.z(), r.acceleration_mps2.x(),
-                  r.acceleration_mps2.y(), r.acceleration_mps2.z(), r.yaw_rad);
-    out << buf;
+    detail::append_format(&row, ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f",
+                          r.position_m.x(), r.position_m.y(), r.position_m.z(), r.velocity_mps.x(),
+                          r.velocity_mps.y(), r.velocity_mps.z(), r.acceleration_mps2.x(),
+                          r.acceleration_mps2.y(), r.acceleration_mps2.z(), r.yaw_rad);
     const AttitudeCommand& c = t.command;
-    std::snprintf(buf, sizeof(buf),
-                  ",%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f", c.roll_rad,
-                  c.pitch_rad, c.yaw_rate_radps, c.thrust_n, t.external_force_est_n.x(),
-                  t.external_force_est_n.y(), t.external_force_est_n.z(),
-                  t.external_force_true_n.x(), t.external_force_true_n.y(),
-                  t.external_force_true_n.z(), t.wind_mps.x(), t.wind_mps.y(), t.wind_mps.z());
-    out << buf;
-    std::snprintf(buf, sizeof(buf), ",%s,%d,%.3f,%d,%d\n", to_string(t.status), t.info.iterations,
-                  t.info.solve_time_us, t.saturated ? 1 : 0, t.odometry_fresh ? 1 : 0);
-    out << buf;
+    detail::append_format(&row, ",%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f",
+                          c.roll_rad, c.pitch_rad, c.yaw_rate_radps, c.thrust_n,
+                          t.external_force_est_n.x(), t.external_force_est_n.y(),
+                          t.external_force_est_n.z(), t.external_force_true_n.x(),
+                          t.external_force_true_n.y(), t.external_force_true_n.z(), t.wind_mps.x(),
+                          t.wind_mps.y(), t.wind_mps.z());
+    detail::append_format(&row, ",%s,%d,%.3f,%d,%d\n", to_string(t.status), t.info.iterations,
+                          t.info.solve_time_us, t.saturated ? 1 : 0, t.odometry_fresh ? 1 : 0);
+    out << row;
   }
 }
 
@@ -94,39 +94,53 @@ std::string results_json(const RunResult& run, int indent) {
   j["odometry_outliers"] = s.odometry_outliers;
   j["crashed"] = s.crashed;
   j["crash_reason"] = s.crash_reason;
+  j["complete"] = s.complete;
+  j["stop_reason"] = s.stop_reason;
   j["duration_s"] = num(s.duration_s);
   j["reference"] = {{"peak_speed_mps", num(s.reference_peak_speed_mps)},
                     {"peak_acceleration_mps2", num(s.reference_peak_acceleration_mps2)}};
   return j.dump(indent);
 }
 
+std::string run_events_text(const RunSummary& s) {
+  if (s.reference_limited_ticks == 0 && s.invalid_inputs == 0 && s.deadline_misses == 0 &&
+      s.solver_failures == 0) {
+    return "";
+  }
+  return detail::format_text(
+      "reference limited on %d ticks, %d invalid inputs, %d deadline misses, %d solver failures",
+      s.reference_limited_ticks, s.invalid_inputs, s.deadline_misses, s.solver_failures);
+}
+
+bool could_not_follow(const RunSummary& s) {
+  return s.reference_limited_ticks > 0 || s.solver_failures > 0;
+}
+
 std::string summary_table(const std::vector<const RunResult*>& runs) {
-  std::ostringstream o;
-  char buf[512];
-  std::snprintf(buf, sizeof(buf), "%-22s %-6s %8s %8s %8s %8s %8s %9s %9s %6s %7s\n", "scenario",
-                "ctrl", "rmse_x", "rmse_y", "rmse_z", "rmse", "max_err", "solve_p50", "solve_p99",
-                "sat%", "crashed");
-  o << buf;
-  std::snprintf(buf, sizeof(buf), "%-22s %-6s %8s %8s %8s %8s %8s %9s %9s %6s %7s\n", "", "",
-                "[cm]", "[cm]", "[cm]", "[cm]", "[cm]", "[us]", "[us]", "", "");
-  o << buf;
+  std::string o;
+  detail::append_format(&o, "%-22s %-6s %8s %8s %8s %8s %8s %9s %9s %6s %7s\n", "scenario", "ctrl",
+                        "rmse_x", "rmse_y", "rmse_z", "rmse", "max_err", "solve_p50", "solve_p99",
+                        "sat%", "crashed");
+  detail::append_format(&o, "%-22s %-6s %8s %8s %8s %8s %8s %9s %9s %6s %7s\n", "", "", "[cm]",
+                        "[cm]", "[cm]", "[cm]", "[cm]", "[us]", "[us]", "", "");
   for (const RunResult* r : runs) {
     const RunSummary& s = r->summary;
-    std::snprintf(buf, sizeof(buf),
-                  "%-22s %-6s %8.2f %8.2f %8.2f %8.2f %8.2f %9.1f %9.1f %6.1f %7s\n",
-                  r->scenario.c_str(), r->controller.c_str(), 100 * s.rmse.x, 100 * s.rmse.y,
-                  100 * s.rmse.z, 100 * s.rmse.xyz, 100 * s.max_error_m, s.solve_time_us.p50,
-                  s.solve_time_us.p99, 100 * s.saturation_fraction, s.crashed ? "YES" : "no");
-    o << buf;
+    detail::append_format(&o, "%-22s %-6s %8.2f %8.2f %8.2f %8.2f %8.2f %9.1f %9.1f %6.1f %7s\n",
+                          r->scenario.c_str(), r->controller.c_str(), 100 * s.rmse.x,
+                          100 * s.rmse.y, 100 * s.rmse.z, 100 * s.rmse.xyz, 100 * s.max_error_m,
+                          s.solve_time_us.p50, s.solve_time_us.p99, 100 * s.saturation_fraction,
+                          s.crashed ? "YES" : "no");
     if (s.step) {
-      std::snprintf(buf, sizeof(buf),
-                    "%-22s %-6s step: rise %.2f s, overshoot %.2f %%, settling %.2f s\n", "", "",
-                    s.step->rise_time_s, s.step->overshoot_pct, s.step->settling_time_s);
-      o << buf;
+      detail::append_format(
+          &o, "%-22s %-6s step: rise %.2f s, overshoot %.2f %%, settling %.2f s\n", "", "",
+          s.step->rise_time_s, s.step->overshoot_pct, s.step->settling_time_s);
     }
-    if (s.crashed) o << "    crash: " << s.crash_reason << "\n";
+    const std::string events = run_events_text(s);
+    if (!events.empty()) o += "    events: " + events + "\n";
+    if (s.crashed) o += "    crash: " + s.crash_reason + "\n";
+    if (!s.complete) o += "    incomplete: " + s.stop_reason + "\n";
   }
-  return o.str();
+  return o;
 }
 
 }  // namespace mavmpc

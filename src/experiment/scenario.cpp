@@ -17,7 +17,33 @@ void SafetyLimits::validate(const std::string& where) const {
   require_in_range(where, "safety.max_position_error_m", max_position_error_m, Range::positive());
   require_in_range(where, "safety.max_tilt_deg", max_tilt_rad * 180.0 / kPi,
                    Range::open_closed(0.0, 180.0));
+  require_in_range(where, "safety.max_altitude_loss_m", max_altitude_loss_m,
+                   Range::open_closed(0.0, 1e4));
 }
+
+namespace {
+
+// faults.model.mass_scale gives the controllers a heavier or lighter model of the vehicle; its
+// hover thrust must still lie strictly inside the thrust range, or every controller refuses the
+// model. Say so here, naming the scenario and the fault key, not later in a controller's words.
+void validate_model_mass(const Scenario& s) {
+  const double scale = s.faults.model_mass_scale;
+  if (scale == 1.0) return;
+  const double plant_hover_n = s.vehicle.hover_thrust_n();
+  const CommandLimits& l = s.vehicle.limits;
+  const double model_hover_n = scale * plant_hover_n;
+  if (model_hover_n > l.thrust_min_n && model_hover_n < l.thrust_max_n) return;
+  const double lo = std::max(0.5, l.thrust_min_n / plant_hover_n);
+  const double hi = std::min(2.0, l.thrust_max_n / plant_hover_n);
+  throw ConfigError(s.source + ": 'faults.model.mass_scale' = " + format_number(scale) +
+                    ": the controllers' model of vehicle '" + s.vehicle.name + "' would weigh " +
+                    format_number(scale * s.vehicle.mass_kg) + " kg and hover at " +
+                    format_number(model_hover_n) + " N, outside its thrust range (" +
+                    format_number(l.thrust_min_n) + ", " + format_number(l.thrust_max_n) +
+                    ") N: must be in (" + format_number(lo) + ", " + format_number(hi) + ")");
+}
+
+}  // namespace
 
 void Scenario::validate() const {
   vehicle.validate(source);
@@ -33,8 +59,15 @@ void Scenario::validate() const {
   watchdog.validate(source + ": controller");
   reference_governor.validate(source + ": controller.reference_governor");
   faults.validate(source, static_cast<int>(vehicle.rotors.size()));
-  require_in_range(source, "duration_s", duration_s, Range::positive());
+  validate_model_mass(*this);
+  require_in_range(source, "duration_s", duration_s, scenario_duration_range());
   require_in_range(source, "control_rate_hz", control_rate_hz, Range::closed(1.0, sim.rate_hz));
+  if (duration_s * control_rate_hz < 1.0) {
+    throw ConfigError(source + ": 'duration_s' = " + format_number(duration_s) +
+                      ": must be at least one control tick (" +
+                      format_number(1.0 / control_rate_hz) + " s at " +
+                      format_number(control_rate_hz) + " Hz)");
+  }
   const double ratio = sim.rate_hz / control_rate_hz;
   if (std::abs(ratio - std::round(ratio)) > 1e-9) {
     throw ConfigError(source + ": 'control_rate_hz' = " + format_number(control_rate_hz) +
@@ -316,8 +349,9 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
                       step->start_m()(axis) + step->amplitude_m()(axis)};
   }
 
-  s.duration_s = m.number("duration_s", Range::positive());
-  s.seed = static_cast<std::uint64_t>(m.integer_or("seed", 1, 0, 2147483647));
+  s.duration_s = m.number("duration_s", scenario_duration_range());
+  s.seed =
+      static_cast<std::uint64_t>(m.integer_or("seed", 1, 0, static_cast<int>(kMaxScenarioSeed)));
   s.control_rate_hz = m.number_or("control_rate_hz", s.control_rate_hz, Range::positive());
   s.reference_preview = m.boolean_or("reference_preview", true);
   if (m.has("simulation")) s.sim = sim_from_yaml(m.map("simulation"));
@@ -334,6 +368,8 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
         sm.number_or("max_position_error_m", s.safety.max_position_error_m, Range::positive());
     s.safety.max_tilt_rad =
         sm.angle_deg_or("max_tilt_deg", s.safety.max_tilt_rad, Range::open_closed(0.0, 180.0));
+    s.safety.max_altitude_loss_m = sm.number_or("max_altitude_loss_m", s.safety.max_altitude_loss_m,
+                                                Range::open_closed(0.0, 1e4));
     if (sm.has("min_altitude_m")) {
       s.safety.min_altitude_m = sm.number("min_altitude_m", Range::closed(-1e4, 1e4));
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/model/allocation.hpp"
 #include "model/vehicle_yaml.hpp"
 
 namespace mavmpc {
@@ -118,6 +119,14 @@ void VehicleParams::validate(const std::string& where) const {
     throw ConfigError(where + ": hover thrust " + format_number(hover) +
                       " N is below the idle thrust of the rotors (" + format_number(rotor_min) +
                       " N); lower rotor_speed_min_radps");
+  }
+
+  // The allocation (eq. 2) must be invertible; say which file holds the geometry that is not.
+  try {
+    const Allocation allocation(*this);
+  } catch (const ConfigError& e) {
+    throw ConfigError(where + ": " + e.what() +
+                      "; check layout, arm_length_m, thrust_constant and moment_constant_m");
   }
 
   const AttitudeControllerGains& g = attitude_controller;

@@ -2,6 +2,7 @@
 /// \file The closed-loop runner: plant, odometry, reference horizon and a controller at the
 /// outer-loop rate, with the metrics of one run (paper §7).
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -53,7 +54,11 @@ struct RunSummary {
   int odometry_outliers = 0;        ///< of those, rejected by the observer's outlier gate
   bool crashed = false;
   std::string crash_reason;  ///< empty unless crashed
-  double duration_s = 0.0;   ///< simulated time actually flown [s]
+  /// False when the run was stopped before its duration (a stop request, e.g. SIGINT); the
+  /// ticks flown are all there and the metrics are over them.
+  bool complete = true;
+  std::string stop_reason;  ///< empty unless !complete
+  double duration_s = 0.0;  ///< simulated time actually flown [s]
   double reference_peak_speed_mps = 0.0;
   double reference_peak_acceleration_mps2 = 0.0;
 };
@@ -71,7 +76,10 @@ struct RunResult {
 /// the observer accepted (every finite one without an observer) and its age
 /// (ControllerInput::state_age_s). Never throws once the scenario is valid; a vehicle that leaves
 /// the safety limits or produces a non-finite state ends the run with crashed = true.
-RunResult run_closed_loop(const Scenario& scenario, Controller& controller);
+/// A stop request (set from a signal handler, so a lock-free atomic) ends the run after the tick
+/// in flight with complete = false and stop_reason "stopped by request at t = ... s".
+RunResult run_closed_loop(const Scenario& scenario, Controller& controller,
+                          const std::atomic<bool>* stop_request = nullptr);
 
 /// Recomputes the summary from the ticks (used by run_closed_loop; exposed for tests).
 RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ticks);

@@ -18,10 +18,18 @@ void write_log_csv(std::ostream& out, const RunResult& run);
 /// scenarios; null otherwise), solve_time_us {mean,p50,p99,max}, saturation_fraction,
 /// solver_failures, invalid_inputs, stale_state_ticks, deadline_misses, iteration_limits,
 /// reference_limited_ticks, odometry_rejected,
-/// odometry_outliers, crashed, crash_reason, duration_s, reference {peak_speed_mps,
-/// peak_acceleration_mps2}. Non-finite numbers are written as null. Pretty-printed with the given
-/// indent.
+/// odometry_outliers, crashed, crash_reason, complete, stop_reason, duration_s, reference
+/// {peak_speed_mps, peak_acceleration_mps2}. Non-finite numbers are written as null. Pretty-printed
+/// with the given indent.
 std::string results_json(const RunResult& run, int indent = 2);
+
+/// "reference limited on N ticks, N invalid inputs, N deadline misses, N solver failures" when
+/// any of them is non-zero (the summary prints it), else empty.
+std::string run_events_text(const RunSummary& summary);
+
+/// A run that flew but could not follow the reference as given: the reference governor had to
+/// limit it on some tick, or the solver failed (`mavmpc run` exits 3, docs/robustness.md).
+bool could_not_follow(const RunSummary& summary);
 
 /// A short human-readable summary table of runs (what `mavmpc run` prints).
 std::string summary_table(const std::vector<const RunResult*>& runs);

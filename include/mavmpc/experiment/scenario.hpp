@@ -12,6 +12,7 @@
 #include "mavmpc/control/pid_controller.hpp"
 #include "mavmpc/control/reference_governor.hpp"
 #include "mavmpc/control/stale_state_watchdog.hpp"
+#include "mavmpc/core/config_error.hpp"
 #include "mavmpc/estimation/disturbance_observer.hpp"
 #include "mavmpc/experiment/faults.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
@@ -29,6 +30,10 @@ struct SafetyLimits {
   /// Optional ground: the vehicle crashes below this height [m] (`safety.min_altitude_m`); unset,
   /// the simulated world has no ground.
   std::optional<double> min_altitude_m;
+  /// Sinking more than this below the lowest height the reference has asked for so far ends the
+  /// run as failed, with the reason (`safety.max_altitude_loss_m`) [m]: a vehicle that cannot
+  /// hold its height (e.g. too heavy for its rotors) must not be reported as flying.
+  double max_altitude_loss_m = 1.0;
 
   void validate(const std::string& where) const;
 };
@@ -44,6 +49,12 @@ struct StepSpec {
 /// Most control ticks (duration_s x control_rate_hz) a scenario may have: each is logged, so a run
 /// of 1e6 ticks (2.8 h at 100 Hz) already needs several hundred MB.
 constexpr double kMaxScenarioControlTicks = 1e6;
+
+/// The largest `seed` a scenario (or `mavmpc run --seed`) may give; seeds are in [0, this].
+constexpr long long kMaxScenarioSeed = 2147483647;
+/// What `duration_s` (and `mavmpc run --duration`) may be [s]; it must also be at least one
+/// control tick and at most kMaxScenarioControlTicks ticks (Scenario::validate).
+inline Range scenario_duration_range() { return Range::open_closed(0.0, 1e6); }
 
 struct Scenario {
   std::string name;         ///< file stem unless `name:` is given

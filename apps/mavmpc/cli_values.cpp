@@ -1,0 +1,46 @@
+#include "cli_values.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace mavmpc::cli {
+
+std::int64_t parse_whole_number(const std::string& option, const std::string& text,
+                                std::int64_t min, std::int64_t max) {
+  const std::string allowed =
+      "must be a whole number in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  bool digits = !text.empty();
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (!(c >= '0' && c <= '9') && !(i == 0 && (c == '-' || c == '+') && text.size() > 1)) {
+      digits = false;
+    }
+  }
+  if (!digits) throw ConfigError(option + " = '" + text + "': " + allowed);
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (errno == ERANGE || *end != '\0' || v < min || v > max) {
+    throw ConfigError(option + " = '" + text + "': " + allowed);
+  }
+  return v;
+}
+
+double parse_number(const std::string& option, const std::string& text, const Range& range) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == text.c_str() || *end != '\0') {
+    throw ConfigError(option + " = '" + text + "': must be a number");
+  }
+  if (!std::isfinite(v) || errno == ERANGE) {
+    throw ConfigError(option + " = '" + text + "': must be finite");
+  }
+  if (!range.contains(v)) {
+    throw ConfigError(option + " = '" + text + "': must be " + range.describe());
+  }
+  return v;
+}
+
+}  // namespace mavmpc::cli

@@ -1,0 +1,22 @@
+#pragma once
+// Strict parsing of command-line values (issue #16): a value is refused with the option's name,
+// the value and what is allowed, never silently ignored or saturated.
+
+#include <cstdint>
+#include <string>
+
+#include "mavmpc/core/config_error.hpp"
+
+namespace mavmpc::cli {
+
+/// A whole number in [min, max] written in decimal (no sign for a non-negative range, no
+/// fraction, no exponent). Throws ConfigError "<option> = '<text>': must be a whole number in
+/// [min, max]".
+std::int64_t parse_whole_number(const std::string& option, const std::string& text,
+                                std::int64_t min, std::int64_t max);
+
+/// A finite number inside range. Throws ConfigError "<option> = '<text>': must be a number" /
+/// "must be finite" / "must be <range>".
+double parse_number(const std::string& option, const std::string& text, const Range& range);
+
+}  // namespace mavmpc::cli

@@ -1,5 +1,6 @@
 #include "mavmpc/control/nmpc.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -51,6 +52,36 @@ NonlinearMpc::StateMatrix rotate_weight(const HoverStateMatrix& w8, double yaw) 
 // products cost a third of dense 9 x 9 ones.
 constexpr int kNr = kNx - 1;  // states reachable from the inputs
 using ReachableMatrix = Eigen::Matrix<double, kNr, kNr>;
+
+// The curvature the Gauss-Newton Hessian leaves out where it matters: the thrust direction
+// R(phi, theta, psi) e_z is concave in the tilt (the lift T cos(phi) cos(theta) is largest
+// upright). With the thrust at its bound the tilt is the only lever on the lift, and the
+// Gauss-Newton model, linear in the tilt, then promises ever more lift from a step through
+// upright: the iterate flips the roll and pitch commands between +a and -a every tick (a
+// 2-cycle; issue #16: the NEO at 98.6 % hover thrust). The exact Hessian of the Lagrangian
+// adds lambda_k+1' d2F/dx_k^2; on the tilt block, with F's velocity and position rows
+// ~ dt T R e_z and dt^2/2 T R e_z, that is T sum_i (dt lambda_v,i + dt^2/2 lambda_p,i)
+// d2(R e_z)_i/d(phi, theta)^2. Its positive part (projected onto the PSD cone, so the QP stays
+// convex) damps exactly that step and vanishes when the lift is not wanted.
+Eigen::Matrix2d tilt_curvature(const NonlinearMpc::State& x, double thrust_mps2,
+                               const NonlinearMpc::State& lambda_next, double dt) {
+  const double cf = std::cos(x(Dyn::kRoll)), sf = std::sin(x(Dyn::kRoll));
+  const double ct = std::cos(x(Dyn::kPitch)), st = std::sin(x(Dyn::kPitch));
+  const double cp = std::cos(x(Dyn::kYaw)), sp = std::sin(x(Dyn::kYaw));
+  // z = R e_z = (cp st cf + sp sf, sp st cf - cp sf, ct cf); Hessians in (phi, theta).
+  const Vec3 z(cp * st * cf + sp * sf, sp * st * cf - cp * sf, ct * cf);
+  const Vec3 d_ff = -z;
+  const Vec3 d_tt(-cp * st * cf, -sp * st * cf, -ct * cf);
+  const Vec3 d_ft(-cp * ct * sf, -sp * ct * sf, -st * sf);
+  const Vec3 c = dt * lambda_next.segment<3>(Dyn::kVelocity) +
+                 (0.5 * dt * dt) * lambda_next.segment<3>(Dyn::kPosition);
+  Eigen::Matrix2d h;
+  h << c.dot(d_ff), c.dot(d_ft), c.dot(d_ft), c.dot(d_tt);
+  h *= thrust_mps2;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(h, Eigen::ComputeEigenvectors);
+  const Eigen::Vector2d clipped = eig.eigenvalues().cwiseMax(0.0);
+  return eig.eigenvectors() * clipped.asDiagonal() * eig.eigenvectors().transpose();
+}
 
 template <int C>
 void a_times(const NonlinearMpc::StateMatrix& a, const Eigen::Matrix<double, kNr, C>& g,
@@ -286,6 +317,11 @@ bool NonlinearMpc::condense() noexcept {
   // every block on or below the diagonal is H_m,j = S_m Gamma_m+1,j (m >= j), with
   // Gamma_m+1,j = A_m Gamma_m,j carried forward from Gamma_j+1,j = B_j: O(N^2 nx nu^2) in
   // all, and no N nx x N nu sensitivity matrix to store.
+  // The costates of the current iterate, lambda_N = P e_N, lambda_k = Q_k e_k + A_k' lambda_k+1,
+  // run along for the tilt curvature (tilt_curvature above).
+  State lam;
+  lam.noalias() = q_[static_cast<std::size_t>(n_)] * (xs_.col(n_) - x_ref_.col(n_));
+  State e, tmp;
   ReachableMatrix w = q_[static_cast<std::size_t>(n_)].topLeftCorner<kNr, kNr>();
   ReachableMatrix wa_t, awa;
   for (int m = n_ - 1; m >= 0; --m) {
@@ -296,6 +332,12 @@ bool NonlinearMpc::condense() noexcept {
     at_times(a_[mu], w, &wa_t);                                 // A' W
     at_times(a_[mu], ReachableMatrix(wa_t.transpose()), &awa);  // A' (W A) = A' W A
     w = q_[mu].topLeftCorner<kNr, kNr>() + 0.5 * (awa + awa.transpose());
+    w.block<2, 2>(Dyn::kRoll, Dyn::kRoll) +=
+        tilt_curvature(xs_.col(m), us_(Dyn::kThrust, m), lam, settings_.dt_s);
+    e = xs_.col(m) - x_ref_.col(m);
+    tmp.noalias() = a_[mu].transpose() * lam;
+    lam = tmp;
+    lam.noalias() += q_[mu] * e;
   }
   Eigen::Matrix<double, kNr, kNu> gk, gn;
   Eigen::Matrix3d blk;

@@ -62,14 +62,14 @@ void FaultSettings::validate(const std::string& where, int rotor_count) const {
   require_in_range(w, "odometry.drop_probability", drop_probability, {0.0, 1.0, true, false});
   for (std::size_t i = 0; i < gaps.size(); ++i) {
     const std::string k = "odometry.gaps[" + std::to_string(i) + "].";
-    require_in_range(w, k + "start_s", gaps[i].start_s, Range::non_negative());
+    require_in_range(w, k + "start_s", gaps[i].start_s, Range::closed(0.0, 1e6));
     require_in_range(w, k + "duration_s", gaps[i].duration_s, Range::open_closed(0.0, 1e4));
   }
   require_in_range(w, "odometry.extra_latency_s", extra_latency_s, Range::closed(0.0, 1.0));
   require_in_range(w, "odometry.latency_jitter_s", latency_jitter_s, Range::closed(0.0, 1.0));
   for (std::size_t i = 0; i < outliers.size(); ++i) {
     const std::string k = "odometry.outliers[" + std::to_string(i) + "].";
-    require_in_range(w, k + "time_s", outliers[i].time_s, Range::non_negative());
+    require_in_range(w, k + "time_s", outliers[i].time_s, Range::closed(0.0, 1e6));
     for (int a = 0; a < 3; ++a) {
       require_in_range(w, k + "offset_m", outliers[i].offset_m(a), Range::closed(-1e3, 1e3));
     }
@@ -79,24 +79,26 @@ void FaultSettings::validate(const std::string& where, int rotor_count) const {
                    Range::closed(0.5, 2.0));
   require_in_range(w, "model.gain_scale", model_gain_scale, Range::closed(0.5, 2.0));
   if (rotor_failure) {
-    require_in_range(w, "rotor_failure.time_s", rotor_failure->time_s, Range::non_negative());
+    require_in_range(w, "rotor_failure.time_s", rotor_failure->time_s, Range::closed(0.0, 1e6));
     require_in_range(w, "rotor_failure.rotor", rotor_failure->rotor_index,
                      Range::closed(0, rotor_count - 1));
     require_in_range(w, "rotor_failure.detection_delay_s", rotor_failure->detection_delay_s,
                      Range::closed(0.0, 10.0));
   }
   if (reference_jump) {
-    require_in_range(w, "reference_jump.time_s", reference_jump->time_s, Range::non_negative());
+    require_in_range(w, "reference_jump.time_s", reference_jump->time_s, Range::closed(0.0, 1e6));
     for (int a = 0; a < 3; ++a) {
       require_in_range(w, "reference_jump.offset_m", reference_jump->offset_m(a),
                        Range::closed(-1e3, 1e3));
     }
   }
-  require_in_range(w, "assessment.max_error_m", assessment.max_error_m, Range::positive());
-  require_in_range(w, "assessment.recovery_band_m", assessment.recovery_band_m, Range::positive());
+  require_in_range(w, "assessment.max_error_m", assessment.max_error_m,
+                   Range::open_closed(0.0, 1e4));
+  require_in_range(w, "assessment.recovery_band_m", assessment.recovery_band_m,
+                   Range::open_closed(0.0, 1e4));
   if (assessment.recovery_from_s) {
     require_in_range(w, "assessment.recovery_from_s", *assessment.recovery_from_s,
-                     Range::non_negative());
+                     Range::closed(0.0, 1e6));
   }
   if (expected_outcomes.empty()) throw ConfigError(w + ": 'expect.outcomes' must not be empty");
 }

@@ -14,7 +14,8 @@
 namespace mavmpc {
 
 void SafetyLimits::validate(const std::string& where) const {
-  require_in_range(where, "safety.max_position_error_m", max_position_error_m, Range::positive());
+  require_in_range(where, "safety.max_position_error_m", max_position_error_m,
+                   Range::open_closed(0.0, 1e4));
   require_in_range(where, "safety.max_tilt_deg", max_tilt_rad * 180.0 / kPi,
                    Range::open_closed(0.0, 180.0));
   require_in_range(where, "safety.max_altitude_loss_m", max_altitude_loss_m,
@@ -90,18 +91,18 @@ namespace {
 
 PidSettings pid_from_yaml(const detail::YamlMap& m) {
   PidSettings p;
-  p.position_p = m.vec3_or("position_p", p.position_p, Range::non_negative());
-  p.velocity_p = m.vec3_or("velocity_p", p.velocity_p, Range::positive());
-  p.velocity_i = m.vec3_or("velocity_i", p.velocity_i, Range::non_negative());
-  p.velocity_d = m.vec3_or("velocity_d", p.velocity_d, Range::non_negative());
+  p.position_p = m.vec3_or("position_p", p.position_p, Range::closed(0.0, 1e3));
+  p.velocity_p = m.vec3_or("velocity_p", p.velocity_p, Range::open_closed(0.0, 1e3));
+  p.velocity_i = m.vec3_or("velocity_i", p.velocity_i, Range::closed(0.0, 1e3));
+  p.velocity_d = m.vec3_or("velocity_d", p.velocity_d, Range::closed(0.0, 1e3));
   p.integral_limit_mps2 =
-      m.vec3_or("integral_limit_mps2", p.integral_limit_mps2, Range::non_negative());
-  p.max_horizontal_speed_mps =
-      m.number_or("max_horizontal_speed_mps", p.max_horizontal_speed_mps, Range::positive());
-  p.max_vertical_speed_mps =
-      m.number_or("max_vertical_speed_mps", p.max_vertical_speed_mps, Range::positive());
+      m.vec3_or("integral_limit_mps2", p.integral_limit_mps2, Range::closed(0.0, 1e3));
+  p.max_horizontal_speed_mps = m.number_or("max_horizontal_speed_mps", p.max_horizontal_speed_mps,
+                                           Range::open_closed(0.0, 100.0));
+  p.max_vertical_speed_mps = m.number_or("max_vertical_speed_mps", p.max_vertical_speed_mps,
+                                         Range::open_closed(0.0, 100.0));
   p.tilt_max_rad = m.angle_deg_or("tilt_max_deg", p.tilt_max_rad, {0.0, 90.0, false, false});
-  p.yaw_p = m.number_or("yaw_p", p.yaw_p, Range::non_negative());
+  p.yaw_p = m.number_or("yaw_p", p.yaw_p, Range::closed(0.0, 100.0));
   p.use_feedforward = m.boolean_or("use_feedforward", p.use_feedforward);
   m.finish();
   return p;
@@ -111,14 +112,14 @@ LinearMpcSettings lmpc_from_yaml(const detail::YamlMap& m) {
   LinearMpcSettings l;
   l.horizon_steps = m.integer_or("horizon_steps", l.horizon_steps, 1, 200);
   l.dt_s = m.number_or("dt_s", l.dt_s, Range::open_closed(0.0, 1.0));
-  l.q_position = m.vec3_or("q_position", l.q_position, Range::non_negative());
-  l.q_velocity = m.vec3_or("q_velocity", l.q_velocity, Range::non_negative());
+  l.q_position = m.vec3_or("q_position", l.q_position, Range::closed(0.0, 1e8));
+  l.q_velocity = m.vec3_or("q_velocity", l.q_velocity, Range::closed(0.0, 1e8));
   if (m.has("q_attitude")) {
-    const std::vector<double> q = m.numbers("q_attitude", 2, 2, Range::non_negative());
+    const std::vector<double> q = m.numbers("q_attitude", 2, 2, Range::closed(0.0, 1e8));
     l.q_attitude = Eigen::Vector2d(q[0], q[1]);
   }
-  l.r_command = m.vec3_or("r_command", l.r_command, Range::positive());
-  l.r_delta_command = m.vec3_or("r_delta_command", l.r_delta_command, Range::non_negative());
+  l.r_command = m.vec3_or("r_command", l.r_command, Range::open_closed(0.0, 1e8));
+  l.r_delta_command = m.vec3_or("r_delta_command", l.r_delta_command, Range::closed(0.0, 1e8));
   l.yaw_gain_per_s = m.number_or("yaw_gain_per_s", l.yaw_gain_per_s, Range::closed(0.0, 100.0));
   l.qp_max_iterations = m.integer_or("qp_max_iterations", l.qp_max_iterations, 0, 10000);
   l.qp_tolerance = m.number_or("qp_tolerance", l.qp_tolerance, Range::open_closed(0.0, 1e-3));
@@ -145,35 +146,38 @@ void nmpc_from_yaml(const detail::YamlMap& m, NonlinearMpcSettings* n) {
 void observer_from_yaml(const detail::YamlMap& m, Scenario* s) {
   DisturbanceObserverSettings& o = s->observer;
   s->observer_enabled = m.boolean_or("enabled", true);
-  o.position_noise_m = m.number_or("position_noise_m", o.position_noise_m, Range::positive());
-  o.velocity_noise_mps = m.number_or("velocity_noise_mps", o.velocity_noise_mps, Range::positive());
-  o.attitude_noise_rad = m.number_or("attitude_noise_rad", o.attitude_noise_rad, Range::positive());
+  o.position_noise_m =
+      m.number_or("position_noise_m", o.position_noise_m, Range::open_closed(0.0, 10.0));
+  o.velocity_noise_mps =
+      m.number_or("velocity_noise_mps", o.velocity_noise_mps, Range::open_closed(0.0, 10.0));
+  o.attitude_noise_rad =
+      m.number_or("attitude_noise_rad", o.attitude_noise_rad, Range::open_closed(0.0, 1.0));
   o.position_process_noise =
-      m.number_or("position_process_noise", o.position_process_noise, Range::positive());
+      m.number_or("position_process_noise", o.position_process_noise, Range::open_closed(0.0, 1e3));
   o.velocity_process_noise =
-      m.number_or("velocity_process_noise", o.velocity_process_noise, Range::positive());
+      m.number_or("velocity_process_noise", o.velocity_process_noise, Range::open_closed(0.0, 1e3));
   o.attitude_process_noise =
-      m.number_or("attitude_process_noise", o.attitude_process_noise, Range::positive());
+      m.number_or("attitude_process_noise", o.attitude_process_noise, Range::open_closed(0.0, 1e3));
   o.force_random_walk_n =
-      m.number_or("force_random_walk_n", o.force_random_walk_n, Range::positive());
+      m.number_or("force_random_walk_n", o.force_random_walk_n, Range::open_closed(0.0, 1e4));
   o.initial_force_std_n =
-      m.number_or("initial_force_std_n", o.initial_force_std_n, Range::positive());
-  o.max_force_n = m.number_or("max_force_n", o.max_force_n, Range::positive());
-  o.max_gap_s = m.number_or("max_gap_s", o.max_gap_s, Range::positive());
+      m.number_or("initial_force_std_n", o.initial_force_std_n, Range::open_closed(0.0, 1e4));
+  o.max_force_n = m.number_or("max_force_n", o.max_force_n, Range::open_closed(0.0, 1e5));
+  o.max_gap_s = m.number_or("max_gap_s", o.max_gap_s, Range::open_closed(0.0, 1e4));
   o.outlier_gate_sigma =
-      m.number_or("outlier_gate_sigma", o.outlier_gate_sigma, Range::non_negative());
+      m.number_or("outlier_gate_sigma", o.outlier_gate_sigma, Range::closed(0.0, 1e3));
   o.outlier_max_consecutive =
       m.integer_or("outlier_max_consecutive", o.outlier_max_consecutive, 1, 1000);
   o.calibration_duration_s =
-      m.number_or("calibration_duration_s", o.calibration_duration_s, Range::non_negative());
-  o.force_offset_n = m.vec3_or("force_offset_n", o.force_offset_n, Range::any());
+      m.number_or("calibration_duration_s", o.calibration_duration_s, Range::closed(0.0, 1e4));
+  o.force_offset_n = m.vec3_or("force_offset_n", o.force_offset_n, Range::closed(-1e5, 1e5));
   if (m.has("integral")) {
     const detail::YamlMap im = m.map("integral");
     IntegralActionSettings& i = s->integral_action;
     i.enabled = im.boolean_or("enabled", true);
-    i.gain_per_s2 = im.number_or("gain_per_s2", i.gain_per_s2, Range::non_negative());
-    i.ball_radius_m = im.number_or("ball_radius_m", i.ball_radius_m, Range::positive());
-    i.limit_n = im.number_or("limit_n", i.limit_n, Range::non_negative());
+    i.gain_per_s2 = im.number_or("gain_per_s2", i.gain_per_s2, Range::closed(0.0, 1e3));
+    i.ball_radius_m = im.number_or("ball_radius_m", i.ball_radius_m, Range::open_closed(0.0, 1e3));
+    i.limit_n = im.number_or("limit_n", i.limit_n, Range::closed(0.0, 1e5));
     im.finish();
   }
   m.finish();
@@ -189,7 +193,7 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
     if (om.has("gaps")) {
       for (const detail::YamlMap& g : om.maps("gaps")) {
         OdometryGap gap;
-        gap.start_s = g.number("start_s", Range::non_negative());
+        gap.start_s = g.number("start_s", Range::closed(0.0, 1e6));
         gap.duration_s = g.number("duration_s", Range::open_closed(0.0, 1e4));
         g.finish();
         f.gaps.push_back(gap);
@@ -200,7 +204,7 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
     if (om.has("outliers")) {
       for (const detail::YamlMap& o : om.maps("outliers")) {
         OdometryOutlier out;
-        out.time_s = o.number("time_s", Range::non_negative());
+        out.time_s = o.number("time_s", Range::closed(0.0, 1e6));
         out.offset_m = o.vec3("offset_m", Range::closed(-1e3, 1e3));
         o.finish();
         f.outliers.push_back(out);
@@ -220,10 +224,10 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   if (m.has("gusts")) {
     for (const detail::YamlMap& g : m.maps("gusts")) {
       Gust gust;
-      gust.start_s = g.number("start_s", Range::non_negative());
-      gust.duration_s = g.number("duration_s", Range::positive());
+      gust.start_s = g.number("start_s", Range::closed(0.0, 1e6));
+      gust.duration_s = g.number("duration_s", Range::open_closed(0.0, 1e6));
       const double speed = g.number("speed_mps", Range::closed(0.0, 100.0));
-      const Vec3 dir = g.vec3("direction", Range::any());
+      const Vec3 dir = g.vec3("direction", Range::closed(-1e3, 1e3));
       if (!(dir.norm() > 1e-6)) g.fail("direction", "must not be the zero vector");
       gust.velocity_mps = speed * dir.normalized();
       g.finish();
@@ -234,7 +238,7 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   if (m.has("rotor_failure")) {
     const detail::YamlMap rm = m.map("rotor_failure");
     RotorFailure r;
-    r.time_s = rm.number("time_s", Range::non_negative());
+    r.time_s = rm.number("time_s", Range::closed(0.0, 1e6));
     r.rotor_index = rm.integer("rotor", 0, static_cast<int>(s->vehicle.rotors.size()) - 1);
     r.detection_delay_s = rm.number_or("detection_delay_s", 0.0, Range::closed(0.0, 10.0));
     rm.finish();
@@ -243,7 +247,7 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   if (m.has("reference_jump")) {
     const detail::YamlMap jm = m.map("reference_jump");
     ReferenceJump j;
-    j.time_s = jm.number("time_s", Range::non_negative());
+    j.time_s = jm.number("time_s", Range::closed(0.0, 1e6));
     j.offset_m = jm.vec3("offset_m", Range::closed(-1e3, 1e3));
     jm.finish();
     f.reference_jump = j;
@@ -252,10 +256,11 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   if (m.has("assessment")) {
     const detail::YamlMap am = m.map("assessment");
     FaultAssessment& a = f.assessment;
-    a.max_error_m = am.number_or("max_error_m", a.max_error_m, Range::positive());
-    a.recovery_band_m = am.number_or("recovery_band_m", a.recovery_band_m, Range::positive());
+    a.max_error_m = am.number_or("max_error_m", a.max_error_m, Range::open_closed(0.0, 1e4));
+    a.recovery_band_m =
+        am.number_or("recovery_band_m", a.recovery_band_m, Range::open_closed(0.0, 1e4));
     if (am.has("recovery_from_s")) {
-      a.recovery_from_s = am.number("recovery_from_s", Range::non_negative());
+      a.recovery_from_s = am.number("recovery_from_s", Range::closed(0.0, 1e6));
     }
     am.finish();
   }
@@ -352,20 +357,21 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
   s.duration_s = m.number("duration_s", scenario_duration_range());
   s.seed =
       static_cast<std::uint64_t>(m.integer_or("seed", 1, 0, static_cast<int>(kMaxScenarioSeed)));
-  s.control_rate_hz = m.number_or("control_rate_hz", s.control_rate_hz, Range::positive());
+  s.control_rate_hz =
+      m.number_or("control_rate_hz", s.control_rate_hz, Range::open_closed(0.0, 1e5));
   s.reference_preview = m.boolean_or("reference_preview", true);
   if (m.has("simulation")) s.sim = sim_from_yaml(m.map("simulation"));
   if (m.has("wind")) s.wind = wind_from_yaml(m.map("wind"));
   if (m.has("sensor")) s.sensor = sensor_from_yaml(m.map("sensor"));
   if (m.has("metrics")) {
     const detail::YamlMap mm = m.map("metrics");
-    s.metrics_start_s = mm.number_or("start_s", 0.0, Range::non_negative());
+    s.metrics_start_s = mm.number_or("start_s", 0.0, Range::closed(0.0, 1e6));
     mm.finish();
   }
   if (m.has("safety")) {
     const detail::YamlMap sm = m.map("safety");
-    s.safety.max_position_error_m =
-        sm.number_or("max_position_error_m", s.safety.max_position_error_m, Range::positive());
+    s.safety.max_position_error_m = sm.number_or(
+        "max_position_error_m", s.safety.max_position_error_m, Range::open_closed(0.0, 1e4));
     s.safety.max_tilt_rad =
         sm.angle_deg_or("max_tilt_deg", s.safety.max_tilt_rad, Range::open_closed(0.0, 180.0));
     s.safety.max_altitude_loss_m = sm.number_or("max_altitude_loss_m", s.safety.max_altitude_loss_m,
@@ -378,7 +384,7 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
   if (m.has("observer")) observer_from_yaml(m.map("observer"), &s);
   if (m.has("disturbance")) {
     const detail::YamlMap dm = m.map("disturbance");
-    s.external_force_n = dm.vec3_or("force_n", Vec3::Zero(), Range::any());
+    s.external_force_n = dm.vec3_or("force_n", Vec3::Zero(), Range::closed(-1e5, 1e5));
     dm.finish();
   }
   if (m.has("faults")) faults_from_yaml(m.map("faults"), &s);

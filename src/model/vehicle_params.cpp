@@ -44,10 +44,10 @@ double VehicleParams::max_rotor_thrust_n() const {
 }
 
 void VehicleParams::validate(const std::string& where) const {
-  require_in_range(where, "mass_kg", mass_kg, Range::positive());
+  require_in_range(where, "mass_kg", mass_kg, Range::open_closed(0.0, 1000.0));
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      require_in_range(where, "inertia_kgm2", inertia_kgm2(i, j), Range::any());
+      require_in_range(where, "inertia_kgm2", inertia_kgm2(i, j), Range::closed(-1000.0, 1000.0));
     }
   }
   if ((inertia_kgm2 - inertia_kgm2.transpose()).cwiseAbs().maxCoeff() > 1e-12) {
@@ -68,24 +68,28 @@ void VehicleParams::validate(const std::string& where) const {
                       " break the triangle inequality I1 + I2 >= I3 that every rigid body "
                       "satisfies");
   }
-  require_in_range(where, "arm_length_m", arm_length_m, Range::positive());
+  require_in_range(where, "arm_length_m", arm_length_m, Range::open_closed(0.0, 10.0));
   if (rotors.size() < 4) {
     throw ConfigError(where + ": needs at least 4 rotors, has " + std::to_string(rotors.size()));
   }
-  require_in_range(where, "thrust_constant", thrust_constant, Range::positive());
-  require_in_range(where, "moment_constant_m", moment_constant_m, Range::positive());
-  require_in_range(where, "motor_time_constant_s", motor_time_constant_s, Range::positive());
-  require_in_range(where, "rotor_speed_max_radps", rotor_speed_max_radps, Range::positive());
+  require_in_range(where, "thrust_constant", thrust_constant, Range::open_closed(0.0, 1.0));
+  require_in_range(where, "moment_constant_m", moment_constant_m, Range::open_closed(0.0, 1.0));
+  require_in_range(where, "motor_time_constant_s", motor_time_constant_s,
+                   Range::open_closed(0.0, 10.0));
+  require_in_range(where, "rotor_speed_max_radps", rotor_speed_max_radps,
+                   Range::open_closed(0.0, 1e5));
   require_in_range(where, "rotor_speed_min_radps", rotor_speed_min_radps,
                    {0.0, rotor_speed_max_radps, true, false});
-  require_in_range(where, "rotor_drag_coefficient", rotor_drag_coefficient, Range::non_negative());
-  require_in_range(where, "body_drag_coefficient", body_drag_coefficient, Range::non_negative());
+  require_in_range(where, "rotor_drag_coefficient", rotor_drag_coefficient,
+                   Range::closed(0.0, 10.0));
+  require_in_range(where, "body_drag_coefficient", body_drag_coefficient,
+                   Range::closed(0.0, 100.0));
 
   const AttitudeLoopModel& a = attitude_model;
   require_in_range(where, "attitude_model.roll_time_constant_s", a.roll_time_constant_s,
-                   Range::positive());
+                   Range::open_closed(0.0, 10.0));
   require_in_range(where, "attitude_model.pitch_time_constant_s", a.pitch_time_constant_s,
-                   Range::positive());
+                   Range::open_closed(0.0, 10.0));
   require_in_range(where, "attitude_model.roll_gain", a.roll_gain, Range::open_closed(0.0, 2.0));
   require_in_range(where, "attitude_model.pitch_gain", a.pitch_gain, Range::open_closed(0.0, 2.0));
 
@@ -94,8 +98,8 @@ void VehicleParams::validate(const std::string& where) const {
   require_in_range(where, "limits.roll_max_deg", l.roll_max_rad * 180.0 / kPi, tilt_deg);
   require_in_range(where, "limits.pitch_max_deg", l.pitch_max_rad * 180.0 / kPi, tilt_deg);
   require_in_range(where, "limits.yaw_rate_max_deg_s", l.yaw_rate_max_radps * 180.0 / kPi,
-                   Range::positive());
-  require_in_range(where, "limits.thrust_min_n", l.thrust_min_n, Range::non_negative());
+                   Range::open_closed(0.0, 3600.0));
+  require_in_range(where, "limits.thrust_min_n", l.thrust_min_n, Range::closed(0.0, 1e5));
   if (!(l.thrust_max_n > l.thrust_min_n)) {
     throw ConfigError(
         where + ": 'limits.thrust_max_n' = " + format_number(l.thrust_max_n) +
@@ -131,16 +135,19 @@ void VehicleParams::validate(const std::string& where) const {
 
   const AttitudeControllerGains& g = attitude_controller;
   require_in_range(where, "attitude_controller.rate_hz", g.rate_hz, Range::closed(10.0, 10000.0));
-  require_in_range(where, "attitude_controller.roll_p", g.roll_p, Range::positive());
-  require_in_range(where, "attitude_controller.pitch_p", g.pitch_p, Range::positive());
+  require_in_range(where, "attitude_controller.roll_p", g.roll_p, Range::open_closed(0.0, 1e4));
+  require_in_range(where, "attitude_controller.pitch_p", g.pitch_p, Range::open_closed(0.0, 1e4));
   require_in_range(where, "attitude_controller.roll_command_scale", g.roll_command_scale,
                    Range::open_closed(0.0, 2.0));
   require_in_range(where, "attitude_controller.pitch_command_scale", g.pitch_command_scale,
                    Range::open_closed(0.0, 2.0));
-  require_in_range(where, "attitude_controller.rate_p_roll", g.rate_p_roll, Range::positive());
-  require_in_range(where, "attitude_controller.rate_p_pitch", g.rate_p_pitch, Range::positive());
-  require_in_range(where, "attitude_controller.rate_p_yaw", g.rate_p_yaw, Range::positive());
-  require_in_range(where, "attitude_controller.rate_d", g.rate_d, Range::non_negative());
+  require_in_range(where, "attitude_controller.rate_p_roll", g.rate_p_roll,
+                   Range::open_closed(0.0, 1e4));
+  require_in_range(where, "attitude_controller.rate_p_pitch", g.rate_p_pitch,
+                   Range::open_closed(0.0, 1e4));
+  require_in_range(where, "attitude_controller.rate_p_yaw", g.rate_p_yaw,
+                   Range::open_closed(0.0, 1e4));
+  require_in_range(where, "attitude_controller.rate_d", g.rate_d, Range::closed(0.0, 1e3));
 }
 
 VehicleParams neo_hexacopter() {
@@ -162,7 +169,7 @@ FrameLayout parse_layout(const detail::YamlMap& m) {
 
 Mat3 parse_inertia(const detail::YamlMap& m) {
   // Either 3 principal moments (diagonal) or a full row-major 3x3 matrix.
-  const std::vector<double> v = m.numbers("inertia_kgm2", 3, 9, Range::any());
+  const std::vector<double> v = m.numbers("inertia_kgm2", 3, 9, Range::closed(-1000.0, 1000.0));
   Mat3 j = Mat3::Zero();
   if (v.size() == 3) {
     j.diagonal() << v[0], v[1], v[2];
@@ -180,22 +187,24 @@ Mat3 parse_inertia(const detail::YamlMap& m) {
 VehicleParams vehicle_from_map(const detail::YamlMap& m) {
   VehicleParams p;
   p.name = m.text("name");
-  p.mass_kg = m.number("mass_kg", Range::positive());
+  p.mass_kg = m.number("mass_kg", Range::open_closed(0.0, 1000.0));
   p.inertia_kgm2 = parse_inertia(m);
   p.layout = parse_layout(m);
-  p.arm_length_m = m.number("arm_length_m", Range::positive());
+  p.arm_length_m = m.number("arm_length_m", Range::open_closed(0.0, 10.0));
   p.rotors = rotors_for_layout(p.layout, p.arm_length_m);
-  p.thrust_constant = m.number("thrust_constant", Range::positive());
-  p.moment_constant_m = m.number("moment_constant_m", Range::positive());
-  p.motor_time_constant_s = m.number("motor_time_constant_s", Range::positive());
-  p.rotor_speed_min_radps = m.number("rotor_speed_min_radps", Range::non_negative());
-  p.rotor_speed_max_radps = m.number("rotor_speed_max_radps", Range::positive());
-  p.rotor_drag_coefficient = m.number("rotor_drag_coefficient", Range::non_negative());
-  p.body_drag_coefficient = m.number_or("body_drag_coefficient", 0.0, Range::non_negative());
+  p.thrust_constant = m.number("thrust_constant", Range::open_closed(0.0, 1.0));
+  p.moment_constant_m = m.number("moment_constant_m", Range::open_closed(0.0, 1.0));
+  p.motor_time_constant_s = m.number("motor_time_constant_s", Range::open_closed(0.0, 10.0));
+  p.rotor_speed_min_radps = m.number("rotor_speed_min_radps", Range::closed(0.0, 1e5));
+  p.rotor_speed_max_radps = m.number("rotor_speed_max_radps", Range::open_closed(0.0, 1e5));
+  p.rotor_drag_coefficient = m.number("rotor_drag_coefficient", Range::closed(0.0, 10.0));
+  p.body_drag_coefficient = m.number_or("body_drag_coefficient", 0.0, Range::closed(0.0, 100.0));
 
   const detail::YamlMap a = m.map("attitude_model");
-  p.attitude_model.roll_time_constant_s = a.number("roll_time_constant_s", Range::positive());
-  p.attitude_model.pitch_time_constant_s = a.number("pitch_time_constant_s", Range::positive());
+  p.attitude_model.roll_time_constant_s =
+      a.number("roll_time_constant_s", Range::open_closed(0.0, 10.0));
+  p.attitude_model.pitch_time_constant_s =
+      a.number("pitch_time_constant_s", Range::open_closed(0.0, 10.0));
   p.attitude_model.roll_gain = a.number("roll_gain", Range::open_closed(0.0, 2.0));
   p.attitude_model.pitch_gain = a.number("pitch_gain", Range::open_closed(0.0, 2.0));
   a.finish();
@@ -204,23 +213,23 @@ VehicleParams vehicle_from_map(const detail::YamlMap& m) {
   const Range tilt_deg{0.0, 90.0, false, false};
   p.limits.roll_max_rad = l.angle_deg("roll_max_deg", tilt_deg);
   p.limits.pitch_max_rad = l.angle_deg("pitch_max_deg", tilt_deg);
-  p.limits.yaw_rate_max_radps = l.angle_deg("yaw_rate_max_deg_s", Range::positive());
-  p.limits.thrust_min_n = l.number("thrust_min_n", Range::non_negative());
-  p.limits.thrust_max_n = l.number("thrust_max_n", Range::positive());
+  p.limits.yaw_rate_max_radps = l.angle_deg("yaw_rate_max_deg_s", Range::open_closed(0.0, 3600.0));
+  p.limits.thrust_min_n = l.number("thrust_min_n", Range::closed(0.0, 1e5));
+  p.limits.thrust_max_n = l.number("thrust_max_n", Range::open_closed(0.0, 1e5));
   l.finish();
 
   const detail::YamlMap g = m.map("attitude_controller");
   p.attitude_controller.rate_hz = g.number("rate_hz", Range::closed(10.0, 10000.0));
-  p.attitude_controller.roll_p = g.number("roll_p", Range::positive());
-  p.attitude_controller.pitch_p = g.number("pitch_p", Range::positive());
+  p.attitude_controller.roll_p = g.number("roll_p", Range::open_closed(0.0, 1e4));
+  p.attitude_controller.pitch_p = g.number("pitch_p", Range::open_closed(0.0, 1e4));
   p.attitude_controller.roll_command_scale =
       g.number("roll_command_scale", Range::open_closed(0.0, 2.0));
   p.attitude_controller.pitch_command_scale =
       g.number("pitch_command_scale", Range::open_closed(0.0, 2.0));
-  p.attitude_controller.rate_p_roll = g.number("rate_p_roll", Range::positive());
-  p.attitude_controller.rate_p_pitch = g.number("rate_p_pitch", Range::positive());
-  p.attitude_controller.rate_p_yaw = g.number("rate_p_yaw", Range::positive());
-  p.attitude_controller.rate_d = g.number_or("rate_d", 0.0, Range::non_negative());
+  p.attitude_controller.rate_p_roll = g.number("rate_p_roll", Range::open_closed(0.0, 1e4));
+  p.attitude_controller.rate_p_pitch = g.number("rate_p_pitch", Range::open_closed(0.0, 1e4));
+  p.attitude_controller.rate_p_yaw = g.number("rate_p_yaw", Range::open_closed(0.0, 1e4));
+  p.attitude_controller.rate_d = g.number_or("rate_d", 0.0, Range::closed(0.0, 1e3));
   g.finish();
 
   m.finish();

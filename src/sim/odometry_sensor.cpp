@@ -11,15 +11,16 @@ void OdometrySettings::validate(const std::string& where) const {
   require_in_range(where, "latency_s", latency_s, Range::closed(0.0, 1.0));
   require_in_range(where, "latency_jitter_s", latency_jitter_s,
                    Range::closed(0.0, 1.0 - latency_s));
-  require_in_range(where, "position_noise_m", position_noise_m, Range::non_negative());
-  require_in_range(where, "velocity_noise_mps", velocity_noise_mps, Range::non_negative());
-  require_in_range(where, "attitude_noise_rad", attitude_noise_rad, Range::non_negative());
-  require_in_range(where, "body_rate_noise_radps", body_rate_noise_radps, Range::non_negative());
+  require_in_range(where, "position_noise_m", position_noise_m, Range::closed(0.0, 10.0));
+  require_in_range(where, "velocity_noise_mps", velocity_noise_mps, Range::closed(0.0, 10.0));
+  require_in_range(where, "attitude_noise_rad", attitude_noise_rad, Range::closed(0.0, 1.0));
+  require_in_range(where, "body_rate_noise_radps", body_rate_noise_radps, Range::closed(0.0, 10.0));
   for (int i = 0; i < 3; ++i) {
-    require_in_range(where, "position_bias_m", position_bias_m(i), Range::any());
-    require_in_range(where, "velocity_bias_mps", velocity_bias_mps(i), Range::any());
+    require_in_range(where, "position_bias_m", position_bias_m(i), Range::closed(-100.0, 100.0));
+    require_in_range(where, "velocity_bias_mps", velocity_bias_mps(i), Range::closed(-10.0, 10.0));
     require_in_range(where, "attitude_bias_rad", attitude_bias_rad(i), Range::closed(-kPi, kPi));
-    require_in_range(where, "body_rate_bias_radps", body_rate_bias_radps(i), Range::any());
+    require_in_range(where, "body_rate_bias_radps", body_rate_bias_radps(i),
+                     Range::closed(-10.0, 10.0));
   }
 }
 

@@ -6,17 +6,18 @@ namespace mavmpc {
 
 WindSettings wind_from_yaml(const detail::YamlMap& m) {
   WindSettings w;
-  w.mean_mps = m.vec3_or("mean_mps", w.mean_mps, Range::any());
+  w.mean_mps = m.vec3_or("mean_mps", w.mean_mps, Range::closed(-100.0, 100.0));
   w.turbulence_intensity_mps =
-      m.number_or("turbulence_intensity_mps", w.turbulence_intensity_mps, Range::non_negative());
-  w.turbulence_correlation_time_s = m.number_or("turbulence_correlation_time_s",
-                                                w.turbulence_correlation_time_s, Range::positive());
+      m.number_or("turbulence_intensity_mps", w.turbulence_intensity_mps, Range::closed(0.0, 50.0));
+  w.turbulence_correlation_time_s =
+      m.number_or("turbulence_correlation_time_s", w.turbulence_correlation_time_s,
+                  Range::open_closed(0.0, 1e4));
   if (m.has("gusts")) {
     for (const detail::YamlMap& g : m.maps("gusts")) {
       Gust gust;
-      gust.start_s = g.number("start_s", Range::non_negative());
-      gust.duration_s = g.number("duration_s", Range::positive());
-      gust.velocity_mps = g.vec3("velocity_mps", Range::any());
+      gust.start_s = g.number("start_s", Range::closed(0.0, 1e6));
+      gust.duration_s = g.number("duration_s", Range::open_closed(0.0, 1e6));
+      gust.velocity_mps = g.vec3("velocity_mps", Range::closed(-100.0, 100.0));
       g.finish();
       w.gusts.push_back(gust);
     }
@@ -31,18 +32,21 @@ OdometrySettings sensor_from_yaml(const detail::YamlMap& m) {
   s.rate_hz = m.number_or("rate_hz", s.rate_hz, Range::open_closed(0.0, 10000.0));
   s.latency_s = m.number_or("latency_s", s.latency_s, Range::closed(0.0, 1.0));
   s.latency_jitter_s = m.number_or("latency_jitter_s", s.latency_jitter_s, Range::closed(0.0, 1.0));
-  s.position_noise_m = m.number_or("position_noise_m", s.position_noise_m, Range::non_negative());
+  s.position_noise_m =
+      m.number_or("position_noise_m", s.position_noise_m, Range::closed(0.0, 10.0));
   s.velocity_noise_mps =
-      m.number_or("velocity_noise_mps", s.velocity_noise_mps, Range::non_negative());
+      m.number_or("velocity_noise_mps", s.velocity_noise_mps, Range::closed(0.0, 10.0));
   s.attitude_noise_rad =
-      m.number_or("attitude_noise_rad", s.attitude_noise_rad, Range::non_negative());
+      m.number_or("attitude_noise_rad", s.attitude_noise_rad, Range::closed(0.0, 1.0));
   s.body_rate_noise_radps =
-      m.number_or("body_rate_noise_radps", s.body_rate_noise_radps, Range::non_negative());
-  s.position_bias_m = m.vec3_or("position_bias_m", s.position_bias_m, Range::any());
-  s.velocity_bias_mps = m.vec3_or("velocity_bias_mps", s.velocity_bias_mps, Range::any());
+      m.number_or("body_rate_noise_radps", s.body_rate_noise_radps, Range::closed(0.0, 10.0));
+  s.position_bias_m = m.vec3_or("position_bias_m", s.position_bias_m, Range::closed(-100.0, 100.0));
+  s.velocity_bias_mps =
+      m.vec3_or("velocity_bias_mps", s.velocity_bias_mps, Range::closed(-10.0, 10.0));
   s.attitude_bias_rad =
       m.vec3_or("attitude_bias_rad", s.attitude_bias_rad, Range::closed(-kPi, kPi));
-  s.body_rate_bias_radps = m.vec3_or("body_rate_bias_radps", s.body_rate_bias_radps, Range::any());
+  s.body_rate_bias_radps =
+      m.vec3_or("body_rate_bias_radps", s.body_rate_bias_radps, Range::closed(-10.0, 10.0));
   m.finish();
   s.validate(m.source());
   return s;

@@ -8,18 +8,20 @@ namespace mavmpc {
 
 void WindSettings::validate(const std::string& where) const {
   for (int i = 0; i < 3; ++i) {
-    require_in_range(where, "mean_mps", mean_mps(i), Range::any());
+    require_in_range(where, "mean_mps", mean_mps(i), Range::closed(-100.0, 100.0));
   }
   require_in_range(where, "turbulence_intensity_mps", turbulence_intensity_mps,
-                   Range::non_negative());
+                   Range::closed(0.0, 50.0));
   require_in_range(where, "turbulence_correlation_time_s", turbulence_correlation_time_s,
-                   Range::positive());
+                   Range::open_closed(0.0, 1e4));
   for (std::size_t g = 0; g < gusts.size(); ++g) {
     const std::string prefix = "gusts[" + std::to_string(g) + "].";
-    require_in_range(where, prefix + "start_s", gusts[g].start_s, Range::non_negative());
-    require_in_range(where, prefix + "duration_s", gusts[g].duration_s, Range::positive());
+    require_in_range(where, prefix + "start_s", gusts[g].start_s, Range::closed(0.0, 1e6));
+    require_in_range(where, prefix + "duration_s", gusts[g].duration_s,
+                     Range::open_closed(0.0, 1e6));
     for (int i = 0; i < 3; ++i) {
-      require_in_range(where, prefix + "velocity_mps", gusts[g].velocity_mps(i), Range::any());
+      require_in_range(where, prefix + "velocity_mps", gusts[g].velocity_mps(i),
+                       Range::closed(-100.0, 100.0));
     }
   }
 }

@@ -18,7 +18,7 @@ YawMode read_yaw_mode(const detail::YamlMap& map, const std::vector<std::string>
                       double& yaw_rad) {
   const std::string mode = map.choice_or("yaw_mode", "fixed", allowed);
   if (mode == "fixed") {
-    yaw_rad = map.angle_deg_or("yaw_deg", 0.0, Range::any());
+    yaw_rad = map.angle_deg_or("yaw_deg", 0.0, Range::closed(-3600.0, 3600.0));
     return YawMode::kFixed;
   }
   if (map.has("yaw_deg")) map.fail("yaw_deg", "applies only with yaw_mode: fixed");
@@ -26,34 +26,34 @@ YawMode read_yaw_mode(const detail::YamlMap& map, const std::vector<std::string>
 }
 
 double read_duration(const detail::YamlMap& map) {
-  return map.number_or("duration_s", kInf, Range::positive());
+  return map.number_or("duration_s", kInf, Range::open_closed(0.0, 1e6));
 }
 
 std::unique_ptr<Trajectory> build(const detail::YamlMap& map, const std::string& type,
                                   const std::string& base_dir) {
   if (type == "hover") {
-    const Vec3 position = map.vec3("position_m", Range::any());
-    const double yaw = map.angle_deg_or("yaw_deg", 0.0, Range::any());
+    const Vec3 position = map.vec3("position_m", Range::closed(-1e6, 1e6));
+    const double yaw = map.angle_deg_or("yaw_deg", 0.0, Range::closed(-3600.0, 3600.0));
     map.finish();
     return std::make_unique<HoverTrajectory>(position, yaw);
   }
   if (type == "step") {
-    const Vec3 start = map.vec3("position_m", Range::any());
-    const double yaw = map.angle_deg_or("yaw_deg", 0.0, Range::any());
-    const Vec3 amplitude = map.vec3("amplitude_m", Range::any());
-    const double step_time = map.number_or("step_time_s", 0.0, Range::non_negative());
-    const double yaw_step = map.angle_deg_or("yaw_step_deg", 0.0, Range::any());
+    const Vec3 start = map.vec3("position_m", Range::closed(-1e6, 1e6));
+    const double yaw = map.angle_deg_or("yaw_deg", 0.0, Range::closed(-3600.0, 3600.0));
+    const Vec3 amplitude = map.vec3("amplitude_m", Range::closed(-1e6, 1e6));
+    const double step_time = map.number_or("step_time_s", 0.0, Range::closed(0.0, 1e6));
+    const double yaw_step = map.angle_deg_or("yaw_step_deg", 0.0, Range::closed(-3600.0, 3600.0));
     map.finish();
     return std::make_unique<StepTrajectory>(start, yaw, amplitude, step_time, yaw_step);
   }
   if (type == "circle") {
     CircleSettings s;
-    s.center_m = map.vec3("center_m", Range::any());
-    s.radius_m = map.number("radius_m", Range::positive());
-    s.speed_mps = map.number("speed_mps", Range::positive());
-    s.ramp_time_s = map.number_or("ramp_time_s", 0.0, Range::non_negative());
+    s.center_m = map.vec3("center_m", Range::closed(-1e6, 1e6));
+    s.radius_m = map.number("radius_m", Range::open_closed(0.0, 1e4));
+    s.speed_mps = map.number("speed_mps", Range::open_closed(0.0, 100.0));
+    s.ramp_time_s = map.number_or("ramp_time_s", 0.0, Range::closed(0.0, 1e4));
     s.duration_s = read_duration(map);
-    s.start_angle_rad = map.angle_deg_or("start_angle_deg", 0.0, Range::any());
+    s.start_angle_rad = map.angle_deg_or("start_angle_deg", 0.0, Range::closed(-3600.0, 3600.0));
     s.clockwise = map.choice_or("direction", "ccw", {"ccw", "cw"}) == "cw";
     s.yaw_mode = read_yaw_mode(map, {"fixed", "tangent", "center"}, s.yaw_rad);
     if (!(s.duration_s >= 2.0 * s.ramp_time_s)) {
@@ -67,10 +67,10 @@ std::unique_ptr<Trajectory> build(const detail::YamlMap& map, const std::string&
     s.shape = map.choice_or("shape", "gerono", {"gerono", "bernoulli"}) == "bernoulli"
                   ? LemniscateShape::kBernoulli
                   : LemniscateShape::kGerono;
-    s.center_m = map.vec3("center_m", Range::any());
-    s.size_m = map.number("size_m", Range::positive());
-    s.speed_mps = map.number("speed_mps", Range::positive());
-    s.ramp_time_s = map.number_or("ramp_time_s", 0.0, Range::non_negative());
+    s.center_m = map.vec3("center_m", Range::closed(-1e6, 1e6));
+    s.size_m = map.number("size_m", Range::open_closed(0.0, 1e4));
+    s.speed_mps = map.number("speed_mps", Range::open_closed(0.0, 100.0));
+    s.ramp_time_s = map.number_or("ramp_time_s", 0.0, Range::closed(0.0, 1e4));
     s.duration_s = read_duration(map);
     s.yaw_mode = read_yaw_mode(map, {"fixed", "tangent"}, s.yaw_rad);
     if (!(s.duration_s >= 2.0 * s.ramp_time_s)) {
@@ -94,14 +94,14 @@ std::unique_ptr<Trajectory> build(const detail::YamlMap& map, const std::string&
   std::vector<Waypoint> waypoints;
   for (const detail::YamlMap& w : map.maps("waypoints")) {
     Waypoint wp;
-    wp.position_m = w.vec3("position_m", Range::any());
-    if (w.has("yaw_deg")) wp.yaw_rad = w.angle_deg("yaw_deg", Range::any());
+    wp.position_m = w.vec3("position_m", Range::closed(-1e6, 1e6));
+    if (w.has("yaw_deg")) wp.yaw_rad = w.angle_deg("yaw_deg", Range::closed(-3600.0, 3600.0));
     w.finish();
     waypoints.push_back(wp);
   }
   if (waypoints.size() < 2) map.fail("waypoints", "needs at least 2 waypoints");
-  const std::vector<double> times =
-      map.numbers("segment_times_s", waypoints.size() - 1, waypoints.size() - 1, Range::positive());
+  const std::vector<double> times = map.numbers("segment_times_s", waypoints.size() - 1,
+                                                waypoints.size() - 1, Range::open_closed(0.0, 1e6));
   const PolynomialOrder order = map.choice_or("order", "snap", {"snap", "jerk"}) == "jerk"
                                     ? PolynomialOrder::kMinimumJerk
                                     : PolynomialOrder::kMinimumSnap;

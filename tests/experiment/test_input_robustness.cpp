@@ -106,6 +106,41 @@ TEST(StrictYaml, DurationShorterThanOneControlTickIsRefused) {
       HasSubstr("'duration_s' = 0.001: must be at least one control tick (0.01 s at 100 Hz)"));
 }
 
+// --- 4. every physical quantity has a range a real vehicle could have ---------------------------
+
+TEST(PhysicalRanges, HugeValuesAreRefusedStatingTheWholeRange) {
+  const std::string base = std::string(kHover) + "duration_s: 3\n";
+  EXPECT_THAT(scenario_error(base + "sensor: {position_noise_m: 1e299}\n"),
+              HasSubstr("'sensor.position_noise_m' = 1e+299: must be in [0, 10]"));
+  EXPECT_THAT(scenario_error(base + "wind: {mean_mps: [1e300, 0, 0]}\n"),
+              HasSubstr("must be in [-100, 100]"));
+  EXPECT_THAT(scenario_error(base + "wind: {turbulence_intensity_mps: 1e6}\n"),
+              HasSubstr("must be in [0, 50]"));
+  EXPECT_THAT(scenario_error(base + "disturbance: {force_n: [0, 0, 1e300]}\n"),
+              HasSubstr("must be in [-100000, 100000]"));
+  EXPECT_THAT(scenario_error(base + "observer: {max_force_n: 1e300}\n"),
+              HasSubstr("must be in (0, 100000]"));
+  const std::string neo = file_text(kVehicles + "neo.yaml");
+  auto vehicle_error = [&neo](const std::string& from, const std::string& to) {
+    std::string text = neo;
+    text.replace(text.find(from), from.size(), to);
+    try {
+      parse_vehicle_yaml(text, "v.yaml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(vehicle_error("[0.0609, 0.0688, 0.129]", "[1e300, 1e300, 1e300]"),
+              HasSubstr("must be in [-1000, 1000]"));
+  EXPECT_THAT(vehicle_error("thrust_constant: 1.269e-5", "thrust_constant: 1e300"),
+              HasSubstr("'thrust_constant' = 1e+300: must be in (0, 1]"));
+  EXPECT_THAT(vehicle_error("mass_kg: 3.42", "mass_kg: 1e300"),
+              HasSubstr("'mass_kg' = 1e+300: must be in (0, 1000]"));
+  EXPECT_THAT(vehicle_error("motor_time_constant_s: 0.0182", "motor_time_constant_s: 1e200"),
+              HasSubstr("must be in (0, 10]"));
+}
+
 // --- 8. errors that point the right way --------------------------------------------------------
 
 TEST(ErrorTexts, InfeasibleModelMassNamesTheScenarioAndTheFaultKey) {

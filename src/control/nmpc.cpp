@@ -72,7 +72,7 @@ Eigen::Matrix2d tilt_curvature(const NonlinearMpc::State& x, double thrust_mps2,
   const Vec3 z(cp * st * cf + sp * sf, sp * st * cf - cp * sf, ct * cf);
   const Vec3 d_ff = -z;
   const Vec3 d_tt(-cp * st * cf, -sp * st * cf, -ct * cf);
-  const Vec3 d_ft(-cp * ct * sf, -sp * ct * sf, -st * sf);
+  const Vec3 d_ft(-cp * ct * sf, -sp * ct * sf, st * sf);
   const Vec3 c = dt * lambda_next.segment<3>(Dyn::kVelocity) +
                  (0.5 * dt * dt) * lambda_next.segment<3>(Dyn::kPosition);
   Eigen::Matrix2d h;

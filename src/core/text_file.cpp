@@ -10,7 +10,7 @@
 
 namespace mavmpc::detail {
 
-std::string read_text_file(const std::string& path, const std::string& what) {
+std::ifstream open_text_file(const std::string& path, const std::string& what) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -30,6 +30,11 @@ std::string read_text_file(const std::string& path, const std::string& what) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open " + what + ": " + std::strerror(errno));
+  return in;
+}
+
+std::string read_text_file(const std::string& path, const std::string& what) {
+  std::ifstream in = open_text_file(path, what);
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

@@ -2,6 +2,7 @@
 // Private helper for the file loaders: reads a whole input file, refusing what is not one.
 
 #include <cstdint>
+#include <fstream>
 #include <string>
 
 namespace mavmpc::detail {
@@ -14,5 +15,8 @@ constexpr std::uintmax_t kMaxTextFileBytes = 64u << 20;
 /// a device such as /dev/zero or /dev/stdin, which would never end or block) or a file larger
 /// than kMaxTextFileBytes.
 std::string read_text_file(const std::string& path, const std::string& what);
+
+/// The same checks, then the open file for a loader that streams it.
+std::ifstream open_text_file(const std::string& path, const std::string& what);
 
 }  // namespace mavmpc::detail

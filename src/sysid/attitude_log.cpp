@@ -87,6 +87,8 @@ AttitudeLog parse_attitude_log_csv(const std::string& text, const std::string& s
   int header_line = 0;
   while (std::getline(in, line)) {
     ++line_no;
+    // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first column's name.
+    if (line_no == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
     header = split_cells(t);

@@ -1,14 +1,11 @@
 #include "mavmpc/trajectory/csv_trajectory.hpp"
 
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 #include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 #include "core/text_file.hpp"
@@ -23,62 +20,78 @@ enum Column { kT, kX, kY, kZ, kVx, kVy, kVz, kAx, kAy, kAz, kYaw, kYawRate, kNum
 constexpr std::array<const char*, kNumColumns> kColumnNames = {
     "t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "yaw", "yaw_rate"};
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
+// [b, e) of line without surrounding blanks.
+void trim(const std::string& line, std::size_t* b, std::size_t* e) {
+  while (*b < *e && (line[*b] == ' ' || line[*b] == '\t' || line[*b] == '\r')) ++*b;
+  while (*e > *b && (line[*e - 1] == ' ' || line[*e - 1] == '\t' || line[*e - 1] == '\r')) --*e;
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') cells.emplace_back();  // trailing empty cell
-  return cells;
-}
-
-// Slopes and second derivatives at the knots of the not-a-knot cubic spline through (t, y);
-// with 3 rows the spline is the parabola through them, with 2 the straight line.
-void spline_derivatives(const std::vector<double>& t, const std::vector<double>& y,
-                        std::vector<double>& slope, std::vector<double>& curvature) {
-  const int n = static_cast<int>(t.size());
-  std::vector<double> h(n - 1), m(n, 0.0);
-  for (int i = 0; i + 1 < n; ++i) h[i] = t[i + 1] - t[i];
+// Slopes (and, if curvature is not null, second derivatives) at the knots of the not-a-knot
+// cubic spline through (t_i, y[i * stride]); with 3 knots the spline is the parabola through
+// them, with 2 the straight line. O(n) time and one n-vector of scratch (issue #16: the former
+// sparse LU needed several hundred bytes per row). The not-a-knot end rows
+//   h1 M0 - (h0 + h1) M1 + h0 M2 = 0  (and their mirror at the end)
+// are solved for M0 and M_n-1 and substituted into the first and last interior rows, which
+// leaves a strictly diagonally dominant tridiagonal system in M1 .. M_n-2 for the Thomas
+// algorithm (no pivoting needed).
+void spline_slopes(const std::vector<double>& t, const double* y, std::size_t stride, double* slope,
+                   double* curvature, std::size_t out_stride, std::vector<double>* scratch_m,
+                   std::vector<double>* scratch_c) {
+  const std::size_t n = t.size();
+  auto Y = [&](std::size_t i) { return y[i * stride]; };
+  auto h = [&](std::size_t i) { return t[i + 1] - t[i]; };
+  std::vector<double>& m = *scratch_m;
+  m.assign(n, 0.0);
   if (n == 3) {
-    const double d0 = (y[1] - y[0]) / h[0], d1 = (y[2] - y[1]) / h[1];
-    std::fill(m.begin(), m.end(), 2.0 * (d1 - d0) / (h[0] + h[1]));
+    const double d0 = (Y(1) - Y(0)) / h(0), d1 = (Y(2) - Y(1)) / h(1);
+    std::fill(m.begin(), m.end(), 2.0 * (d1 - d0) / (h(0) + h(1)));
   } else if (n >= 4) {
-    // Unknowns: the second derivatives M_i. Interior rows are the usual C^2 conditions,
-    // the first and last rows make the third derivative continuous at t_1 and t_{n-2}.
-    Eigen::SparseMatrix<double> a(n, n);
-    std::vector<Eigen::Triplet<double>> trip;
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
-    trip.emplace_back(0, 0, h[1]);
-    trip.emplace_back(0, 1, -(h[0] + h[1]));
-    trip.emplace_back(0, 2, h[0]);
-    for (int i = 1; i + 1 < n; ++i) {
-      trip.emplace_back(i, i - 1, h[i - 1]);
-      trip.emplace_back(i, i, 2.0 * (h[i - 1] + h[i]));
-      trip.emplace_back(i, i + 1, h[i]);
-      rhs[i] = 6.0 * ((y[i + 1] - y[i]) / h[i] - (y[i] - y[i - 1]) / h[i - 1]);
+    std::vector<double>& c = *scratch_c;
+    c.assign(n, 0.0);
+    const std::size_t last = n - 2;  // interior unknowns 1 .. last
+    for (std::size_t i = 1; i <= last; ++i) {
+      const double h0 = h(i - 1), h1 = h(i);
+      double lower = h0, diag = 2.0 * (h0 + h1), upper = h1;
+      const double rhs = 6.0 * ((Y(i + 1) - Y(i)) / h1 - (Y(i) - Y(i - 1)) / h0);
+      if (i == 1) {  // M0 = ((h0 + h1) M1 - h0 M2) / h1
+        diag += h0 * (h0 + h1) / h1;
+        upper -= h0 * h0 / h1;
+        lower = 0.0;
+      }
+      if (i == last) {  // M_n-1 = ((h0 + h1) M_n-2 - h1 M_n-3) / h0, with h0 = h_n-3, h1 = h_n-2
+        diag += h1 * (h0 + h1) / h0;
+        lower -= h1 * h1 / h0;
+        upper = 0.0;
+      }
+      const double denom = diag - lower * (i > 1 ? c[i - 1] : 0.0);
+      c[i] = upper / denom;
+      m[i] = (rhs - lower * (i > 1 ? m[i - 1] : 0.0)) / denom;
     }
-    trip.emplace_back(n - 1, n - 3, h[n - 2]);
-    trip.emplace_back(n - 1, n - 2, -(h[n - 3] + h[n - 2]));
-    trip.emplace_back(n - 1, n - 1, h[n - 3]);
-    a.setFromTriplets(trip.begin(), trip.end());
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-    lu.compute(a);
-    const Eigen::VectorXd sol = lu.solve(rhs);
-    for (int i = 0; i < n; ++i) m[i] = sol[i];
+    for (std::size_t i = last; i-- > 1;) m[i] -= c[i] * m[i + 1];
+    m[0] = ((h(0) + h(1)) * m[1] - h(0) * m[2]) / h(1);
+    m[n - 1] = ((h(n - 3) + h(n - 2)) * m[n - 2] - h(n - 2) * m[n - 3]) / h(n - 3);
   }
-  slope.assign(n, 0.0);
-  for (int i = 0; i + 1 < n; ++i) {
-    slope[i] = (y[i + 1] - y[i]) / h[i] - h[i] * (2.0 * m[i] + m[i + 1]) / 6.0;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    slope[i * out_stride] = (Y(i + 1) - Y(i)) / h(i) - h(i) * (2.0 * m[i] + m[i + 1]) / 6.0;
   }
-  slope[n - 1] = (y[n - 1] - y[n - 2]) / h[n - 2] + h[n - 2] * (m[n - 2] + 2.0 * m[n - 1]) / 6.0;
-  curvature = m;
+  slope[(n - 1) * out_stride] =
+      (Y(n - 1) - Y(n - 2)) / h(n - 2) + h(n - 2) * (m[n - 2] + 2.0 * m[n - 1]) / 6.0;
+  if (curvature != nullptr) {
+    for (std::size_t i = 0; i < n; ++i) curvature[i * out_stride] = m[i];
+  }
+}
+
+// Quintic Hermite in s = (t - t_i) / h matching value, slope and curvature at both ends.
+void hermite_coefficients(const double* k0, const double* k1, double h, double c[6]) {
+  const double dp = k1[0] - k0[0];
+  const double v0 = k0[1] * h, v1 = k1[1] * h;
+  const double a0 = k0[2] * h * h, a1 = k1[2] * h * h;
+  c[0] = k0[0];
+  c[1] = v0;
+  c[2] = 0.5 * a0;
+  c[3] = 10.0 * dp - 6.0 * v0 - 4.0 * v1 - 1.5 * a0 + 0.5 * a1;
+  c[4] = -15.0 * dp + 8.0 * v0 + 7.0 * v1 + 1.5 * a0 - a1;
+  c[5] = 6.0 * dp - 3.0 * v0 - 3.0 * v1 - 0.5 * a0 + 0.5 * a1;
 }
 
 // Cells beyond this magnitude (1e6 km, 30 years) are refused, and rows closer than a microsecond:
@@ -88,39 +101,86 @@ constexpr double kMinCsvRowSpacing = 1e-6;
 // Bound on a polynomial coefficient: then value, slope / h and curvature / h^2 stay finite.
 constexpr double kMaxCoefficient = 1e250;
 
+bool is_blank_or_comment(const std::string& line) {
+  std::size_t b = 0, e = line.size();
+  trim(line, &b, &e);
+  return b == e || line[b] == '#';
+}
+
+// The file line of data row `row` (0-based), for an error found after parsing.
+int line_of_row(std::istream& in, std::size_t row) {
+  in.clear();
+  in.seekg(0);
+  std::string line;
+  int line_no = 0;
+  bool header = true;
+  std::size_t seen = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (is_blank_or_comment(line)) continue;
+    if (header) {
+      header = false;
+      continue;
+    }
+    if (seen++ == row) return line_no;
+  }
+  return line_no;
+}
+
 }  // namespace
 
 CsvTrajectory::CsvTrajectory(const std::string& path) {
-  parse(detail::read_text_file(path, "CSV trajectory file"), path);
+  std::ifstream in = detail::open_text_file(path, "CSV trajectory file");
+  parse(in, path);
 }
 
 CsvTrajectory CsvTrajectory::from_text(const std::string& text, const std::string& source) {
   CsvTrajectory traj;
-  traj.parse(text, source);
+  std::istringstream in(text);
+  traj.parse(in, source);
   return traj;
 }
 
-void CsvTrajectory::parse(const std::string& text, const std::string& source) {
+void CsvTrajectory::parse(std::istream& in, const std::string& source) {
   auto fail = [&](int line, const std::string& what) {
     throw ConfigError(source + ":" + std::to_string(line) + ": " + what);
   };
+  // A first pass counts the lines, so every array is allocated once at its final size (growth
+  // by doubling would need up to twice the memory).
+  std::size_t lines = 0;
+  {
+    std::string line;
+    while (std::getline(in, line)) ++lines;
+    in.clear();
+    in.seekg(0);
+  }
 
-  std::istringstream in(text);
   std::string line;
   int line_no = 0;
-  std::vector<int> column_of_cell;  // header position -> Column
+  std::array<int, kNumColumns + 1> column_of_cell{};  // header position -> Column
+  std::size_t columns = 0;
   std::array<bool, kNumColumns> present{};
   int header_line = 0;
-  std::vector<std::array<double, kNumColumns>> rows;
-  std::vector<int> row_lines;  // file line of each row
+  const int pos_col[kChannels] = {kX, kY, kZ, kYaw};
+  const int vel_col[kChannels] = {kVx, kVy, kVz, kYawRate};
+  const int acc_col[kChannels] = {kAx, kAy, kAz, -1};
+  std::array<double, kNumColumns> row{};
   while (std::getline(in, line)) {
     ++line_no;
-    const std::string content = trim(line);
-    if (content.empty() || content[0] == '#') continue;
-    const std::vector<std::string> cells = split(content);
-    if (header_line == 0) {
-      header_line = line_no;
-      for (const std::string& name : cells) {
+    // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first column's name.
+    if (line_no == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
+    std::size_t b = 0, e = line.size();
+    trim(line, &b, &e);
+    if (b == e || line[b] == '#') continue;
+    std::size_t cells = 0;
+    for (std::size_t cb = b;; ++cells) {
+      std::size_t ce = line.find(',', cb);
+      const bool at_end = ce == std::string::npos || ce >= e;
+      if (at_end) ce = e;
+      std::size_t tb = cb, te = ce;
+      trim(line, &tb, &te);
+      if (header_line == 0) {
+        const std::string name = line.substr(tb, te - tb);
         const auto it = std::find(kColumnNames.begin(), kColumnNames.end(), name);
         if (it == kColumnNames.end()) {
           std::string allowed;
@@ -133,111 +193,131 @@ void CsvTrajectory::parse(const std::string& text, const std::string& source) {
         const int col = static_cast<int>(it - kColumnNames.begin());
         if (present[col]) fail(line_no, "duplicate column '" + name + "' in header");
         present[col] = true;
-        column_of_cell.push_back(col);
+        column_of_cell[cells] = col;
+      } else if (cells < columns) {
+        const char* name = kColumnNames[column_of_cell[cells]];
+        const std::string cell = line.substr(tb, te - tb);
+        char* end = nullptr;
+        const double v = cell.empty() ? 0.0 : std::strtod(cell.c_str(), &end);
+        if (cell.empty() || end != cell.c_str() + cell.size()) {
+          fail(line_no, std::string("column '") + name + "': '" + cell + "' is not a number");
+        }
+        if (!std::isfinite(v)) {
+          fail(line_no, std::string("column '") + name + "': '" + cell + "' is not finite");
+        }
+        if (std::abs(v) > kMaxCsvMagnitude) {
+          fail(line_no, std::string("column '") + name + "': " + format_number(v) +
+                            ": must be in [-" + format_number(kMaxCsvMagnitude) + ", " +
+                            format_number(kMaxCsvMagnitude) + "]");
+        }
+        row[column_of_cell[cells]] = v;
       }
+      if (at_end) break;
+      cb = ce + 1;
+    }
+    ++cells;
+    if (header_line == 0) {
+      header_line = line_no;
+      columns = cells;
       for (int col : {kT, kX, kY, kZ}) {
         if (!present[col]) {
           fail(line_no, std::string("missing required column '") + kColumnNames[col] +
                             "' in header (required: t, x, y, z)");
         }
       }
+      has_yaw_ = present[kYaw];
+      times_.reserve(lines);
+      for (int ch = 0; ch < kChannels; ++ch) {
+        if (ch < 3 || has_yaw_) knots_[ch].reserve(3 * lines);
+      }
       continue;
     }
-    if (cells.size() != column_of_cell.size()) {
-      fail(line_no, "row has " + std::to_string(cells.size()) + " cells, header has " +
-                        std::to_string(column_of_cell.size()));
+    if (cells != columns) {
+      fail(line_no,
+           "row has " + std::to_string(cells) + " cells, header has " + std::to_string(columns));
     }
-    std::array<double, kNumColumns> row{};
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      const std::string& cell = cells[c];
-      const char* name = kColumnNames[column_of_cell[c]];
-      char* end = nullptr;
-      errno = 0;
-      const double v = cell.empty() ? 0.0 : std::strtod(cell.c_str(), &end);
-      if (cell.empty() || end != cell.c_str() + cell.size()) {
-        fail(line_no, std::string("column '") + name + "': '" + cell + "' is not a number");
-      }
-      if (!std::isfinite(v)) {
-        fail(line_no, std::string("column '") + name + "': '" + cell + "' is not finite");
-      }
-      if (std::abs(v) > kMaxCsvMagnitude) {
-        fail(line_no, std::string("column '") + name + "': " + format_number(v) +
-                          ": must be in [-" + format_number(kMaxCsvMagnitude) + ", " +
-                          format_number(kMaxCsvMagnitude) + "]");
-      }
-      row[column_of_cell[c]] = v;
-    }
-    if (!rows.empty() && !(row[kT] > rows.back()[kT])) {
+    if (!times_.empty() && !(row[kT] > times_.back())) {
       fail(line_no, "time t = " + format_number(row[kT]) + " does not increase (previous row t = " +
-                        format_number(rows.back()[kT]) + ")");
+                        format_number(times_.back()) + ")");
     }
-    if (!rows.empty() && row[kT] - rows.back()[kT] < kMinCsvRowSpacing) {
+    if (!times_.empty() && row[kT] - times_.back() < kMinCsvRowSpacing) {
       fail(line_no, "time t = " + format_number(row[kT]) + " is less than " +
                         format_number(kMinCsvRowSpacing) +
-                        " s after the previous row (t = " + format_number(rows.back()[kT]) + ")");
+                        " s after the previous row (t = " + format_number(times_.back()) + ")");
     }
-    rows.push_back(row);
-    row_lines.push_back(line_no);
+    times_.push_back(row[kT]);
+    for (int ch = 0; ch < kChannels; ++ch) {
+      if (ch == 3 && !has_yaw_) continue;
+      std::vector<double>& k = knots_[ch];
+      k.push_back(row[pos_col[ch]]);
+      k.push_back(present[vel_col[ch]] ? row[vel_col[ch]] : 0.0);
+      k.push_back(acc_col[ch] >= 0 && present[acc_col[ch]] ? row[acc_col[ch]] : 0.0);
+    }
   }
   line_no = std::max(line_no, 1);
   if (header_line == 0) fail(line_no, "no header line (expected e.g. 't,x,y,z')");
-  if (rows.size() < 2) {
-    fail(line_no, "has " + std::to_string(rows.size()) + " data row(s); need at least 2");
+  if (times_.size() < 2) {
+    fail(line_no, "has " + std::to_string(times_.size()) + " data row(s); need at least 2");
   }
 
-  const std::size_t n = rows.size();
-  times_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) times_[i] = rows[i][kT];
-
-  // Channel values with derivatives at the knots.
-  const int pos_col[kChannels] = {kX, kY, kZ, kYaw};
-  const int vel_col[kChannels] = {kVx, kVy, kVz, kYawRate};
-  const int acc_col[kChannels] = {kAx, kAy, kAz, -1};
-  coefs_.assign((n - 1) * kChannels * 6, 0.0);
+  // Derivatives that are not in the file, per channel, into the knots (stride 3: p, v, a).
+  const std::size_t n = times_.size();
+  std::vector<double> scratch_m, scratch_c;
   for (int ch = 0; ch < kChannels; ++ch) {
-    if (!present[pos_col[ch]]) continue;  // only yaw can be absent: stays 0
-    std::vector<double> p(n), v(n), a(n), spline_v, spline_a;
-    for (std::size_t i = 0; i < n; ++i) p[i] = rows[i][pos_col[ch]];
+    if (ch == 3 && !has_yaw_) continue;
+    double* k = knots_[ch].data();
     if (ch == 3) {  // unwrap yaw so interpolation takes the short way between rows
-      for (std::size_t i = 1; i < n; ++i) p[i] = p[i - 1] + wrap_angle(p[i] - p[i - 1]);
+      for (std::size_t i = 1; i < n; ++i)
+        k[3 * i] = k[3 * (i - 1)] + wrap_angle(k[3 * i] - k[3 * (i - 1)]);
     }
-    spline_derivatives(times_, p, spline_v, spline_a);
     const bool has_v = present[vel_col[ch]];
     const bool has_a = acc_col[ch] >= 0 && present[acc_col[ch]];
-    for (std::size_t i = 0; i < n; ++i) v[i] = has_v ? rows[i][vel_col[ch]] : spline_v[i];
-    if (has_a) {
-      for (std::size_t i = 0; i < n; ++i) a[i] = rows[i][acc_col[ch]];
-    } else if (has_v) {
-      std::vector<double> dv, unused;
-      spline_derivatives(times_, v, dv, unused);
-      a = dv;
-    } else {
-      a = spline_a;
+    if (!has_v) {
+      // With neither, the position is exactly the cubic spline (its slope and curvature).
+      spline_slopes(times_, k, 3, k + 1, has_a ? nullptr : k + 2, 3, &scratch_m, &scratch_c);
+    } else if (!has_a) {
+      spline_slopes(times_, k + 1, 3, k + 2, nullptr, 3, &scratch_m, &scratch_c);
     }
+  }
+  scratch_m = std::vector<double>();
+  scratch_c = std::vector<double>();
+
+  // With bounded cells and row spacing the coefficients stay bounded except for an
+  // ill-conditioned spline (wildly uneven spacing); sample() must stay finite, so refuse rather
+  // than give NaN. Also the peak acceleration the spline made up, for the quantisation warning.
+  double peak_acc = 0.0;
+  double peak_t = times_.front();
+  int peak_ch = 0;
+  for (int ch = 0; ch < kChannels; ++ch) {
+    if (ch == 3 && !has_yaw_) continue;
+    const double* k = knots_[ch].data();
+    const bool derived_a = ch < 3 && !present[acc_col[ch]];
     for (std::size_t i = 0; i + 1 < n; ++i) {
-      // Quintic Hermite in s = (t - t_i) / h matching value, slope and curvature at both ends.
-      const double h = times_[i + 1] - times_[i];
-      const double dp = p[i + 1] - p[i];
-      const double v0 = v[i] * h, v1 = v[i + 1] * h;
-      const double a0 = a[i] * h * h, a1 = a[i + 1] * h * h;
-      double* c = &coefs_[(i * kChannels + ch) * 6];
-      c[0] = p[i];
-      c[1] = v0;
-      c[2] = 0.5 * a0;
-      c[3] = 10.0 * dp - 6.0 * v0 - 4.0 * v1 - 1.5 * a0 + 0.5 * a1;
-      c[4] = -15.0 * dp + 8.0 * v0 + 7.0 * v1 + 1.5 * a0 - a1;
-      c[5] = 6.0 * dp - 3.0 * v0 - 3.0 * v1 - 0.5 * a0 + 0.5 * a1;
-      // With bounded cells and row spacing this holds except for an ill-conditioned spline
-      // (wildly uneven spacing); sample() must stay finite, so refuse rather than give NaN.
+      double c[6];
+      hermite_coefficients(k + 3 * i, k + 3 * (i + 1), times_[i + 1] - times_[i], c);
       for (int j = 0; j < 6; ++j) {
         if (!(std::abs(c[j]) <= kMaxCoefficient)) {
-          fail(row_lines[i + 1], "the interpolation of '" + std::string(kColumnNames[pos_col[ch]]) +
-                                     "' between t = " + format_number(times_[i]) +
-                                     " and t = " + format_number(times_[i + 1]) +
-                                     " overflows (rows too unevenly spaced in time)");
+          fail(line_of_row(in, i + 1),
+               "the interpolation of '" + std::string(kColumnNames[pos_col[ch]]) +
+                   "' between t = " + format_number(times_[i]) + " and t = " +
+                   format_number(times_[i + 1]) + " overflows (rows too unevenly spaced in time)");
         }
       }
+      if (derived_a && std::abs(k[3 * i + 2]) > peak_acc) {
+        peak_acc = std::abs(k[3 * i + 2]);
+        peak_t = times_[i];
+        peak_ch = ch;
+      }
     }
+  }
+  if (peak_acc > kSuspectAccelerationMps2) {
+    warnings_.push_back(
+        source + ": the spline through the positions reaches " + format_number(peak_acc) +
+        " m/s^2 in '" + kColumnNames[pos_col[peak_ch]] + "' at t = " + format_number(peak_t) +
+        " s, more than the " + format_number(kSuspectAccelerationMps2) +
+        " m/s^2 a multirotor can follow: the rows are probably quantised (rounded) at a high "
+        "rate, and the spline amplifies the rounding. Smooth the positions, give fewer rows "
+        "(a lower rate), or give the ax, ay, az (and vx, vy, vz) columns");
   }
 }
 
@@ -261,9 +341,13 @@ ReferencePoint CsvTrajectory::sample(double t) const {
     s = (t - times_[seg]) / (times_[seg + 1] - times_[seg]);
   }
   const double h = times_[seg + 1] - times_[seg];
-  double val[kChannels], vel[kChannels], acc[kChannels];
+  double val[kChannels] = {0.0, 0.0, 0.0, 0.0}, vel[kChannels] = {0.0, 0.0, 0.0, 0.0},
+         acc[kChannels] = {0.0, 0.0, 0.0, 0.0};
   for (int ch = 0; ch < kChannels; ++ch) {
-    const double* c = &coefs_[(seg * kChannels + ch) * 6];
+    if (ch == 3 && !has_yaw_) continue;
+    const double* k = knots_[ch].data() + 3 * seg;
+    double c[6];
+    hermite_coefficients(k, k + 3, h, c);
     val[ch] = detail::poly_derivative(c, 6, s, 0);
     vel[ch] = hold ? 0.0 : detail::poly_derivative(c, 6, s, 1) / h;
     acc[ch] = hold ? 0.0 : detail::poly_derivative(c, 6, s, 2) / (h * h);

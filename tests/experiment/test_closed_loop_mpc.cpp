@@ -141,19 +141,21 @@ TEST(ClosedLoopMpcModels, LargeStepShowsTheNonlinearModel) {
   EXPECT_GT(l.summary.max_altitude_error_m, 0.15);
 }
 
-// The NMPC's trust region (NonlinearMpcSettings::trust_region_angle_rad) is what keeps the
-// real-time iteration stable on that step: with full Gauss-Newton steps the roll and pitch
-// commands flip between the ends of the box and the vehicle falls out of the sky.
-TEST(ClosedLoopMpcModels, TrustRegionKeepsTheRealTimeIterationStableOnTheLargeStep) {
+// On that step the vehicle starts at the tilt and thrust limits. With the plain Gauss-Newton
+// Hessian, full steps made the roll and pitch commands flip between the ends of the box and the
+// vehicle fell out of the sky; the trust region (trust_region_angle_rad) held it. The tilt
+// curvature of the Hessian (issue #16, src/control/nmpc.cpp) removes the cause: the real-time
+// iteration is now stable on the step even with full steps, and with the trust region as well.
+TEST(ClosedLoopMpcModels, TiltCurvatureKeepsTheRealTimeIterationStableOnTheLargeStep) {
   const Scenario trusted = load_scenario_file(kScenarios + "step_x_large.yaml");
   Scenario full_steps = trusted;
   full_steps.nmpc.trust_region_angle_rad = 3.0;
-  const RunResult bad = fly("nmpc", full_steps);
-  EXPECT_TRUE(bad.summary.crashed);
-  EXPECT_GT(pitch_chatter_ticks(bad), 20);
-  const RunResult good = fly("nmpc", trusted);
-  ASSERT_FALSE(good.summary.crashed) << good.summary.crash_reason;
-  EXPECT_EQ(pitch_chatter_ticks(good), 0);
+  for (const Scenario* s : {static_cast<const Scenario*>(&full_steps), &trusted}) {
+    const RunResult r = fly("nmpc", *s);
+    ASSERT_FALSE(r.summary.crashed) << r.summary.crash_reason;
+    EXPECT_EQ(pitch_chatter_ticks(r), 0) << s->nmpc.trust_region_angle_rad;
+    EXPECT_LT(r.summary.max_altitude_error_m, 0.1) << s->nmpc.trust_region_angle_rad;
+  }
 }
 
 // Without the reference governor, an unannounced 20 m jump: the NMPC (model and trust region)

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -135,7 +136,7 @@ TEST(NonlinearMpc, AttitudeWeightIsRotatedToThePredictedYaw) {
 
 // The condensed Hessian against an independent dense construction Gamma' Qbar Gamma + Rbar +
 // D' Rdelta D from the shooting Jacobians at the prepared iterate (the condensing is recursive).
-TEST(NonlinearMpc, CondensedHessianIsTheDenseGaussNewtonHessian) {
+TEST(NonlinearMpc, CondensedHessianIsTheDenseGaussNewtonHessianWithTheTiltCurvature) {
   NonlinearMpcSettings s;
   s.horizon_steps = 12;
   s.q_attitude = Eigen::Vector2d(5.0, 30.0);
@@ -179,10 +180,47 @@ TEST(NonlinearMpc, CondensedHessianIsTheDenseGaussNewtonHessian) {
       rbar.block(nu * k, nu * k, nu, nu) = c.input_weight();
       rdbar.block(nu * k, nu * k, nu, nu) = c.input_rate_weight();
     }
+    // Plus the tilt curvature (issue #16): lambda_k+1' d2F/dx_k^2 on the (phi, theta) block,
+    // with F's velocity and position rows ~ T R e_z (dt, dt^2/2), projected onto the PSD cone.
+    // Here the Hessian of R e_z comes from central differences of the rotation, the costates
+    // from the dense recursion lambda_N = P e_N, lambda_k = Q_k e_k + A_k' lambda_k+1.
+    NonlinearMpc::State lam = c.terminal_weight() * (xs.col(n) - c.state_reference().col(n));
+    for (int k = n - 1; k >= 1; --k) {
+      const double hstep = 1e-4;
+      auto z = [&](double dphi, double dtheta) {
+        return Vec3(AttitudeLoopDynamics::rotation(xs(AttitudeLoopDynamics::kRoll, k) + dphi,
+                                                   xs(AttitudeLoopDynamics::kPitch, k) + dtheta,
+                                                   xs(AttitudeLoopDynamics::kYaw, k)) *
+                    Vec3::UnitZ());
+      };
+      const Vec3 d_ff = (z(hstep, 0) - 2.0 * z(0, 0) + z(-hstep, 0)) / (hstep * hstep);
+      const Vec3 d_tt = (z(0, hstep) - 2.0 * z(0, 0) + z(0, -hstep)) / (hstep * hstep);
+      const Vec3 d_ft =
+          (z(hstep, hstep) - z(hstep, -hstep) - z(-hstep, hstep) + z(-hstep, -hstep)) /
+          (4.0 * hstep * hstep);
+      const Vec3 w = s.dt_s * lam.segment<3>(AttitudeLoopDynamics::kVelocity) +
+                     0.5 * s.dt_s * s.dt_s * lam.segment<3>(AttitudeLoopDynamics::kPosition);
+      Eigen::Matrix2d curv;
+      curv << w.dot(d_ff), w.dot(d_ft), w.dot(d_ft), w.dot(d_tt);
+      curv *= us(AttitudeLoopDynamics::kThrust, k);
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(curv);
+      curv = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
+             eig.eigenvectors().transpose();
+      qbar.block<2, 2>(nx * (k - 1) + AttitudeLoopDynamics::kRoll,
+                       nx * (k - 1) + AttitudeLoopDynamics::kRoll) += curv;
+      NonlinearMpc::State xn;
+      NonlinearMpc::StateMatrix a;
+      NonlinearMpc::InputMatrix b;
+      ASSERT_TRUE(c.integrator().integrate(c.model(), xs.col(k), us.col(k), &xn, &a, &b));
+      lam =
+          c.stage_state_weight(k) * (xs.col(k) - c.state_reference().col(k)) + a.transpose() * lam;
+    }
     const Eigen::MatrixXd h_ref =
         gamma.transpose() * qbar * gamma + rbar + d.transpose() * rdbar * d;
     const double scale = h_ref.cwiseAbs().maxCoeff();
-    EXPECT_LT((c.condensed_hessian() - h_ref).cwiseAbs().maxCoeff(), 1e-10 * scale)
+    // 1e-8: the central differences of the rotation carry ~1e-8 of rounding (a wrong sign or a
+    // missing term of the curvature is ~1e-3 of the scale).
+    EXPECT_LT((c.condensed_hessian() - h_ref).cwiseAbs().maxCoeff(), 1e-8 * scale)
         << "trial " << trial;
   }
 }

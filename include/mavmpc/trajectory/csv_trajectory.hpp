@@ -1,6 +1,8 @@
 #pragma once
 /// \file A trajectory read from a CSV table.
 
+#include <array>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -23,6 +25,10 @@ namespace mavmpc {
 /// is exactly that cubic spline. Yaw is unwrapped before fitting and re-wrapped on output;
 /// without a yaw column yaw is 0.
 ///
+/// A UTF-8 byte-order mark before the header is ignored. The loader streams the file and keeps
+/// 80 bytes per row (104 with a yaw column): a 3 million row file needs about 250 MB and loads in a
+/// few seconds (docs/trajectories.md); the file itself may have at most 64 MiB.
+///
 /// Time: the file's t is the trajectory time. Before the first row the first position and
 /// yaw are held at rest, after the last row the last ones.
 class CsvTrajectory : public Trajectory {
@@ -40,15 +46,27 @@ class CsvTrajectory : public Trajectory {
   double duration_s() const override { return times_.back(); }
   double start_time_s() const { return times_.front(); }
   std::size_t rows() const { return times_.size(); }
+  /// What the loader found suspicious but not wrong (the caller decides whether to print it):
+  /// an acceleration the spline made up from the positions beyond kSuspectAccelerationMps2,
+  /// the sign of quantised positions at a high rate.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+  /// Above this peak acceleration of the spline through the positions (where no acceleration
+  /// column is given) the loader warns [m/s^2]: 3 g, more than a multirotor can follow.
+  static constexpr double kSuspectAccelerationMps2 = 30.0;
 
  private:
   CsvTrajectory() = default;
-  void parse(const std::string& text, const std::string& source);
+  void parse(std::istream& in, const std::string& source);
 
   static constexpr int kChannels = 4;  // x, y, z, unwrapped yaw
+  // Memory: 8 bytes per row for the time and 24 per channel (x, y, z, and yaw if the file has
+  // it): 80 or 104 bytes per row; the quintic of a segment is formed when it is sampled.
   std::vector<double> times_;
-  // coefs_[(segment * kChannels + channel) * 6 + j]: quintic in s = (t - t_i) / h_i.
-  std::vector<double> coefs_;
+  // knots_[channel][3 * row + {0, 1, 2}]: value, first and second derivative at the row.
+  std::array<std::vector<double>, kChannels> knots_;
+  bool has_yaw_ = false;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace mavmpc

@@ -32,7 +32,11 @@ add_library(mavmpc::mavmpc ALIAS mavmpc)
 target_include_directories(mavmpc
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mavmpc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+# nlohmann-json is header-only and used only inside the library: not part of the installed
+# link interface, so a consumer of the installed package does not need it (issue #16).
+# yaml-cpp is: the library is static, and its file loaders call yaml-cpp.
+target_link_libraries(mavmpc PUBLIC Eigen3::Eigen
+                      PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(mavmpc PRIVATE ${MAVMPC_WARNINGS})
 # The library never reads errno after a math call: sqrt becomes one instruction (the Cholesky
 # of the NMPC's QP takes 60 per tick) and sin/cos skip the error path.
@@ -68,9 +72,13 @@ install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavmpc/config)
 install(FILES scripts/plot_compare.py scripts/plot_sysid.py DESTINATION ${CMAKE_INSTALL_DATADIR}/mavmpc/scripts)
 install(EXPORT mavmpcTargets NAMESPACE mavmpc::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mavmpc)
+# The installed data directory (config/vehicles, config/scenarios, config/faults, scripts/):
+# find_package(mavmpc) sets mavmpc_DATA_DIR to it.
+set(MAVMPC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/mavmpc)
 configure_package_config_file(cmake/mavmpcConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/mavmpcConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mavmpc)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mavmpc
+  PATH_VARS MAVMPC_INSTALL_DATADIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mavmpcConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mavmpcConfig.cmake

@@ -14,6 +14,7 @@
 #include "mavmpc/experiment/controller_factory.hpp"
 #include "mavmpc/experiment/results_io.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/trajectory/csv_trajectory.hpp"
 
 namespace mavmpc::cli {
 namespace {
@@ -83,6 +84,10 @@ void apply_overrides(const RunOptions& o, Scenario* scenario) {
 
 void run_command(const RunOptions& o) {
   Scenario scenario = load_scenario_file(o.scenario);
+  if (const auto* csv = dynamic_cast<const CsvTrajectory*>(scenario.trajectory.get())) {
+    for (const std::string& w : csv->warnings())
+      std::fprintf(stderr, "mavmpc: warning: %s\n", w.c_str());
+  }
   apply_overrides(o, &scenario);
   scenario.validate();
   std::unique_ptr<Controller> controller = make_controller(o.controller, scenario);

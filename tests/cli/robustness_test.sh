@@ -122,6 +122,10 @@ grep -qs stale "$WORK/cmp/report.md" && fail "compare killed early left the earl
   --jobs 2 --out cmp)
 [ -e "$WORK/cmp/report.md" ] || fail "compare wrote no report.md"
 
+# 8. The docs use paths relative to the repository and the loader's section names.
+grep -rn "/work/" docs README.md && fail "a doc uses an absolute checkout path"
+grep -n '^`sim:`\|^sim:' docs/simulator.md && fail "docs/simulator.md calls the section sim:"
+
 # 11. A reference the vehicle cannot fly: the summary says so and the exit status is 3.
 expect 3 "events: reference limited on" \
   "$MAVMPC" run --scenario config/faults/reference_infeasible.yaml --controller lmpc \

@@ -10,6 +10,18 @@ function(run)
   endif()
 endfunction()
 run(${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${prefix} --component Unspecified)
+# A consumer needs neither nlohmann-json nor anything else the library uses only inside (#16).
+file(GLOB exported ${prefix}/lib*/cmake/mavmpc/*.cmake)
+foreach(f IN LISTS exported)
+  file(READ ${f} text)
+  string(FIND "${text}" "nlohmann" pos)
+  if(NOT pos EQUAL -1)
+    message(FATAL_ERROR "${f} requires nlohmann-json of a consumer")
+  endif()
+endforeach()
+if(NOT exported)
+  message(FATAL_ERROR "no package config installed under ${prefix}/lib*/cmake/mavmpc")
+endif()
 # Same compiler and flags as the library (a sanitizer build's library needs the sanitizer runtime).
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${build} -G ${GENERATOR}
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=${CXX_COMPILER}

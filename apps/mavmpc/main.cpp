@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   mavmpc::cli::add_sysid_command(app);
   mavmpc::cli::add_bench_command(app);
   mavmpc::cli::add_compare_command(app);
+  mavmpc::cli::add_fly_command(app);
+  mavmpc::cli::add_sim_command(app);
   // An unknown word where the command goes: say which commands exist (CLI11 would only say "A
   // subcommand is required").
   const std::vector<const CLI::App*> commands =

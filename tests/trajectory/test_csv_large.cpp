@@ -85,7 +85,8 @@ TEST(CsvTrajectoryLarge, QuantisedHighRatePositionsWarnNamingThePeak) {
 
 // Peak memory of a load: a child process with its data segment limited to what it uses now
 // plus 120 bytes per row must load a 1 million row file (the former loader needed about 860).
-// About 3 s. Not under AddressSanitizer, whose shadow memory the limit would count.
+// About 1.3 s of CPU (13 s wall on the loaded 2-core machine). Not under AddressSanitizer,
+// whose shadow memory the limit would count.
 #if defined(__SANITIZE_ADDRESS__)
 #define MAVMPC_ASAN 1
 #elif defined(__has_feature)

@@ -61,7 +61,7 @@ def test_vehicle_value_out_of_range_names_line_value_and_rule(tmp_path):
         mavmpc.load_vehicle(path)
     msg = str(e.value)
     assert msg.startswith(f"{path}:{line}: "), msg
-    assert "mass_kg" in msg and "-3" in msg and "> 0" in msg
+    assert "mass_kg" in msg and "-3" in msg and "must be in (0, 1000]" in msg
 
 
 def test_missing_file():

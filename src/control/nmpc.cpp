@@ -132,6 +132,7 @@ NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc) 
   s.yaw_gain_per_s = lmpc.yaw_gain_per_s;
   s.qp_max_iterations = lmpc.qp_max_iterations;
   s.qp_tolerance = lmpc.qp_tolerance;
+  s.qp_method = lmpc.qp_method;
   s.deadline_us = lmpc.deadline_us;
   return s;
 }
@@ -143,7 +144,10 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
       integrator_(settings.integrator, settings.dt_s, settings.integrator_substeps),
       yaw_(yaw_settings(settings, vehicle)),
       model_(vehicle),
-      qp_(kNu * settings.horizon_steps, qp_settings(settings)) {
+      method_(resolve_qp_method(settings.qp_method, settings.horizon_steps, kNmpcRiccatiFrom)),
+      // The condensed solver is only a placeholder of one stage on the Riccati path.
+      qp_(kNu * (method_ == QpMethod::kRiccati ? 1 : settings.horizon_steps),
+          qp_settings(settings)) {
   check_vehicle(vehicle_);
   const int nv = kNu * n_;
 
@@ -179,17 +183,30 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
   u_ref_ = InputTrajectory::Zero(kNu, n_);
   dx_ = StateTrajectory::Zero(kNx, n_ + 1);
   xs_trial_ = StateTrajectory::Zero(kNx, n_ + 1);
+  soc_ = StateTrajectory::Zero(kNx, n_ + 1);
   us_trial_ = InputTrajectory::Zero(kNu, n_);
-  s_ = Eigen::Matrix<double, kNu, Eigen::Dynamic>::Zero(kNu, kNr * n_);
-  h_ = Eigen::MatrixXd::Zero(nv, nv);
+  if (method_ == QpMethod::kRiccati) {
+    ql_ = StateTrajectory::Zero(kNx, n_ + 1);
+    rl_ = InputTrajectory::Zero(kNu, n_);
+    rqp_.emplace(n_, qp_settings(settings_), r_, r_delta_);
+    rqp_->set_stage_matrices(a_.data(), b_.data(), q_.data());
+  } else {
+    s_ = Eigen::Matrix<double, kNu, Eigen::Dynamic>::Zero(kNu, kNr * n_);
+    h_ = Eigen::MatrixXd::Zero(nv, nv);
+  }
   g_ = Eigen::VectorXd::Zero(nv);
   lb_ = Eigen::VectorXd::Zero(nv);
   ub_ = Eigen::VectorXd::Zero(nv);
   reset();
 }
 
-void NonlinearMpc::reset() noexcept {
+void NonlinearMpc::reset_qp_warm_start() noexcept {
   qp_.reset_warm_start();
+  if (rqp_) rqp_->reset_warm_start();
+}
+
+void NonlinearMpc::reset() noexcept {
+  reset_qp_warm_start();
   have_warm_start_ = false;
   have_iterate_ = false;
   prepared_ = false;
@@ -264,7 +281,7 @@ void NonlinearMpc::initialise_iterate(const State& x0) noexcept {
   if (!ok) {
     for (int k = 0; k <= n_; ++k) xs_.col(k) = x0;
   }
-  qp_.reset_warm_start();
+  reset_qp_warm_start();
   have_warm_start_ = false;
   have_iterate_ = true;
   prepared_ = false;
@@ -288,7 +305,13 @@ void NonlinearMpc::shift_iterate(double steps) noexcept {
     }
   }
   const int whole = static_cast<int>(std::floor(steps + 0.5));
-  if (whole > 0) qp_.shift_warm_start(kNu, std::min(whole, n_));
+  if (whole > 0) {
+    if (rqp_) {
+      rqp_->shift_warm_start(kNu, std::min(whole, n_));
+    } else {
+      qp_.shift_warm_start(kNu, std::min(whole, n_));
+    }
+  }
 }
 
 bool NonlinearMpc::linearise() noexcept {
@@ -311,6 +334,12 @@ bool NonlinearMpc::condense() noexcept {
     q_[static_cast<std::size_t>(k)] = rotate_weight(q_hover_, xs_(Dyn::kYaw, k));
   }
   q_[static_cast<std::size_t>(n_)] = rotate_weight(p_hover_, xs_(Dyn::kYaw, n_));
+  if (rqp_) {
+    // Riccati path: the stage matrices are read in place; factorise for the warm start's
+    // working set (the feedback then usually needs only the O(N nx^2) vector pass).
+    rqp_->invalidate_factorization();
+    return rqp_->factorize();
+  }
 
   // Gauss-Newton Hessian H = Gamma' Qbar Gamma + Rbar, Gamma_k,j = dx_k/du_j. With the
   // cost-to-go weights W_N = P, W_m = Q_m + A_m' W_m+1 A_m (O(N nx^3)) and S_m = B_m' W_m+1,
@@ -391,46 +420,64 @@ bool NonlinearMpc::solve_qp(const State& x0, bool warm, ControllerOutput* out) n
   //   lambda_k+1.
   dx_.col(0) = x0 - xs_.col(0);
   State tmp;
-  for (int k = 0; k < n_; ++k) {
-    tmp.noalias() = a_[static_cast<std::size_t>(k)] * dx_.col(k);
-    dx_.col(k + 1) = tmp + defect_.col(k);
-  }
-  State e = xs_.col(n_) + dx_.col(n_) - x_ref_.col(n_);
-  State lam;
-  lam.noalias() = q_[static_cast<std::size_t>(n_)] * e;
-  Input gk;
-  for (int k = n_ - 1; k >= 0; --k) {
-    const auto ku = static_cast<std::size_t>(k);
-    gk.noalias() = b_[ku].transpose() * lam;
-    gk.noalias() += r_ * (us_.col(k) - u_ref_.col(k));
-    const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
-    gk.noalias() += r_delta_ * (us_.col(k) - prev);
-    if (k + 1 < n_) gk.noalias() -= r_delta_ * (us_.col(k + 1) - us_.col(k));
-    g_.segment<kNu>(kNu * k) = gk;
-    lb_.segment<kNu>(kNu * k) = (u_min_ - us_.col(k)).cwiseMax(-step_limit_);
-    ub_.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_);
-    if (k >= 1) {
-      e = xs_.col(k) + dx_.col(k) - x_ref_.col(k);
-      tmp.noalias() = a_[ku].transpose() * lam;
-      lam = tmp;
-      lam.noalias() += q_[ku] * e;
+  QpStatus status;
+  if (rqp_) {
+    // Stage-wise: the same cost's linear terms at the iterate, q_k = Q_k (x_k - x_ref,k),
+    // r_k = R (u_k - u_ref,k) + the rate terms; RiccatiBoxQp does the rest in O(N).
+    for (int k = 0; k < n_; ++k) {
+      Input rk = r_ * (us_.col(k) - u_ref_.col(k));
+      const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
+      rk.noalias() += r_delta_ * (us_.col(k) - prev);
+      if (k + 1 < n_) rk.noalias() -= r_delta_ * (us_.col(k + 1) - us_.col(k));
+      rl_.col(k) = rk;
+      lb_.segment<kNu>(kNu * k) = (u_min_ - us_.col(k)).cwiseMax(-step_limit_).cwiseMin(0.0);
+      ub_.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_).cwiseMax(0.0);
+      ql_.col(k + 1).noalias() =
+          q_[static_cast<std::size_t>(k + 1)] * (xs_.col(k + 1) - x_ref_.col(k + 1));
     }
+    const State dx0 = dx_.col(0);
+    status = rqp_->solve(dx0, defect_, ql_, rl_, lb_, ub_, warm);
+  } else {
+    for (int k = 0; k < n_; ++k) {
+      tmp.noalias() = a_[static_cast<std::size_t>(k)] * dx_.col(k);
+      dx_.col(k + 1) = tmp + defect_.col(k);
+    }
+    State e = xs_.col(n_) + dx_.col(n_) - x_ref_.col(n_);
+    State lam;
+    lam.noalias() = q_[static_cast<std::size_t>(n_)] * e;
+    Input gk;
+    for (int k = n_ - 1; k >= 0; --k) {
+      const auto ku = static_cast<std::size_t>(k);
+      gk.noalias() = b_[ku].transpose() * lam;
+      gk.noalias() += r_ * (us_.col(k) - u_ref_.col(k));
+      const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
+      gk.noalias() += r_delta_ * (us_.col(k) - prev);
+      if (k + 1 < n_) gk.noalias() -= r_delta_ * (us_.col(k + 1) - us_.col(k));
+      g_.segment<kNu>(kNu * k) = gk;
+      lb_.segment<kNu>(kNu * k) = (u_min_ - us_.col(k)).cwiseMax(-step_limit_);
+      ub_.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_);
+      if (k >= 1) {
+        e = xs_.col(k) + dx_.col(k) - x_ref_.col(k);
+        tmp.noalias() = a_[ku].transpose() * lam;
+        lam = tmp;
+        lam.noalias() += q_[ku] * e;
+      }
+    }
+    // Box constraints: the step keeps u inside U (rounding may leave u a hair outside: clip).
+    lb_ = lb_.cwiseMin(0.0);
+    ub_ = ub_.cwiseMax(0.0);
+    status = qp_.solve(g_, lb_, ub_, warm);
   }
-  // Box constraints: the step keeps u inside U (rounding may leave u a hair outside: clip).
-  lb_ = lb_.cwiseMin(0.0);
-  ub_ = ub_.cwiseMax(0.0);
-
-  QpStatus status = qp_.solve(g_, lb_, ub_, warm);
   if (force_qp_failure_) status = QpStatus::kNumericalFailure;
   last_qp_status_ = status;
-  out->info.iterations += qp_.info().iterations;
-  out->info.kkt_residual = qp_.info().kkt_residual;
-  const auto& du = qp_.solution();
+  out->info.iterations += qp_info().iterations;
+  out->info.kkt_residual = qp_info().kkt_residual;
+  const Eigen::VectorXd& du = qp_solution();
   if ((status != QpStatus::kOptimal && status != QpStatus::kIterationLimit) || !du.allFinite()) {
     return false;
   }
   if (status == QpStatus::kIterationLimit) out->status = ControllerStatus::kIterationLimit;
-  if (qp_.info().deadline_reached) out->status = ControllerStatus::kDeadline;
+  if (qp_info().deadline_reached) out->status = ControllerStatus::kDeadline;
 
   // SQP step: dx_k+1 = A_k dx_k + B_k du_k + c_k from dx_0 = x0 - x_bar_0.
   State d = dx_.col(0);
@@ -482,13 +529,7 @@ double NonlinearMpc::merit(const StateTrajectory& xs, const InputTrajectory& us,
 double NonlinearMpc::line_search(const State& x0) noexcept {
   // Armijo backtracking on the l1 merit function with the penalty above the largest costate of
   // the QP solution (its dynamics multipliers), so the Gauss-Newton step is a descent direction.
-  const auto& du = qp_.solution();
-  // Near the solution the full Gauss-Newton step converges locally, while the l1 merit would
-  // reject it (Maratos effect: the second-order growth of the defects outweighs the first-order
-  // cost decrease): small steps are taken in full.
-  double full = du.lpNorm<Eigen::Infinity>();
-  for (int k = 0; k <= n_; ++k) full = std::max(full, dx_.col(k).lpNorm<Eigen::Infinity>());
-  if (full < 1e-3) return 1.0;
+  const Eigen::VectorXd& du = qp_solution();
   State lam = q_[static_cast<std::size_t>(n_)] * (xs_.col(n_) + dx_.col(n_) - x_ref_.col(n_));
   double lam_max = lam.lpNorm<Eigen::Infinity>();
   for (int k = n_ - 1; k >= 1; --k) {
@@ -514,7 +555,39 @@ double NonlinearMpc::line_search(const State& x0) noexcept {
   }
   slope -= mu * violation;
   const double m0 = merit(xs_, us_, x0, mu);
-  double alpha = 1.0;
+  // Rounding allowance: near the solution the predicted decrease falls below the merit's own
+  // rounding (about 1e-13 of it), and a strict test would reject every step there.
+  const double slack = 1e-13 * (1.0 + std::abs(m0));
+  const double armijo = 1e-4 * std::min(slope, 0.0);
+  // Full step, then (Maratos effect: the l1 merit can reject a good full step because the
+  // defects grow to second order) a second-order correction of the states with the inputs kept:
+  // the trial's states re-simulated from x0 through its inputs, x'_k+1 = F(x'_k, u_k + du_k),
+  // which removes its defects (those of the linearised step are second order in the step).
+  // Only then backtracking.
+  for (int k = 0; k <= n_; ++k) {
+    xs_trial_.col(k) = xs_.col(k) + dx_.col(k);
+    if (k < n_) {
+      us_trial_.col(k) =
+          (us_.col(k) + du.segment<kNu>(kNu * k)).cwiseMax(u_min_).cwiseMin(u_max_);
+    }
+  }
+  if (merit(xs_trial_, us_trial_, x0, mu) <= m0 + armijo + slack) return 1.0;
+  {
+    bool ok = true;
+    for (int k = 0; k < n_ && ok; ++k) {
+      State xn;
+      ok = integrator_.integrate(model_, xs_trial_.col(k), us_trial_.col(k), &xn);
+      soc_.col(k + 1) = xn - xs_trial_.col(k + 1);
+      xs_trial_.col(k + 1) = xn;
+    }
+    if (ok && xs_trial_.allFinite() &&
+        merit(xs_trial_, us_trial_, x0, mu) <= m0 + armijo + slack) {
+      soc_.col(0).setZero();
+      dx_ += soc_;
+      return 1.0;
+    }
+  }
+  double alpha = 0.5;
   for (int it = 0; it < 30; ++it) {
     for (int k = 0; k <= n_; ++k) {
       xs_trial_.col(k) = xs_.col(k) + alpha * dx_.col(k);
@@ -523,7 +596,7 @@ double NonlinearMpc::line_search(const State& x0) noexcept {
             (us_.col(k) + alpha * du.segment<kNu>(kNu * k)).cwiseMax(u_min_).cwiseMin(u_max_);
       }
     }
-    if (merit(xs_trial_, us_trial_, x0, mu) <= m0 + 1e-4 * alpha * std::min(slope, 0.0)) break;
+    if (merit(xs_trial_, us_trial_, x0, mu) <= m0 + alpha * armijo + slack) break;
     alpha *= 0.5;
   }
   return alpha;
@@ -578,7 +651,7 @@ void NonlinearMpc::fallback(ControllerStatus status, double yaw_rate,
   compose_command(u, yaw_rate, out);
   u_prev_ = u;
   have_prev_input_ = true;
-  qp_.reset_warm_start();
+  reset_qp_warm_start();
   have_warm_start_ = false;
   have_iterate_ = false;
   prepared_ = false;
@@ -660,7 +733,20 @@ ControllerOutput NonlinearMpc::feedback(const ControllerInput& input) noexcept {
   // Time budget: the QP stops at its deadline; no new SQP iteration starts after it.
   Clock::time_point deadline;
   const bool has_deadline = mpc_detail::tick_deadline(settings_, t_start, &deadline);
-  mpc_detail::arm_qp_deadline(settings_, t_start, &qp_);
+  if (has_deadline) {
+    // In update() the budget covers the preparation that follows the feedback too: the feedback
+    // gets what is left after the last measured preparation time.
+    deadline -= std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double, std::micro>(preparation_reserve_us_));
+    if (rqp_) {
+      rqp_->set_deadline(deadline);
+    } else {
+      qp_.set_deadline(deadline);
+    }
+  } else {
+    qp_.clear_deadline();
+    if (rqp_) rqp_->clear_deadline();
+  }
   for (int it = 0; it < max_iter; ++it) {
     if (it > 0 && has_deadline && Clock::now() >= deadline) {
       out.status = ControllerStatus::kDeadline;
@@ -678,6 +764,11 @@ ControllerOutput NonlinearMpc::feedback(const ControllerInput& input) noexcept {
     have_warm_start_ = true;
     if (settings_.sqp_converge && last_step_norm_ < settings_.sqp_step_tolerance) break;
   }
+  // The converged mode says so when the cap, not the tolerance, ended the iteration.
+  if (solved && settings_.sqp_converge && last_step_norm_ >= settings_.sqp_step_tolerance &&
+      out.status == ControllerStatus::kOk) {
+    out.status = ControllerStatus::kIterationLimit;
+  }
   set_parameters();
   if (!solved) {
     fallback(ControllerStatus::kSolverFailed, yaw_rate, &out);
@@ -694,7 +785,9 @@ ControllerOutput NonlinearMpc::feedback(const ControllerInput& input) noexcept {
 
 ControllerOutput NonlinearMpc::update(const ControllerInput& input) noexcept {
   const auto t_start = Clock::now();
+  preparation_reserve_us_ = settings_.deadline_us ? last_prepare_us_ : 0.0;
   ControllerOutput out = feedback(input);
+  preparation_reserve_us_ = 0.0;
   if (have_iterate_) prepare();
   out.info.solve_time_us = elapsed_us(t_start);
   return out;

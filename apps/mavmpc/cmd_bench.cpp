@@ -3,6 +3,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "data_files.hpp"
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/control/nmpc.hpp"
 #include "mavmpc/core/config_error.hpp"
@@ -17,8 +18,8 @@ struct BenchOptions {
   std::string controller;
   std::string scenario = "config/scenarios/step_x.yaml";
   int repetitions = 5000;
-  int horizon = 0;                // 0: the scenario's
-  std::string qp_method;          // empty: the scenario's
+  int horizon = 0;        // 0: the scenario's
+  std::string qp_method;  // empty: the scenario's
 };
 
 QpMethod parse_qp_method(const std::string& m) {
@@ -29,7 +30,8 @@ QpMethod parse_qp_method(const std::string& m) {
 }
 
 void bench_command(const BenchOptions& o) {
-  Scenario scenario = load_scenario_file(o.scenario);
+  Scenario scenario = load_scenario_file(
+      o.scenario == BenchOptions().scenario ? find_shipped_file(o.scenario) : o.scenario);
   if (o.horizon > 0) {
     // Same horizon length, finer or coarser grid: N steps of (N0 dt0) / N.
     const double length_s = scenario.lmpc.horizon_steps * scenario.lmpc.dt_s;
@@ -74,11 +76,9 @@ void add_bench_command(CLI::App& app) {
   CLI::App* bench = app.add_subcommand(
       "bench", "Solve-time statistics of a controller (static cases and a closed-loop run)");
   bench->add_option("--controller", opts->controller, "Controller: pid, lmpc or nmpc")->required();
-  bench
-      ->add_option("--scenario", opts->scenario,
-                   "Scenario for the closed-loop case and the "
-                   "vehicle/controller settings")
-      ->check(CLI::ExistingFile);
+  bench->add_option("--scenario", opts->scenario,
+                    "Scenario for the closed-loop case and the vehicle/controller settings "
+                    "(default: the shipped config/scenarios/step_x.yaml)");
   bench->add_option("--repetitions", opts->repetitions, "Calls per static case")
       ->check(CLI::Range(10, 10000000));
   bench

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -11,7 +12,9 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "data_files.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/core/output_files.hpp"
 #include "mavmpc/experiment/comparison.hpp"
 #include "mavmpc/experiment/controller_factory.hpp"
 #include "mavmpc/experiment/fault_campaign.hpp"
@@ -47,10 +50,30 @@ struct CompareOptions {
 const std::vector<std::string> kExperiments = {"hover_no_wind", "hover_wind", "step_x",
                                                "step_x_large", "aggressive_wind"};
 
+// Every output is written whole under a temporary name and renamed into place.
 void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream f(path);
-  if (!f) throw ConfigError(path.string() + ": cannot write file");
-  f << text;
+  write_file_atomically(path, text);
+}
+
+void write_run(const fs::path& dir, const RunResult& r) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw ConfigError(dir.string() + ": cannot create output directory: " + ec.message());
+  AtomicFile log(dir / "log.csv");
+  write_log_csv(log.stream(), r);
+  log.commit();
+  write_text(dir / "results.json", results_json(r) + "\n");
+}
+
+// What compare writes into --out; an earlier run's copies are removed before a new run starts,
+// so the directory never holds a new results.json beside a stale report.md.
+const std::vector<std::string> kCompareOutputs = {
+    "report.md", "results.json", "latency.json", "runs", "plots", "plots_meta.json", "plots.log"};
+const std::vector<std::string> kFaultOutputs = {"faults.md", "faults.json", "runs"};
+
+// A default path (not given on the command line) is looked up where the shipped files are.
+std::string shipped_or_given(const std::string& value, const std::string& default_value) {
+  return value == default_value ? find_shipped_file(value) : value;
 }
 
 // The hover plots (paper Fig. 3-4) show every seed: when a seed's full log is not kept, the
@@ -58,16 +81,17 @@ void write_text(const fs::path& path, const std::string& text) {
 const std::vector<std::string> kAllSeedPlotScenarios = {"hover_no_wind", "hover_wind"};
 
 void write_hover_xy_csv(const fs::path& path, const RunResult& run) {
-  std::ofstream f(path);
-  if (!f) throw ConfigError(path.string() + ": cannot write file");
+  AtomicFile file(path);
+  std::ostream& f = file.stream();
   f << "time_s,x_m,y_m,ref_x_m,ref_y_m,wind_x_mps,wind_y_mps,wind_z_mps\n";
-  char buf[256];
+  f << std::fixed;
   for (const TickRecord& t : run.ticks) {
-    std::snprintf(buf, sizeof(buf), "%.4f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f\n", t.time_s,
-                  t.truth.position_m.x(), t.truth.position_m.y(), t.reference.position_m.x(),
-                  t.reference.position_m.y(), t.wind_mps.x(), t.wind_mps.y(), t.wind_mps.z());
-    f << buf;
+    f << std::setprecision(4) << t.time_s << std::setprecision(6) << ','
+      << t.truth.position_m.x() << ',' << t.truth.position_m.y() << ','
+      << t.reference.position_m.x() << ',' << t.reference.position_m.y() << std::setprecision(4)
+      << ',' << t.wind_mps.x() << ',' << t.wind_mps.y() << ',' << t.wind_mps.z() << '\n';
   }
+  file.commit();
 }
 
 // runs/<scenario>/<controller>/seed<k>/: results.json always, log.csv for seed 1 (every seed
@@ -80,9 +104,9 @@ void write_run_files(const fs::path& out, const std::vector<RunResult>& runs, bo
     fs::create_directories(dir, ec);
     if (ec) throw ConfigError(dir.string() + ": cannot create directory: " + ec.message());
     if (keep_all || r.seed == 1) {
-      std::ofstream log(dir / "log.csv");
-      if (!log) throw ConfigError((dir / "log.csv").string() + ": cannot write file");
-      write_log_csv(log, r);
+      AtomicFile log(dir / "log.csv");
+      write_log_csv(log.stream(), r);
+      log.commit();
     } else if (std::find(kAllSeedPlotScenarios.begin(), kAllSeedPlotScenarios.end(), r.scenario) !=
                kAllSeedPlotScenarios.end()) {
       write_hover_xy_csv(dir / "xy.csv", r);
@@ -103,7 +127,8 @@ std::string make_plots(const CompareOptions& o, const fs::path& out,
                        const std::vector<Scenario>& scenarios, bool sweeps, bool* sweep_plots) {
   *sweep_plots = false;
   if (o.no_plots) return "Plots were not requested (--no-plots).";
-  if (!fs::exists(o.plot_script)) {
+  std::error_code exists_ec;
+  if (!fs::exists(o.plot_script, exists_ec)) {
     return "Plots were skipped: the plot script " + o.plot_script + " was not found.";
   }
   if (!fs::exists("/usr/bin/python3")) {
@@ -175,6 +200,8 @@ std::string latency_experiment(const CompareOptions& o, const fs::path& out,
 
 // `compare --faults`: every fault scenario for every controller, judged and tabulated.
 void fault_campaign_command(const CompareOptions& o) {
+  const OutputDirectoryLock lock(o.out, "mavmpc compare --faults");
+  remove_outputs(lock.dir(), kFaultOutputs);
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(o.faults_dir)) {
     if (e.path().extension() == ".yaml") files.push_back(e.path());
@@ -209,15 +236,10 @@ void fault_campaign_command(const CompareOptions& o) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunResult& r = runs[i];
     assessments.push_back(assess_fault_run(scenarios[jobs[i].scenario_index], r));
-    const fs::path dir = out / "runs" / r.scenario / r.controller;
-    fs::create_directories(dir, ec);
-    std::ofstream log(dir / "log.csv");
-    if (!log) throw ConfigError((dir / "log.csv").string() + ": cannot write file");
-    write_log_csv(log, r);
-    write_text(dir / "results.json", results_json(r) + "\n");
+    write_run(out / "runs" / r.scenario / r.controller, r);
   }
-  write_text(out / "faults.md", fault_campaign_markdown(scenarios, assessments));
   write_text(out / "faults.json", fault_campaign_json(assessments) + "\n");
+  write_text(out / "faults.md", fault_campaign_markdown(scenarios, assessments));  // last
 
   int unexpected = 0;
   for (const FaultRunAssessment& a : assessments) {
@@ -278,7 +300,21 @@ SweepResults run_sweeps(const CompareOptions& o, const std::vector<std::string>&
   return r;
 }
 
-void compare_command(const CompareOptions& o) {
+void compare_command(const CompareOptions& given) {
+  CompareOptions o = given;
+  o.config_dir = shipped_or_given(o.config_dir, CompareOptions().config_dir);
+  o.faults_dir = shipped_or_given(o.faults_dir, CompareOptions().faults_dir);
+  // The plot scripts too; a missing one is said in the report (make_plots), not an error.
+  for (auto [value, default_value] :
+       {std::pair{&o.plot_script, CompareOptions().plot_script},
+        std::pair{&o.sweep_plot_script, CompareOptions().sweep_plot_script},
+        std::pair{&o.latency_plot_script, CompareOptions().latency_plot_script}}) {
+    if (*value != default_value) continue;
+    try {
+      *value = find_shipped_file(*value);
+    } catch (const ConfigError&) {
+    }
+  }
   if (o.faults) {
     fault_campaign_command(o);
     return;
@@ -290,6 +326,8 @@ void compare_command(const CompareOptions& o) {
     throw ConfigError("--sweep-only and --no-sweeps exclude each other");
   }
   const bool keep_all = o.keep_logs == "all";
+  const OutputDirectoryLock lock(o.out, "mavmpc compare");
+  remove_outputs(lock.dir(), kCompareOutputs);
   std::vector<Scenario> scenarios;
   if (!o.sweep_only) {
     for (const std::string& name : kExperiments) {
@@ -366,6 +404,7 @@ void compare_command(const CompareOptions& o) {
     report.insert(at == std::string::npos ? report.size() : at, sweep_sections);
     report += latency_experiment(o, out, controllers, threads);
   }
+  // Last: a report.md is there only when everything it describes is.
   write_text(out / "report.md", report);
 
   int crashed = 0;

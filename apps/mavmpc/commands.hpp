@@ -17,7 +17,8 @@ void add_fly_command(CLI::App& app);
 /// `mavmpc sim`: the simulator as a MAVLink vehicle.
 void add_sim_command(CLI::App& app);
 
-/// Exit code set by the command that ran (0 success, 1 a run crashed, 2 bad input).
+/// Exit code set by the command that ran (0 success, 1 a run crashed or failed, 2 bad input,
+/// 3 a run could not follow its reference, 128 + signal a run stopped by a signal).
 int exit_code();
 void set_exit_code(int code);
 

@@ -2,6 +2,7 @@
 /// \file The closed-loop runner: plant, odometry, reference horizon and a controller at the
 /// outer-loop rate, with the metrics of one run (paper §7).
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -67,7 +68,11 @@ struct RunSummary {
   /// landed_time_s [s]; the tracking figures cover the flight up to then.
   bool landed = false;
   double landed_time_s = 0.0;
-  double duration_s = 0.0;   ///< simulated time actually flown [s]
+  /// False when the run was stopped before its duration (a stop request, e.g. SIGINT); the
+  /// ticks flown are all there and the metrics are over them.
+  bool complete = true;
+  std::string stop_reason;  ///< empty unless !complete
+  double duration_s = 0.0;  ///< simulated time actually flown [s]
   double reference_peak_speed_mps = 0.0;
   double reference_peak_acceleration_mps2 = 0.0;
 };
@@ -82,7 +87,10 @@ struct RunResult {
 
 /// Runs the scenario with the given controller on the full simulator (MultirotorSim built from
 /// the scenario's vehicle, simulation settings, wind and seed): run_closed_loop(s, c, plant).
-RunResult run_closed_loop(const Scenario& scenario, Controller& controller);
+/// A stop request (set from a signal handler, so a lock-free atomic) ends the run after the tick
+/// in flight with complete = false and stop_reason "stopped by request at t = ... s".
+RunResult run_closed_loop(const Scenario& scenario, Controller& controller,
+                          const std::atomic<bool>* stop_request = nullptr);
 
 /// Runs the scenario on any plant. The run starts from the scenario's initial_state, or by
 /// default at rest in hover at the trajectory's start point (on the ground, rotors idle, when the
@@ -94,7 +102,8 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller);
 /// detector cuts the thrust to idle. Never throws once the scenario is valid; a vehicle that
 /// leaves the safety limits, crashes on touchdown or produces a non-finite state ends the run
 /// with crashed = true. The plant must have been built for the scenario's vehicle.
-RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plant& plant);
+RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plant& plant,
+                          const std::atomic<bool>* stop_request = nullptr);
 
 /// Recomputes the summary from the ticks (used by run_closed_loop; exposed for tests).
 RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ticks);

@@ -217,10 +217,11 @@ RunResult run_pid(const Scenario& s, const std::atomic<bool>* stop = nullptr) {
 }
 
 TEST(RunReport, SubMillimetreDipBelowTheGroundPrintsTheValueThatCrossed) {
-  // Hover on the ground line: sensor noise makes the vehicle dip a fraction of a millimetre.
+  // Hover on the ground line: sensor noise makes the vehicle dip a fraction of a millimetre. No
+  // ground plane (it would hold the vehicle up): the safety floor alone judges the dip.
   const Scenario s = from_text(
       "trajectory: {type: hover, position_m: [0, 0, 0]}\nduration_s: 5\n"
-      "safety: {min_altitude_m: 0}\n");
+      "safety: {min_altitude_m: 0}\nsimulation: {ground: {enabled: false}}\n");
   const RunResult r = run_pid(s);
   ASSERT_TRUE(r.summary.crashed);
   const std::string& reason = r.summary.crash_reason;
@@ -233,10 +234,12 @@ TEST(RunReport, SubMillimetreDipBelowTheGroundPrintsTheValueThatCrossed) {
 }
 
 TEST(RunReport, SinkingBeyondTheAltitudeLossBoundIsAFailureWithItsReason) {
-  // A downward force beyond what the thrust margin can hold: the vehicle sinks.
+  // A downward force beyond what the thrust margin can hold: the vehicle sinks (through where a
+  // ground would be: without one, the altitude-loss bound is what stops the run).
   const Scenario s = from_text(std::string(kHover) +
                                "duration_s: 10\ndisturbance: {force_n: [0, 0, -15]}\n"
-                               "safety: {max_altitude_loss_m: 1.0}\n");
+                               "safety: {max_altitude_loss_m: 1.0}\n"
+                               "simulation: {ground: {enabled: false}}\n");
   const RunResult r = run_pid(s);
   ASSERT_TRUE(r.summary.crashed);
   EXPECT_THAT(r.summary.crash_reason,

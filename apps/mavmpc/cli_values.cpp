@@ -1,5 +1,7 @@
 #include "cli_values.hpp"
 
+#include <algorithm>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -41,6 +43,17 @@ double parse_number(const std::string& option, const std::string& text, const Ra
     throw ConfigError(option + " = '" + text + "': must be " + range.describe());
   }
   return v;
+}
+
+void apply_duration_override(const std::string& text, Scenario* scenario) {
+  const double d = parse_number("--duration", text, scenario_duration_range());
+  if (d * scenario->control_rate_hz < 1.0) {
+    throw ConfigError("--duration = '" + text + "': must be at least one control tick (" +
+                      format_number(1.0 / scenario->control_rate_hz) + " s at " +
+                      format_number(scenario->control_rate_hz) + " Hz)");
+  }
+  scenario->duration_s = d;
+  scenario->metrics_start_s = std::min(scenario->metrics_start_s, 0.5 * d);
 }
 
 }  // namespace mavmpc::cli

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/experiment/scenario.hpp"
 
 namespace mavmpc::cli {
 
@@ -18,5 +19,9 @@ std::int64_t parse_whole_number(const std::string& option, const std::string& te
 /// A finite number inside range. Throws ConfigError "<option> = '<text>': must be a number" /
 /// "must be finite" / "must be <range>".
 double parse_number(const std::string& option, const std::string& text, const Range& range);
+
+/// `--duration TEXT` over a scenario (run, fly): the scenario key's range, at least one control
+/// tick; the metrics window start is kept inside the shorter run.
+void apply_duration_override(const std::string& text, Scenario* scenario);
 
 }  // namespace mavmpc::cli

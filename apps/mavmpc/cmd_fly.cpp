@@ -1,11 +1,14 @@
 // `mavmpc fly`: fly a PX4 or ArduPilot vehicle (or `mavmpc sim`) over MAVLink v2.
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "cli_values.hpp"
 #include "commands.hpp"
 #include "mavlink_io.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/core/output_files.hpp"
 #include "mavmpc/experiment/controller_factory.hpp"
 #include "mavmpc/experiment/results_io.hpp"
 #include "mavmpc/experiment/scenario.hpp"
@@ -19,7 +22,7 @@ struct FlyOptions {
   std::string controller;
   std::string url;
   std::string out;
-  double duration_s = 0.0;  // 0: the scenario's
+  std::optional<std::string> duration_s;  // unset: the scenario's
   bool quiet = false;
   mavlink::OffboardSettings settings;
 };
@@ -39,17 +42,14 @@ int exit_code_of(mavlink::OffboardEnd e) {
 
 void fly_command(FlyOptions o) {
   Scenario scenario = load_scenario_file(o.scenario);
-  o.settings.duration_s = o.duration_s > 0.0 ? o.duration_s : scenario.duration_s;
-  if (o.duration_s != 0.0) {
-    require_in_range("mavmpc fly", "--duration", o.duration_s, {0.0, 86400.0, false, true});
-    scenario.duration_s = o.duration_s;
-    scenario.metrics_start_s = std::min(scenario.metrics_start_s, 0.5 * o.duration_s);
-  }
+  if (o.duration_s) apply_duration_override(*o.duration_s, &scenario);
+  o.settings.duration_s = scenario.duration_s;
   scenario.validate();
   o.settings.validate();
   std::unique_ptr<Controller> controller = make_controller(o.controller, scenario);
-  const std::filesystem::path out(o.out);
-  make_output_directory(out);
+  // Locked before the flight: another run cannot write here while we fly.
+  const OutputDirectoryLock lock(o.out, "mavmpc fly --mavlink " + o.url);
+  const std::filesystem::path& out = lock.dir();
   mavlink::MavlinkLink link(mavlink::open_transport(mavlink::parse_connection_url(o.url)), 1,
                             mavlink::kCompIdOnboardComputer);
   install_stop_signals();
@@ -62,9 +62,9 @@ void fly_command(FlyOptions o) {
       mavlink::fly_offboard(scenario, *controller, link, o.settings, stop_requested(), print);
 
   {
-    std::ofstream log(out / "log.csv");
-    if (!log) throw ConfigError((out / "log.csv").string() + ": cannot write file");
-    write_log_csv(log, r.run);
+    AtomicFile log(out / "log.csv");
+    write_log_csv(log.stream(), r.run);
+    log.commit();
   }
   nlohmann::json results = nlohmann::json::parse(results_json(r.run));
   results["source"] = "mavlink";
@@ -82,7 +82,7 @@ void fly_command(FlyOptions o) {
   link_json["odometry_gaps"] = r.odometry_gaps;
   results["link"] = link_json;
   results["events"] = r.events;
-  write_text_file(out / "results.json", results.dump(2) + "\n");
+  write_text_file(out / "results.json", results.dump(2) + "\n");  // last: the flight is complete
   if (!quiet) {
     if (!r.run.ticks.empty()) std::printf("%s", summary_table({&r.run}).c_str());
     std::printf(

@@ -69,17 +69,7 @@ void apply_overrides(const RunOptions& o, Scenario* scenario) {
     scenario->seed =
         static_cast<std::uint64_t>(parse_whole_number("--seed", *o.seed, 0, kMaxScenarioSeed));
   }
-  if (o.duration_s) {
-    const double d = parse_number("--duration", *o.duration_s, scenario_duration_range());
-    const double tick_s = 1.0 / scenario->control_rate_hz;
-    if (d * scenario->control_rate_hz < 1.0) {
-      throw ConfigError("--duration = '" + *o.duration_s +
-                        "': must be at least one control tick (" + format_number(tick_s) +
-                        " s at " + format_number(scenario->control_rate_hz) + " Hz)");
-    }
-    scenario->duration_s = d;
-    scenario->metrics_start_s = std::min(scenario->metrics_start_s, 0.5 * d);
-  }
+  if (o.duration_s) apply_duration_override(*o.duration_s, scenario);
 }
 
 void run_command(const RunOptions& o) {

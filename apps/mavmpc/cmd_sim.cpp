@@ -1,7 +1,8 @@
 // `mavmpc sim`: the simulator as a MAVLink vehicle (software in the loop for `mavmpc fly`).
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <iomanip>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "commands.hpp"
 #include "mavlink_io.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/core/output_files.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 #include "mavmpc/mavlink/simulated_autopilot.hpp"
 
@@ -46,23 +48,22 @@ mavlink::LinkOutage parse_outage(const std::string& text) {
 }
 
 void write_sim_log(const std::filesystem::path& path, const mavlink::SimulatedAutopilotReport& r) {
-  std::ofstream f(path);
-  if (!f) throw ConfigError(path.string() + ": cannot write file");
+  AtomicFile file(path);
+  std::ostream& f = file.stream();
   f << "t,x,y,z,vx,vy,vz,roll,pitch,yaw,cmd_roll,cmd_pitch,cmd_yaw_rate,cmd_thrust,offboard,"
        "armed,failsafe,outage\n";
-  char row[512];
+  f << std::setprecision(7);
   for (const auto& s : r.samples) {
     const EulerAngles e = euler_from_quaternion(s.truth.attitude);
-    const int n = std::snprintf(
-        row, sizeof(row),
-        "%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%d,%d\n",
-        s.time_s, s.truth.position_m.x(), s.truth.position_m.y(), s.truth.position_m.z(),
-        s.truth.velocity_mps.x(), s.truth.velocity_mps.y(), s.truth.velocity_mps.z(), e.roll_rad,
-        e.pitch_rad, e.yaw_rad, s.command.roll_rad, s.command.pitch_rad, s.command.yaw_rate_radps,
-        s.command.thrust_n, s.offboard, s.armed, s.failsafe, s.in_outage);
-    f.write(row, std::min<int>(n, static_cast<int>(sizeof(row)) - 1));
+    const VehicleState& x = s.truth;
+    f << s.time_s << ',' << x.position_m.x() << ',' << x.position_m.y() << ','
+      << x.position_m.z() << ',' << x.velocity_mps.x() << ',' << x.velocity_mps.y() << ','
+      << x.velocity_mps.z() << ',' << e.roll_rad << ',' << e.pitch_rad << ',' << e.yaw_rad << ','
+      << s.command.roll_rad << ',' << s.command.pitch_rad << ',' << s.command.yaw_rate_radps
+      << ',' << s.command.thrust_n << ',' << s.offboard << ',' << s.armed << ',' << s.failsafe
+      << ',' << s.in_outage << '\n';
   }
-  if (!f) throw ConfigError(path.string() + ": write failed");
+  file.commit();
 }
 
 void sim_command(SimOptions o) {
@@ -71,7 +72,8 @@ void sim_command(SimOptions o) {
   for (const std::string& text : o.outages) o.settings.outages.push_back(parse_outage(text));
   o.settings.offer_odometry = !o.no_odometry;
   o.settings.validate();
-  if (!o.out.empty()) make_output_directory(o.out);
+  std::optional<OutputDirectoryLock> lock;
+  if (!o.out.empty()) lock.emplace(o.out, "mavmpc sim --mavlink " + o.url);
   mavlink::MavlinkLink link(mavlink::open_transport(mavlink::parse_connection_url(o.url)), 1,
                             mavlink::kCompIdAutopilot1);
   install_stop_signals();
@@ -101,7 +103,7 @@ void sim_command(SimOptions o) {
     j["max_tilt_deg"] = max_tilt_deg;
     j["link"] = link_stats_json(r.link);
     j["events"] = r.events;
-    write_text_file(out / "sim_results.json", j.dump(2) + "\n");
+    write_text_file(out / "sim_results.json", j.dump(2) + "\n");  // last: the run is complete
   }
   if (!quiet) {
     std::printf("sim: %ld set-points received (%ld rejected), max tilt %.1f deg, %s\n",

@@ -2,9 +2,8 @@
 
 #include <cmath>
 #include <csignal>
-#include <fstream>
 
-#include "mavmpc/core/config_error.hpp"
+#include "mavmpc/core/output_files.hpp"
 
 namespace mavmpc::cli {
 namespace {
@@ -56,17 +55,8 @@ nlohmann::json link_stats_json(const mavlink::LinkStats& s) {
           {"bytes_out", s.bytes_sent}};
 }
 
-void make_output_directory(const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw ConfigError(dir.string() + ": cannot create output directory: " + ec.message());
-}
-
 void write_text_file(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream f(path);
-  if (!f) throw ConfigError(path.string() + ": cannot write file");
-  f << text;
-  if (!f) throw ConfigError(path.string() + ": write failed");
+  write_file_atomically(path, text);
 }
 
 }  // namespace mavmpc::cli

@@ -1,6 +1,6 @@
 #pragma once
 // Shared by `mavmpc fly` and `mavmpc sim`: link statistics as JSON, the signal flag, and the
-// text/JSON file writers of their outputs.
+// text file writer of their outputs.
 #include <atomic>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -17,8 +17,7 @@ void install_stop_signals();
 
 nlohmann::json link_stats_json(const mavlink::LinkStats& s);
 nlohmann::json timing_json(const TimingStats& t);
-/// Creates the directory (ConfigError naming it if it cannot).
-void make_output_directory(const std::filesystem::path& dir);
+/// The whole file or nothing under its final name (core/output_files.hpp).
 void write_text_file(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace mavmpc::cli

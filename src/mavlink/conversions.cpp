@@ -114,4 +114,14 @@ bool command_from_setpoint(const SetAttitudeTarget& m, const ThrottleMap& thrott
   return true;
 }
 
+Timesync timesync_answer(const Timesync& request, std::int64_t now_ns, std::uint8_t to_system,
+                         std::uint8_t to_component) {
+  Timesync answer;
+  answer.tc1 = now_ns;
+  answer.ts1 = request.ts1;
+  answer.target_system = to_system;
+  answer.target_component = to_component;
+  return answer;
+}
+
 }  // namespace mavmpc::mavlink

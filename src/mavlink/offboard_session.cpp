@@ -289,10 +289,7 @@ class Session {
         decode(f, &ts);
         if (ts.tc1 == 0) {
           // The vehicle asks for our clock: answer (PX4 does this to sync with us).
-          Timesync answer;
-          answer.tc1 = now_ns();
-          answer.ts1 = ts.ts1;
-          link_.send(answer);
+          link_.send(timesync_answer(ts, now_ns(), f.system_id, f.component_id));
         } else {
           clock_.on_timesync_answer(ts.ts1, ts.tc1, now_ns());
           if (clock_.synced() && !report_.clock_synchronised) event("clock synchronised (TIMESYNC)");

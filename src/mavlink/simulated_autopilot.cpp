@@ -257,12 +257,8 @@ class SimulatedVehicle {
         Timesync ts;
         decode(f, &ts);
         if (ts.tc1 == 0) {
-          Timesync answer;
-          answer.tc1 = static_cast<std::int64_t>(plant_.time_s() * 1e9);
-          answer.ts1 = ts.ts1;
-          answer.target_system = f.system_id;
-          answer.target_component = f.component_id;
-          link_.send(answer);
+          const auto now_ns = static_cast<std::int64_t>(plant_.time_s() * 1e9);
+          link_.send(timesync_answer(ts, now_ns, f.system_id, f.component_id));
         }
         break;
       }

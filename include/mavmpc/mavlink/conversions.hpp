@@ -34,4 +34,9 @@ SetAttitudeTarget setpoint_from_command(const AttitudeCommand& command, double y
 bool command_from_setpoint(const SetAttitudeTarget& m, const ThrottleMap& throttle,
                            AttitudeCommand* command, double* yaw_enu_rad);
 
+/// The answer to a TIMESYNC request (tc1 = 0): our time now [ns] in tc1, the requester's ts1
+/// echoed, addressed back to it.
+Timesync timesync_answer(const Timesync& request, std::int64_t now_ns, std::uint8_t to_system,
+                         std::uint8_t to_component);
+
 }  // namespace mavmpc::mavlink

@@ -273,6 +273,23 @@ class ShootingNlp : public Ipopt::TNLP {
   NonlinearMpc::State x0_;
 };
 
+// The oracle's settings, once: tight tolerances and no bound relaxation, so its optimum can be
+// compared with ours to 1e-10. Null if IPOPT cannot initialise.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> tight_ipopt() {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetNumericValue("tol", 1e-12);
+  app->Options()->SetNumericValue("acceptable_tol", 1e-12);
+  app->Options()->SetIntegerValue("max_iter", 3000);
+  app->Options()->SetNumericValue("bound_relax_factor", 0.0);
+  app->Options()->SetNumericValue("bound_push", 1e-6);
+  app->Options()->SetNumericValue("bound_frac", 1e-6);
+  if (app->Initialize() != Ipopt::Solve_Succeeded) return nullptr;
+  return app;
+}
+
+
 // horizon 0: the default N = 20 with every third trial at N = 12; else that N over 2 s.
 void compare_with_ipopt(IntegratorType type, int trials, unsigned seed,
                         QpMethod method = QpMethod::kCondensed, int horizon = 0) {
@@ -313,16 +330,8 @@ void compare_with_ipopt(IntegratorType type, int trials, unsigned seed,
     ASSERT_LT(c.last_step_norm(), 1e-10) << "trial " << trial;
 
     Ipopt::SmartPtr<ShootingNlp> nlp = new ShootingNlp(c);
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    app->Options()->SetIntegerValue("print_level", 0);
-    app->Options()->SetStringValue("sb", "yes");
-    app->Options()->SetNumericValue("tol", 1e-12);
-    app->Options()->SetNumericValue("acceptable_tol", 1e-12);
-    app->Options()->SetIntegerValue("max_iter", 3000);
-    app->Options()->SetNumericValue("bound_relax_factor", 0.0);
-    app->Options()->SetNumericValue("bound_push", 1e-6);
-    app->Options()->SetNumericValue("bound_frac", 1e-6);
-    ASSERT_EQ(app->Initialize(), Ipopt::Solve_Succeeded);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = tight_ipopt();
+    ASSERT_FALSE(Ipopt::IsNull(app));
     const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
     ASSERT_TRUE(st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level)
         << "trial " << trial << " ipopt status " << st;
@@ -354,6 +363,7 @@ void compare_with_ipopt(IntegratorType type, int trials, unsigned seed,
   // The comparison must cover the constrained case too.
   EXPECT_GE(with_active_bounds, 1);
 }
+
 
 TEST(NonlinearMpcVsIpopt, ConvergedSqpEqualsIpoptWithRk4) {
   compare_with_ipopt(IntegratorType::kRk4, 6, 11);
@@ -397,16 +407,8 @@ TEST(NonlinearMpcVsIpopt, ConvergedSqpConvergesOnTwentyFarProblems) {
     EXPECT_LE(c.last_sqp_iterations(), 100);
     ++converged;
     Ipopt::SmartPtr<ShootingNlp> nlp = new ShootingNlp(c);
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    app->Options()->SetIntegerValue("print_level", 0);
-    app->Options()->SetStringValue("sb", "yes");
-    app->Options()->SetNumericValue("tol", 1e-12);
-    app->Options()->SetNumericValue("acceptable_tol", 1e-12);
-    app->Options()->SetIntegerValue("max_iter", 3000);
-    app->Options()->SetNumericValue("bound_relax_factor", 0.0);
-    app->Options()->SetNumericValue("bound_push", 1e-6);
-    app->Options()->SetNumericValue("bound_frac", 1e-6);
-    ASSERT_EQ(app->Initialize(), Ipopt::Solve_Succeeded);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = tight_ipopt();
+    ASSERT_FALSE(Ipopt::IsNull(app));
     const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
     if (st != Ipopt::Solve_Succeeded && st != Ipopt::Solved_To_Acceptable_Level) continue;
     const double du0 =
@@ -432,3 +434,4 @@ TEST(NonlinearMpcVsIpopt, ConvergedSqpEqualsIpoptWithGaussLegendre) {
 
 }  // namespace
 }  // namespace mavmpc
+

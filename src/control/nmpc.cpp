@@ -479,14 +479,19 @@ bool NonlinearMpc::solve_qp(const State& x0, bool warm, ControllerOutput* out) n
   if (status == QpStatus::kIterationLimit) out->status = ControllerStatus::kIterationLimit;
   if (qp_info().deadline_reached) out->status = ControllerStatus::kDeadline;
 
-  // SQP step: dx_k+1 = A_k dx_k + B_k du_k + c_k from dx_0 = x0 - x_bar_0.
-  State d = dx_.col(0);
-  for (int k = 0; k < n_; ++k) {
-    const auto ku = static_cast<std::size_t>(k);
-    tmp.noalias() = a_[ku] * d;
-    tmp.noalias() += b_[ku] * du.segment<kNu>(kNu * k);
-    d = tmp + defect_.col(k);
-    dx_.col(k + 1) = d;
+  // SQP step: dx_k+1 = A_k dx_k + B_k du_k + c_k from dx_0 = x0 - x_bar_0 (the Riccati QP has
+  // simulated exactly that for its certificate).
+  if (rqp_) {
+    dx_ = rqp_->states();
+  } else {
+    State d = dx_.col(0);
+    for (int k = 0; k < n_; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      tmp.noalias() = a_[ku] * d;
+      tmp.noalias() += b_[ku] * du.segment<kNu>(kNu * k);
+      d = tmp + defect_.col(k);
+      dx_.col(k + 1) = d;
+    }
   }
   // The real-time iteration takes the full step; the converged mode globalises it.
   const double alpha = settings_.sqp_converge ? line_search(x0) : 1.0;

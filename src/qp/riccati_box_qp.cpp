@@ -24,22 +24,56 @@ const char* to_string(QpMethod m) {
 namespace {
 // Cap on the primal-dual passes before the primal active-set phase takes over (as BoxQpSolver).
 constexpr int kMaxPrimalDualPasses = 12;
+
+// Inverse of a small symmetric positive definite matrix through its Cholesky factor L (M^-1 =
+// L^-T L^-1), written out for the fixed size: Eigen's general triangular solvers cost several
+// times the arithmetic at 3 x 3. False unless M is positive definite with the factor's diagonal
+// within 1e-8 of its largest entry (the stage Hessian must be safely invertible).
+template <int N>
+bool spd_inverse(const Eigen::Matrix<double, N, N>& m, Eigen::Matrix<double, N, N>* inv) noexcept {
+  Eigen::Matrix<double, N, N> l = Eigen::Matrix<double, N, N>::Zero();
+  for (int j = 0; j < N; ++j) {
+    double d = m(j, j);
+    for (int c = 0; c < j; ++c) d -= l(j, c) * l(j, c);
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    l(j, j) = std::sqrt(d);
+    for (int i = j + 1; i < N; ++i) {
+      double v = m(i, j);
+      for (int c = 0; c < j; ++c) v -= l(i, c) * l(j, c);
+      l(i, j) = v / l(j, j);
+    }
+  }
+  const auto diag = l.diagonal();
+  if (!(diag.minCoeff() > 1e-8 * diag.maxCoeff())) return false;
+  // L^-1 by forward substitution (lower triangular), then L^-T L^-1.
+  Eigen::Matrix<double, N, N> li = Eigen::Matrix<double, N, N>::Zero();
+  for (int j = 0; j < N; ++j) {
+    li(j, j) = 1.0 / l(j, j);
+    for (int i = j + 1; i < N; ++i) {
+      double v = 0.0;
+      for (int c = j; c < i; ++c) v -= l(i, c) * li(c, j);
+      li(i, j) = v / l(i, i);
+    }
+  }
+  inv->noalias() = li.transpose().lazyProduct(li);
+  return inv->allFinite();
+}
 }  // namespace
 
-template <int NX, int NU>
+template <int NX, int NU, int NR>
 template <int NZ>
-void RiccatiBoxQp<NX, NU>::Factor<NZ>::allocate(int n) {
+void RiccatiBoxQp<NX, NU, NR>::Factor<NZ>::allocate(int n) {
   const auto sz = static_cast<std::size_t>(n);
   p.assign(sz + 1, ZMatrix::Zero());
   qux.assign(sz, KMatrix::Zero());
   k.assign(sz, KMatrix::Zero());
   quu.assign(sz, InputWeight::Zero());
-  llt.assign(sz, Eigen::LLT<InputWeight>());
+  quu_inv.assign(sz, InputWeight::Zero());
   pvec = Eigen::Matrix<double, NZ, Eigen::Dynamic>::Zero(NZ, n + 1);
 }
 
-template <int NX, int NU>
-RiccatiBoxQp<NX, NU>::RiccatiBoxQp(int horizon, const BoxQpSettings& settings,
+template <int NX, int NU, int NR>
+RiccatiBoxQp<NX, NU, NR>::RiccatiBoxQp(int horizon, const BoxQpSettings& settings,
                                    const InputWeight& r, const InputWeight& r_delta)
     : n_(horizon), settings_(settings), r_(r), r_delta_(r_delta) {
   require_in_range("riccati_qp", "horizon", horizon, Range::closed(1, 1e5));
@@ -54,10 +88,19 @@ RiccatiBoxQp<NX, NU>::RiccatiBoxQp(int horizon, const BoxQpSettings& settings,
     f_.allocate(n_);
   }
   const int nv = NU * n_;
-  c_ = StateTrajectory::Zero(NX, n_);
-  ql_ = StateTrajectory::Zero(NX, n_ + 1);
+  const auto sz = static_cast<std::size_t>(n_);
+  if constexpr (NR < NX) {
+    ar_store_.assign(sz, RMatrix::Zero());
+    br_store_.assign(sz, RInputMatrix::Zero());
+    qr_store_.assign(sz + 1, RMatrix::Zero());
+    ary_store_.assign(sz, RCoupling::Zero());
+    ayy_store_.assign(sz, YMatrix::Zero());
+  }
+  c_ = RTrajectory::Zero(NR, n_);
+  ql_ = RTrajectory::Zero(NR, n_ + 1);
   rl_ = InputTrajectory::Zero(NU, n_);
-  factor_mask_.assign(static_cast<std::size_t>(n_), 0);
+  ys_ = Eigen::Matrix<double, kNyStore, Eigen::Dynamic>::Zero(kNyStore, n_ + 1);
+  factor_mask_.assign(sz, 0);
   factor_from_ = n_ - 1;
   u_ = Eigen::VectorXd::Zero(nv);
   us_ = Eigen::VectorXd::Zero(nv);
@@ -66,23 +109,63 @@ RiccatiBoxQp<NX, NU>::RiccatiBoxQp(int horizon, const BoxQpSettings& settings,
   g0_ = Eigen::VectorXd::Zero(nv);
   zero_ = Eigen::VectorXd::Zero(nv);
   qu_ = InputTrajectory::Zero(NU, n_);
+  xr_ = RTrajectory::Zero(NR, n_ + 1);
+  xr_scratch_ = RTrajectory::Zero(NR, n_ + 1);
   xs_ = StateTrajectory::Zero(NX, n_ + 1);
-  lam_ = StateTrajectory::Zero(NX, n_ + 1);
   state_.assign(static_cast<std::size_t>(nv), BoundState::kFree);
   drop_.assign(static_cast<std::size_t>(nv), 0);
 }
 
-template <int NX, int NU>
-void RiccatiBoxQp<NX, NU>::set_stage_matrices(const StateMatrix* a, const InputMatrix* b,
-                                              const StateMatrix* q) noexcept {
+template <int NX, int NU, int NR>
+void RiccatiBoxQp<NX, NU, NR>::set_stage_matrices(const StateMatrix* a, const InputMatrix* b,
+                                                  const StateMatrix* q) noexcept {
   a_ = a;
   b_ = b;
   q_ = q;
   factor_from_ = n_ - 1;
+  data_stale_ = true;
 }
 
-template <int NX, int NU>
-std::uint8_t RiccatiBoxQp<NX, NU>::free_mask(int stage) const noexcept {
+template <int NX, int NU, int NR>
+bool RiccatiBoxQp<NX, NU, NR>::load_stage_data() noexcept {
+  if (!data_stale_) return data_ok_;
+  data_stale_ = false;
+  factor_from_ = n_ - 1;
+  data_ok_ = a_ != nullptr && b_ != nullptr && q_ != nullptr;
+  if (!data_ok_) return false;
+  if constexpr (NR == NX) {
+    ar_ = a_;
+    br_ = b_;
+    qr_ = q_;
+  } else {
+    // isZero(0.0) is an exact test (and false for NaN): the structure holds or it does not.
+    bool ok = true;
+    for (int k = 0; k < n_; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      const StateMatrix& a = a_[ku];
+      ok = ok && a.template bottomLeftCorner<kNy, NR>().isZero(0.0) &&
+           b_[ku].template bottomRows<kNy>().isZero(0.0);
+      ar_store_[ku] = a.template topLeftCorner<NR, NR>();
+      ary_store_[ku] = a.template topRightCorner<NR, kNy>();
+      ayy_store_[ku] = a.template bottomRightCorner<kNy, kNy>();
+      br_store_[ku] = b_[ku].template topRows<NR>();
+    }
+    for (int k = 1; k <= n_; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      ok = ok && q_[ku].template bottomRows<kNy>().isZero(0.0) &&
+           q_[ku].template rightCols<kNy>().isZero(0.0);
+      qr_store_[ku] = q_[ku].template topLeftCorner<NR, NR>();
+    }
+    ar_ = ar_store_.data();
+    br_ = br_store_.data();
+    qr_ = qr_store_.data();
+    data_ok_ = ok;
+  }
+  return data_ok_;
+}
+
+template <int NX, int NU, int NR>
+std::uint8_t RiccatiBoxQp<NX, NU, NR>::free_mask(int stage) const noexcept {
   std::uint8_t m = 0;
   for (int i = 0; i < NU; ++i) {
     if (state_[static_cast<std::size_t>(NU * stage + i)] == BoundState::kFree) {
@@ -92,9 +175,9 @@ std::uint8_t RiccatiBoxQp<NX, NU>::free_mask(int stage) const noexcept {
   return m;
 }
 
-template <int NX, int NU>
+template <int NX, int NU, int NR>
 template <int NZ>
-bool RiccatiBoxQp<NX, NU>::factorize_impl(Factor<NZ>& f) noexcept {
+bool RiccatiBoxQp<NX, NU, NR>::factorize_impl(Factor<NZ>& f) noexcept {
   using ZMatrix = typename Factor<NZ>::ZMatrix;
   using KMatrix = typename Factor<NZ>::KMatrix;
   using BMatrix = Eigen::Matrix<double, NZ, NU>;
@@ -103,12 +186,12 @@ bool RiccatiBoxQp<NX, NU>::factorize_impl(Factor<NZ>& f) noexcept {
   // 1/2 |u - v|^2_Rd: Abar = [A 0; 0 0], Bbar = [B; I], Qbar = blkdiag(Q, Rd), S = [0 -Rd].
   if (factor_from_ == n_ - 1) {
     f.p[static_cast<std::size_t>(n_)].setZero();
-    f.p[static_cast<std::size_t>(n_)].template topLeftCorner<NX, NX>() =
-        q_[static_cast<std::size_t>(n_)];
+    f.p[static_cast<std::size_t>(n_)].template topLeftCorner<NR, NR>() =
+        qr_[static_cast<std::size_t>(n_)];
   }
   ZMatrix abar = ZMatrix::Zero();
   BMatrix bbar = BMatrix::Zero();
-  if constexpr (NZ != NX) bbar.template bottomRows<NU>().setIdentity();
+  if constexpr (NZ != NR) bbar.template bottomRows<NU>().setIdentity();
   BMatrix pb;
   KMatrix qm;
   ZMatrix pa;
@@ -117,25 +200,27 @@ bool RiccatiBoxQp<NX, NU>::factorize_impl(Factor<NZ>& f) noexcept {
     const ZMatrix& p = f.p[ku + 1];
     InputWeight& quu = f.quu[ku];
     KMatrix& qux = f.qux[ku];
-    if constexpr (NZ == NX) {
-      const StateMatrix& a = a_[ku];
-      const InputMatrix& b = b_[ku];
-      pb.noalias() = p * b;
+    // Products of these small fixed sizes as lazy (coefficient-based) products: Eigen would
+    // otherwise send the 8 x 8 x 8 ones to its blocked GEMM, several times slower here.
+    if constexpr (NZ == NR) {
+      const RMatrix& a = ar_[ku];
+      const RInputMatrix& b = br_[ku];
+      pb.noalias() = p.lazyProduct(b);
       quu = r_;
-      quu.noalias() += b.transpose() * pb;
-      qux.noalias() = pb.transpose() * a;
-      if (k > 0) pa.noalias() = p * a;
+      quu.noalias() += b.transpose().lazyProduct(pb);
+      qux.noalias() = pb.transpose().lazyProduct(a);
+      if (k > 0) pa.noalias() = p.lazyProduct(a);
       (void)abar;
       (void)bbar;
     } else {
-      abar.template topLeftCorner<NX, NX>() = a_[ku];
-      bbar.template topRows<NX>() = b_[ku];
-      pb.noalias() = p * bbar;
+      abar.template topLeftCorner<NR, NR>() = ar_[ku];
+      bbar.template topRows<NR>() = br_[ku];
+      pb.noalias() = p.lazyProduct(bbar);
       quu = r_ + r_delta_;
-      quu.noalias() += bbar.transpose() * pb;
-      qux.noalias() = pb.transpose() * abar;
+      quu.noalias() += bbar.transpose().lazyProduct(pb);
+      qux.noalias() = pb.transpose().lazyProduct(abar);
       qux.template rightCols<NU>() -= r_delta_;
-      if (k > 0) pa.noalias() = p * abar;
+      if (k > 0) pa.noalias() = p.lazyProduct(abar);
     }
     // Fixed inputs are eliminated: their rows and columns of the stage Hessian become identity,
     // their rows of the cross term zero, so their gain rows vanish and u_fixed = bound.
@@ -150,24 +235,21 @@ bool RiccatiBoxQp<NX, NU>::factorize_impl(Factor<NZ>& f) noexcept {
       m(i, i) = 1.0;
       qm.row(i).setZero();
     }
-    Eigen::LLT<InputWeight>& llt = f.llt[ku];
-    llt.compute(m);
-    if (llt.info() != Eigen::Success) return false;
-    const auto diag = llt.matrixLLT().diagonal();
-    if (!diag.allFinite() || !(diag.minCoeff() > 1e-8 * diag.maxCoeff())) return false;
-    f.k[ku] = -llt.solve(qm);
+    InputWeight& minv = f.quu_inv[ku];
+    if (!spd_inverse(m, &minv)) return false;
+    f.k[ku].noalias() = -minv.lazyProduct(qm);
     if (k == 0) break;  // P_0 is never needed: x_0 is fixed
     ZMatrix& pk = f.p[ku];
-    if constexpr (NZ == NX) {
-      pk = q_[ku];
-      pk.noalias() += a_[ku].transpose() * pa;
+    if constexpr (NZ == NR) {
+      pk = qr_[ku];
+      pk.noalias() += ar_[ku].transpose().lazyProduct(pa);
     } else {
       pk.setZero();
-      pk.template topLeftCorner<NX, NX>() = q_[ku];
+      pk.template topLeftCorner<NR, NR>() = qr_[ku];
       pk.template bottomRightCorner<NU, NU>() = r_delta_;
-      pk.noalias() += abar.transpose() * pa;
+      pk.noalias() += abar.transpose().lazyProduct(pa);
     }
-    pk.noalias() += qm.transpose() * f.k[ku];
+    pk.noalias() += qm.transpose().lazyProduct(f.k[ku]);
     pk = 0.5 * (pk + pk.transpose()).eval();
     if (!pk.allFinite()) return false;
   }
@@ -175,9 +257,9 @@ bool RiccatiBoxQp<NX, NU>::factorize_impl(Factor<NZ>& f) noexcept {
   return true;
 }
 
-template <int NX, int NU>
-bool RiccatiBoxQp<NX, NU>::factorize_working_set() noexcept {
-  if (a_ == nullptr || b_ == nullptr || q_ == nullptr) return false;
+template <int NX, int NU, int NR>
+bool RiccatiBoxQp<NX, NU, NR>::factorize_working_set() noexcept {
+  if (!load_stage_data()) return false;
   if (!factor_ok_) factor_from_ = n_ - 1;
   for (int k = n_ - 1; k > factor_from_; --k) {
     if (free_mask(k) != factor_mask_[static_cast<std::size_t>(k)]) {
@@ -191,22 +273,22 @@ bool RiccatiBoxQp<NX, NU>::factorize_working_set() noexcept {
   return factor_ok_;
 }
 
-template <int NX, int NU>
-bool RiccatiBoxQp<NX, NU>::factorize() noexcept {
+template <int NX, int NU, int NR>
+bool RiccatiBoxQp<NX, NU, NR>::factorize() noexcept {
   stage_factorizations_ = 0;
   return factorize_working_set();
 }
 
-template <int NX, int NU>
-double RiccatiBoxQp<NX, NU>::bound_value(int var, const Eigen::Ref<const Eigen::VectorXd>& lb,
+template <int NX, int NU, int NR>
+double RiccatiBoxQp<NX, NU, NR>::bound_value(int var, const Eigen::Ref<const Eigen::VectorXd>& lb,
                                          const Eigen::Ref<const Eigen::VectorXd>& ub) const
     noexcept {
   return state_[static_cast<std::size_t>(var)] == BoundState::kUpper ? ub[var] : lb[var];
 }
 
-template <int NX, int NU>
+template <int NX, int NU, int NR>
 template <int NZ>
-void RiccatiBoxQp<NX, NU>::subproblem_impl(Factor<NZ>& f,
+void RiccatiBoxQp<NX, NU, NR>::subproblem_impl(Factor<NZ>& f,
                                            const Eigen::Ref<const Eigen::VectorXd>& lb,
                                            const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
   using ZVector = typename Factor<NZ>::ZVector;
@@ -214,19 +296,19 @@ void RiccatiBoxQp<NX, NU>::subproblem_impl(Factor<NZ>& f,
   // Vector pass: p_N = q_N, w = P c + p, qu = r + B'w, u = K z + kff + t with t the fixed
   // inputs' bounds and kff = -Quu_F^-1 (qu + Quu t)_F; p_k = q_k + A'w + Qux'(t + kff).
   f.pvec.col(n_).setZero();
-  f.pvec.col(n_).template head<NX>() = ql_.col(n_);
+  f.pvec.col(n_).template head<NR>() = ql_.col(n_);
   ZVector w, cbar = ZVector::Zero(), qbar = ZVector::Zero();
   UVector t, qum, kff;
   for (int k = n_ - 1; k >= 0; --k) {
     const auto ku = static_cast<std::size_t>(k);
-    cbar.template head<NX>() = c_.col(k);
-    w.noalias() = f.p[ku + 1] * cbar;
+    cbar.template head<NR>() = c_.col(k);
+    w.noalias() = f.p[ku + 1].lazyProduct(cbar);
     w += f.pvec.col(k + 1);
     UVector qu = rl_.col(k);
-    if constexpr (NZ == NX) {
-      qu.noalias() += b_[ku].transpose() * w;
+    if constexpr (NZ == NR) {
+      qu.noalias() += br_[ku].transpose().lazyProduct(w);
     } else {
-      qu.noalias() += b_[ku].transpose() * w.template head<NX>();
+      qu.noalias() += br_[ku].transpose().lazyProduct(w.template head<NR>());
       qu += w.template tail<NU>();
     }
     qu_.col(k) = qu;
@@ -235,55 +317,63 @@ void RiccatiBoxQp<NX, NU>::subproblem_impl(Factor<NZ>& f,
       t[i] = ((mask >> i) & 1u) ? 0.0 : bound_value(NU * k + i, lb, ub);
     }
     qum = qu;
-    qum.noalias() += f.quu[ku] * t;
+    qum.noalias() += f.quu[ku].lazyProduct(t);
     for (int i = 0; i < NU; ++i) {
       if (!((mask >> i) & 1u)) qum[i] = 0.0;
     }
-    kff = -f.llt[ku].solve(qum);
+    kff.noalias() = -f.quu_inv[ku].lazyProduct(qum);
     for (int i = 0; i < NU; ++i) {
       if (!((mask >> i) & 1u)) kff[i] = t[i];  // feed-forward plus the fixed value
     }
     us_.template segment<NU>(NU * k) = kff;
     if (k == 0) break;
-    qbar.template head<NX>() = ql_.col(k);
-    if constexpr (NZ == NX) {
-      f.pvec.col(k).noalias() = qbar + a_[ku].transpose() * w;
+    qbar.template head<NR>() = ql_.col(k);
+    if constexpr (NZ == NR) {
+      f.pvec.col(k) = qbar;
+      f.pvec.col(k).noalias() += ar_[ku].transpose().lazyProduct(w);
     } else {
       f.pvec.col(k) = qbar;
-      f.pvec.col(k).template head<NX>().noalias() += a_[ku].transpose() * w.template head<NX>();
+      f.pvec.col(k).template head<NR>().noalias() += ar_[ku].transpose().lazyProduct(w.template head<NR>());
     }
-    f.pvec.col(k).noalias() += f.qux[ku].transpose() * kff;
+    f.pvec.col(k).noalias() += f.qux[ku].transpose().lazyProduct(kff);
   }
   // Forward pass: u_k = K_k z_k + (kff + t), and the stage gradient Quu u + Qux z + qu (dJ/du_k
   // with the later free inputs optimal: the multipliers of the fixed ones).
   ZVector z = ZVector::Zero(), zn;
-  z.template head<NX>() = x0_;
+  z.template head<NR>() = x0_;
   UVector u;
   for (int k = 0; k < n_; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     u = us_.template segment<NU>(NU * k);
-    u.noalias() += f.k[ku] * z;
+    u.noalias() += f.k[ku].lazyProduct(z);
     const std::uint8_t mask = factor_mask_[ku];
     for (int i = 0; i < NU; ++i) {
       if (!((mask >> i) & 1u)) u[i] = bound_value(NU * k + i, lb, ub);  // exactly at the bound
     }
     us_.template segment<NU>(NU * k) = u;
-    UVector gk = qu_.col(k);
-    gk.noalias() += f.quu[ku] * u;
-    gk.noalias() += f.qux[ku] * z;
-    grad_.template segment<NU>(NU * k) = gk;
+    if (mask == kAllFree) {
+      grad_.template segment<NU>(NU * k).setZero();  // stationary in the free inputs
+    } else {
+      UVector gk = qu_.col(k);
+      gk.noalias() += f.quu[ku].lazyProduct(u);
+      gk.noalias() += f.qux[ku].lazyProduct(z);
+      grad_.template segment<NU>(NU * k) = gk;
+    }
+    xr_.col(k) = z.template head<NR>();
     zn.setZero();
-    zn.template head<NX>() = c_.col(k);
-    zn.template head<NX>().noalias() += a_[ku] * z.template head<NX>();
-    zn.template head<NX>().noalias() += b_[ku] * u;
-    if constexpr (NZ != NX) zn.template tail<NU>() = u;
+    zn.template head<NR>() = c_.col(k);
+    zn.template head<NR>().noalias() += ar_[ku].lazyProduct(z.template head<NR>());
+    zn.template head<NR>().noalias() += br_[ku].lazyProduct(u);
+    if constexpr (NZ != NR) zn.template tail<NU>() = u;
     z = zn;
   }
+  xr_.col(n_) = z.template head<NR>();
 }
 
-template <int NX, int NU>
-bool RiccatiBoxQp<NX, NU>::solve_subproblem(const Eigen::Ref<const Eigen::VectorXd>& lb,
+template <int NX, int NU, int NR>
+bool RiccatiBoxQp<NX, NU, NR>::solve_subproblem(const Eigen::Ref<const Eigen::VectorXd>& lb,
                                             const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
+  xr_holds_u_ = false;
   if (!factorize_working_set()) return false;
   if (rate_) {
     subproblem_impl(fz_, lb, ub);
@@ -293,32 +383,35 @@ bool RiccatiBoxQp<NX, NU>::solve_subproblem(const Eigen::Ref<const Eigen::Vector
   return us_.allFinite();
 }
 
-template <int NX, int NU>
-void RiccatiBoxQp<NX, NU>::reduced_gradient(const Eigen::VectorXd& u,
-                                            Eigen::VectorXd* grad) noexcept {
-  using UVector = Eigen::Matrix<double, NU, 1>;
-  // Forward simulation, then the adjoint lambda_N = Q_N x_N + q_N, lambda_k = Q_k x_k + q_k +
-  // A_k' lambda_k+1, and dJ/du_k = R u_k + r_k + B_k' lambda_k+1 + the rate terms.
-  xs_.col(0) = x0_;
+template <int NX, int NU, int NR>
+void RiccatiBoxQp<NX, NU, NR>::simulate(const Eigen::VectorXd& u, RTrajectory* xr) const noexcept {
+  xr->col(0) = x0_;
   for (int k = 0; k < n_; ++k) {
     const auto ku = static_cast<std::size_t>(k);
-    xs_.col(k + 1) = c_.col(k);
-    xs_.col(k + 1).noalias() += a_[ku] * xs_.col(k);
-    xs_.col(k + 1).noalias() += b_[ku] * u.template segment<NU>(NU * k);
+    xr->col(k + 1) = c_.col(k);
+    xr->col(k + 1).noalias() += ar_[ku].lazyProduct(xr->col(k));
+    xr->col(k + 1).noalias() += br_[ku].lazyProduct(u.template segment<NU>(NU * k));
   }
-  StateVector lam = ql_.col(n_);
-  lam.noalias() += q_[static_cast<std::size_t>(n_)] * xs_.col(n_);
-  StateVector next;
+}
+
+template <int NX, int NU, int NR>
+void RiccatiBoxQp<NX, NU, NR>::adjoint_gradient(const Eigen::VectorXd& u, const RTrajectory& xr,
+                                                Eigen::VectorXd* grad) const noexcept {
+  using UVector = Eigen::Matrix<double, NU, 1>;
+  // The adjoint lambda_N = Q_N x_N + q_N, lambda_k = Q_k x_k + q_k + A_k' lambda_k+1, and
+  // dJ/du_k = R u_k + r_k + B_k' lambda_k+1 + the rate terms.
+  RVector lam = ql_.col(n_);
+  lam.noalias() += qr_[static_cast<std::size_t>(n_)].lazyProduct(xr.col(n_));
+  RVector next;
   UVector gk;
   for (int k = n_ - 1; k >= 0; --k) {
     const auto ku = static_cast<std::size_t>(k);
-    lam_.col(k + 1) = lam;
     gk = rl_.col(k);
-    gk.noalias() += r_ * u.template segment<NU>(NU * k);
-    gk.noalias() += b_[ku].transpose() * lam;
+    gk.noalias() += r_.lazyProduct(u.template segment<NU>(NU * k));
+    gk.noalias() += br_[ku].transpose().lazyProduct(lam);
     if (rate_) {
       const UVector prev = k > 0 ? UVector(u.template segment<NU>(NU * (k - 1))) : UVector::Zero();
-      gk.noalias() += r_delta_ * (u.template segment<NU>(NU * k) - prev);
+      gk.noalias() += r_delta_.lazyProduct((u.template segment<NU>(NU * k) - prev));
       if (k + 1 < n_) {
         gk.noalias() -=
             r_delta_ * (u.template segment<NU>(NU * (k + 1)) - u.template segment<NU>(NU * k));
@@ -327,14 +420,34 @@ void RiccatiBoxQp<NX, NU>::reduced_gradient(const Eigen::VectorXd& u,
     grad->template segment<NU>(NU * k) = gk;
     if (k == 0) break;
     next = ql_.col(k);
-    next.noalias() += q_[ku] * xs_.col(k);
-    next.noalias() += a_[ku].transpose() * lam;
+    next.noalias() += qr_[ku].lazyProduct(xr.col(k));
+    next.noalias() += ar_[ku].transpose().lazyProduct(lam);
     lam = next;
   }
 }
 
-template <int NX, int NU>
-void RiccatiBoxQp<NX, NU>::shift_warm_start(int block, int steps) noexcept {
+template <int NX, int NU, int NR>
+const Eigen::VectorXd& RiccatiBoxQp<NX, NU, NR>::condensed_gradient() noexcept {
+  if (!g0_valid_) {
+    reduced_gradient(zero_, &g0_);
+    g0_valid_ = true;
+  }
+  return g0_;
+}
+
+template <int NX, int NU, int NR>
+double RiccatiBoxQp<NX, NU, NR>::dual_tolerance() noexcept {
+  // The condensed gradient at U = 0 scales the tolerance as in BoxQpSolver.
+  const double g0 = condensed_gradient().template lpNorm<Eigen::Infinity>();
+  if (!std::isfinite(g0)) {
+    g0_trouble_ = true;
+    return std::numeric_limits<double>::infinity();
+  }
+  return settings_.tolerance * (1.0 + g0);
+}
+
+template <int NX, int NU, int NR>
+void RiccatiBoxQp<NX, NU, NR>::shift_warm_start(int block, int steps) noexcept {
   const int nv = NU * n_;
   if (block <= 0 || steps <= 0 || nv % block != 0) return;
   const long shift = static_cast<long>(block) * steps;
@@ -345,20 +458,20 @@ void RiccatiBoxQp<NX, NU>::shift_warm_start(int block, int steps) noexcept {
   }
 }
 
-template <int NX, int NU>
-void RiccatiBoxQp<NX, NU>::reset_warm_start() noexcept {
+template <int NX, int NU, int NR>
+void RiccatiBoxQp<NX, NU, NR>::reset_warm_start() noexcept {
   std::fill(state_.begin(), state_.end(), BoundState::kFree);
 }
 
-template <int NX, int NU>
-bool RiccatiBoxQp<NX, NU>::out_of_time() noexcept {
+template <int NX, int NU, int NR>
+bool RiccatiBoxQp<NX, NU, NR>::out_of_time() noexcept {
   if (!has_deadline_ || std::chrono::steady_clock::now() < deadline_) return false;
   info_.deadline_reached = true;
   return true;
 }
 
-template <int NX, int NU>
-QpStatus RiccatiBoxQp<NX, NU>::solve(const Eigen::Ref<const StateVector>& x0,
+template <int NX, int NU, int NR>
+QpStatus RiccatiBoxQp<NX, NU, NR>::solve(const Eigen::Ref<const StateVector>& x0,
                                      const Eigen::Ref<const StateTrajectory>& c,
                                      const Eigen::Ref<const StateTrajectory>& q,
                                      const Eigen::Ref<const InputTrajectory>& r,
@@ -367,20 +480,39 @@ QpStatus RiccatiBoxQp<NX, NU>::solve(const Eigen::Ref<const StateVector>& x0,
                                      bool warm_start) noexcept {
   info_ = BoxQpInfo{};
   stage_factorizations_ = 0;
+  g0_valid_ = false;
+  g0_trouble_ = false;
   const int nv = NU * n_;
-  if (a_ == nullptr || c.cols() != n_ || q.cols() != n_ + 1 || r.cols() != n_ || lb.size() != nv ||
-      ub.size() != nv) {
+  if (c.cols() != n_ || q.cols() != n_ + 1 || r.cols() != n_ || lb.size() != nv ||
+      ub.size() != nv || !load_stage_data()) {
     info_.status = QpStatus::kNumericalFailure;
     return info_.status;
   }
-  x0_ = x0;
-  c_ = c;
-  ql_ = q;
-  rl_ = r;
-  ql_.col(0).setZero();
-  if (!x0_.allFinite() || !c_.allFinite() || !ql_.allFinite() || !rl_.allFinite()) {
+  if (!x0.allFinite() || !c.allFinite() || !q.rightCols(n_).allFinite() || !r.allFinite()) {
     info_.status = QpStatus::kNumericalFailure;
     return info_.status;
+  }
+  x0_ = x0.template head<NR>();
+  ql_ = q.template topRows<NR>();
+  ql_.col(0).setZero();
+  rl_ = r;
+  if constexpr (NR == NX) {
+    c_ = c;
+  } else {
+    // The unreachable states follow their own dynamics, independent of U; they enter the
+    // reachable ones as the known term A_ry y_k (and must carry no linear cost).
+    if (!q.template bottomRows<kNy>().rightCols(n_).isZero(0.0)) {
+      info_.status = QpStatus::kNumericalFailure;
+      return info_.status;
+    }
+    ys_.col(0) = x0.template tail<kNy>();
+    for (int k = 0; k < n_; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      c_.col(k) = c.col(k).template head<NR>();
+      c_.col(k).noalias() += ary_store_[ku].lazyProduct(ys_.col(k));
+      ys_.col(k + 1) = c.col(k).template tail<kNy>();
+      ys_.col(k + 1).noalias() += ayy_store_[ku].lazyProduct(ys_.col(k));
+    }
   }
   for (int i = 0; i < nv; ++i) {
     if (std::isnan(lb[i]) || std::isnan(ub[i])) {
@@ -393,13 +525,12 @@ QpStatus RiccatiBoxQp<NX, NU>::solve(const Eigen::Ref<const StateVector>& x0,
       return info_.status;
     }
   }
-  // The condensed gradient at U = 0 scales the tolerance as in BoxQpSolver.
-  reduced_gradient(zero_, &g0_);
-  if (!g0_.allFinite()) {
-    info_.status = QpStatus::kNumericalFailure;
-    return info_.status;
-  }
-  const double dual_tol = settings_.tolerance * (1.0 + g0_.lpNorm<Eigen::Infinity>());
+  // The multiplier test's tolerance, computed when a bound is first tested.
+  double dual_tol = -1.0;
+  auto tol = [this, &dual_tol]() {
+    if (dual_tol < 0.0) dual_tol = dual_tolerance();
+    return dual_tol;
+  };
 
   // Initial working set: fixed variables always, plus the warm start's bounds.
   for (int i = 0; i < nv; ++i) {
@@ -423,11 +554,12 @@ QpStatus RiccatiBoxQp<NX, NU>::solve(const Eigen::Ref<const StateVector>& x0,
         any_add = any_add || us_[i] < lb[i] || us_[i] > ub[i];
       } else if (lb[i] != ub[i]) {
         const double v = s == BoundState::kLower ? -grad_[i] : grad_[i];
-        if (v > dual_tol) drop_[static_cast<std::size_t>(n_drop++)] = i;
+        if (v > tol()) drop_[static_cast<std::size_t>(n_drop++)] = i;
       }
     }
     if (n_drop == 0 && !any_add) {
       u_ = us_;
+      xr_holds_u_ = true;
       info_.iterations += passes - 1;
       return finish(QpStatus::kOptimal, lb, ub);
     }
@@ -495,7 +627,8 @@ QpStatus RiccatiBoxQp<NX, NU>::solve(const Eigen::Ref<const StateVector>& x0,
       continue;
     }
     u_ = us_;
-    double worst = dual_tol;
+    xr_holds_u_ = true;
+    double worst = tol();
     int drop = -1;
     for (int i = 0; i < nv; ++i) {
       const BoundState s = state_[static_cast<std::size_t>(i)];
@@ -513,8 +646,8 @@ QpStatus RiccatiBoxQp<NX, NU>::solve(const Eigen::Ref<const StateVector>& x0,
   return finish(QpStatus::kIterationLimit, lb, ub);
 }
 
-template <int NX, int NU>
-QpStatus RiccatiBoxQp<NX, NU>::finish(QpStatus status, const Eigen::Ref<const Eigen::VectorXd>& lb,
+template <int NX, int NU, int NR>
+QpStatus RiccatiBoxQp<NX, NU, NR>::finish(QpStatus status, const Eigen::Ref<const Eigen::VectorXd>& lb,
                                       const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
   info_.status = status;
   const int nv = NU * n_;
@@ -525,9 +658,19 @@ QpStatus RiccatiBoxQp<NX, NU>::finish(QpStatus status, const Eigen::Ref<const Ei
     info_.kkt_residual = 0.0;
     return status;
   }
+  if (g0_trouble_) {
+    info_.status = QpStatus::kNumericalFailure;
+    info_.kkt_residual = 0.0;
+    return info_.status;
+  }
   // Certificate from an independent gradient (forward simulation and adjoint, not the factor):
-  // y = -dJ/dU on the working set, then the same residual as BoxQpSolver::kkt_residual().
-  reduced_gradient(u_, &grad_);
+  // y = -dJ/dU on the working set, then the same residual as BoxQpSolver::kkt_residual(). The
+  // states of U are those of the last subproblem's forward pass when U is its solution (the
+  // plain dynamics x_k+1 = A_k x_k + B_k u_k + c_k at the final u_k), else simulated here.
+  if (!xr_holds_u_) simulate(u_, &xr_);
+  adjoint_gradient(u_, xr_, &grad_);
+  xs_.template topRows<NR>() = xr_;
+  if constexpr (NR < NX) xs_.template bottomRows<kNy>() = ys_;
   double res = 0.0;
   for (int i = 0; i < nv; ++i) {
     y_[i] = state_[static_cast<std::size_t>(i)] == BoundState::kFree ? 0.0 : -grad_[i];
@@ -544,5 +687,6 @@ QpStatus RiccatiBoxQp<NX, NU>::finish(QpStatus status, const Eigen::Ref<const Ei
 
 template class RiccatiBoxQp<8, 3>;
 template class RiccatiBoxQp<9, 3>;
+template class RiccatiBoxQp<9, 3, 8>;
 
 }  // namespace mavmpc

@@ -138,6 +138,7 @@ TEST(NonlinearMpc, AttitudeWeightIsRotatedToThePredictedYaw) {
 // D' Rdelta D from the shooting Jacobians at the prepared iterate (the condensing is recursive).
 TEST(NonlinearMpc, CondensedHessianIsTheDenseGaussNewtonHessianWithTheTiltCurvature) {
   NonlinearMpcSettings s;
+  s.qp_method = QpMethod::kCondensed;  // (auto is the Riccati path, which never condenses)
   s.horizon_steps = 12;
   s.q_attitude = Eigen::Vector2d(5.0, 30.0);
   s.r_delta_command = Vec3(3.0, 1.0, 0.5);
@@ -430,7 +431,7 @@ TEST(NonlinearMpc, HorizonAndStepAreSetAtConstruction) {
     if (c.qp_method() == QpMethod::kCondensed) {
       EXPECT_EQ(c.condensed_hessian().rows(), 3 * n);
     } else {
-      EXPECT_GE(n, kNmpcRiccatiFrom);  // auto: the Riccati path for long horizons
+      EXPECT_GE(n, kNmpcRiccatiFrom);  // auto: the Riccati path from kNmpcRiccatiFrom
       ASSERT_NE(c.riccati_qp(), nullptr);
       EXPECT_EQ(c.riccati_qp()->size(), 3 * n);
     }

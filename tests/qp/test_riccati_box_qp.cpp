@@ -24,7 +24,7 @@ using Eigen::VectorXd;
 
 template <int NX>
 struct StageProblem {
-  using Qp = RiccatiBoxQp<NX, 3>;
+  using Qp = RiccatiBoxQp<NX, 3>;  // (the stage data types do not depend on NR)
   int n = 0;
   std::vector<typename Qp::StateMatrix, Eigen::aligned_allocator<typename Qp::StateMatrix>> a, q;
   std::vector<typename Qp::InputMatrix, Eigen::aligned_allocator<typename Qp::InputMatrix>> b;
@@ -109,7 +109,24 @@ StageProblem<NX> random_problem(std::mt19937& rng, int n, bool rate, double boun
   return p;
 }
 
-template <int NX>
+// The NMPC's structure: the last state is neither reached by the inputs nor weighted, but it
+// drives the others (A_ry != 0) and has its own dynamics and defects.
+StageProblem<9> unreachable_last_state(StageProblem<9> p) {
+  for (int k = 0; k < p.n; ++k) {
+    auto& a = p.a[static_cast<std::size_t>(k)];
+    a.row(8).head<8>().setZero();
+    a(8, 8) = 1.0 + 0.01 * k;
+    p.b[static_cast<std::size_t>(k)].row(8).setZero();
+  }
+  for (auto& q : p.q) {
+    q.row(8).setZero();
+    q.col(8).setZero();
+  }
+  p.ql.row(8).setZero();
+  return p;
+}
+
+template <int NX, int NR = NX>
 void expect_agreement(StageProblem<NX>& p, int* active_out) {
   MatrixXd h;
   VectorXd g;
@@ -119,9 +136,19 @@ void expect_agreement(StageProblem<NX>& p, int* active_out) {
   BoxQpSolver dense(3 * p.n, settings);
   ASSERT_TRUE(dense.set_hessian(h));
   ASSERT_EQ(dense.solve(g, p.lb, p.ub, false), QpStatus::kOptimal);
-  RiccatiBoxQp<NX, 3> rqp(p.n, settings, p.r, p.rd);
+  RiccatiBoxQp<NX, 3, NR> rqp(p.n, settings, p.r, p.rd);
   rqp.set_stage_matrices(p.a.data(), p.b.data(), p.q.data());
   ASSERT_EQ(rqp.solve(p.x0, p.c, p.ql, p.rl, p.lb, p.ub, false), QpStatus::kOptimal);
+  // states() is the forward simulation of the solution, the unreachable state included.
+  typename StageProblem<NX>::Qp::StateVector x = p.x0;
+  double sim_err = (rqp.states().col(0) - x).template lpNorm<Eigen::Infinity>();
+  for (int k = 0; k < p.n; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    x = p.a[ku] * x + p.b[ku] * rqp.solution().template segment<3>(3 * k) + p.c.col(k);
+    sim_err = std::max(sim_err, (rqp.states().col(k + 1) - x).template lpNorm<Eigen::Infinity>() /
+                                    (1.0 + x.template lpNorm<Eigen::Infinity>()));
+  }
+  EXPECT_LT(sim_err, 1e-12);
   const double scale = 1.0 + dense.solution().lpNorm<Eigen::Infinity>();
   EXPECT_LT(VectorXd(rqp.solution() - dense.solution()).lpNorm<Eigen::Infinity>(), 1e-9 * scale);
   EXPECT_LT(VectorXd(rqp.condensed_gradient() - g).lpNorm<Eigen::Infinity>(),
@@ -148,8 +175,12 @@ TEST_P(RiccatiAgreement, MatchesCondensedSolver) {
     auto p8 = random_problem<8>(rng, n, rate, bound);
     expect_agreement(p8, &active);
     with_active += active > 0;
+    // Reduced recursion on the 8 reachable states of a 9-state problem (the NMPC's yaw).
+    auto p9r = unreachable_last_state(random_problem<9>(rng, n, rate, bound));
+    expect_agreement<9, 8>(p9r, &active);
+    with_active += active > 0;
   }
-  EXPECT_GE(with_active, 6);  // the bounded trials really exercise the working set
+  EXPECT_GE(with_active, 9);  // the bounded trials really exercise the working set
 }
 
 INSTANTIATE_TEST_SUITE_P(HorizonsAndRateWeight, RiccatiAgreement,
@@ -194,6 +225,25 @@ TEST(RiccatiBoxQp, WarmStartsShiftsFixedAndInfiniteBounds) {
       EXPECT_EQ(rqp.solution()[i], p.ub[i]);
     }
   }
+}
+
+TEST(RiccatiBoxQp, ReducedRecursionRejectsAReachableOrWeightedTrailingState) {
+  std::mt19937 rng(3);
+  const auto base = unreachable_last_state(random_problem<9>(rng, 20, false, 0.5));
+  RiccatiBoxQp<9, 3, 8> rqp(base.n, BoxQpSettings{}, base.r, base.rd);
+  for (int variant = 0; variant < 4; ++variant) {
+    auto p = base;
+    if (variant == 0) p.a[3](8, 2) = 1e-3;  // reached through A
+    if (variant == 1) p.b[5](8, 1) = 1e-3;  // reached through B
+    if (variant == 2) p.q[7](8, 8) = 1e-3;  // weighted
+    if (variant == 3) p.ql(8, 4) = 1e-3;    // linear cost
+    rqp.set_stage_matrices(p.a.data(), p.b.data(), p.q.data());
+    EXPECT_EQ(rqp.solve(p.x0, p.c, p.ql, p.rl, p.lb, p.ub, false), QpStatus::kNumericalFailure)
+        << "variant " << variant;
+  }
+  rqp.set_stage_matrices(base.a.data(), base.b.data(), base.q.data());
+  EXPECT_EQ(rqp.solve(base.x0, base.c, base.ql, base.rl, base.lb, base.ub, false),
+            QpStatus::kOptimal);
 }
 
 TEST(RiccatiBoxQp, IterationCapStatusesAndNoAllocation) {

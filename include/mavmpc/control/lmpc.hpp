@@ -60,7 +60,7 @@ struct LinearMpcSettings {
 };
 
 /// Horizon from which qp_method = kAuto picks the Riccati path for the linear MPC.
-inline constexpr int kLmpcRiccatiFrom = 100;
+inline constexpr int kLmpcRiccatiFrom = 30;
 
 /// Linear MPC for trajectory tracking (paper §4).
 class LinearMpc final : public Controller {

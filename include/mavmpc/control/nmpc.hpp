@@ -89,14 +89,19 @@ struct NonlinearMpcSettings {
 /// NMPC defaults for everything else), so both controllers minimise the same cost.
 NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc);
 
-/// Horizon from which qp_method = kAuto picks the Riccati path for the nonlinear MPC.
-inline constexpr int kNmpcRiccatiFrom = 30;
+/// Horizon from which qp_method = kAuto picks the Riccati path for the nonlinear MPC: every N
+/// (since the recursion runs on the 8 reachable states it is faster than condensing from N = 5
+/// on, docs/nmpc.md; the condensed path stays available as qp_method: condensed).
+inline constexpr int kNmpcRiccatiFrom = 1;
 
 /// Nonlinear MPC for trajectory tracking (paper §5) with the real-time iteration.
 class NonlinearMpc final : public Controller {
  public:
   static constexpr int kNx = AttitudeLoopDynamics::kStateSize;  ///< 9
   static constexpr int kNu = AttitudeLoopDynamics::kInputSize;  ///< 3
+  /// States reachable from the inputs: all but the yaw, which eq. (5c) drives with the held
+  /// yaw-rate command. The Riccati path's recursion runs on these (RiccatiBoxQp's NR).
+  static constexpr int kNr = kNx - 1;
   using State = AttitudeLoopDynamics::State;
   using Input = AttitudeLoopDynamics::Input;
   using StateMatrix = AttitudeLoopDynamics::StateJacobian;
@@ -164,7 +169,7 @@ class NonlinearMpc final : public Controller {
   /// Statistics of the last QP solve, whichever path solved it.
   const BoxQpInfo& qp_info() const { return rqp_ ? rqp_->info() : qp_.info(); }
   /// Riccati solver of the Riccati path (nullptr on the condensed path).
-  const RiccatiBoxQp<kNx, kNu>* riccati_qp() const { return rqp_ ? &*rqp_ : nullptr; }
+  const RiccatiBoxQp<kNx, kNu, kNr>* riccati_qp() const { return rqp_ ? &*rqp_ : nullptr; }
   QpStatus last_qp_status() const { return last_qp_status_; }
   /// Max-norm of the last full SQP step (x and u, before any line-search shortening).
   double last_step_norm() const { return last_step_norm_; }
@@ -234,7 +239,7 @@ class NonlinearMpc final : public Controller {
   Eigen::VectorXd ub_;
   QpMethod method_;
   BoxQpSolver qp_;
-  std::optional<RiccatiBoxQp<kNx, kNu>> rqp_;  // the Riccati path's solver
+  std::optional<RiccatiBoxQp<kNx, kNu, kNr>> rqp_;  // the Riccati path's solver
   StateTrajectory ql_;                         // its linear state terms Q_k (x_k - x_ref,k)
   InputTrajectory rl_;                         // and input terms
   Input u_prev_ = Input::Zero();

@@ -19,7 +19,17 @@
 /// A rate weight Rd != 0 couples neighbouring inputs; the recursion then runs on the state
 /// augmented with the previous input (nx + nu). All memory is allocated in the constructor;
 /// factorize() and solve() never allocate and never throw. Stage matrices are read through
-/// pointers the owner keeps alive (set_stage_matrices), so nothing is copied per tick.
+/// pointers the owner keeps alive (set_stage_matrices).
+///
+/// Unreachable trailing states (NR < NX): when the last NX - NR states are neither reached by
+/// the inputs nor weighted (B_k's and the lower-left NX-NR x NR block of A_k's rows zero, Q_k's
+/// and q_k's rows zero: the NMPC's yaw, which eq. 5c drives with the held yaw-rate command), their
+/// trajectory y_k+1 = A_yy y_k + c_y,k does not depend on U, and it enters the reachable states
+/// only as the known affine term A_ry y_k. The whole QP then runs on NR states: the matrix
+/// recursion (NR^3 instead of NX^3 per stage) and every vector pass. The reduced stage matrices
+/// are copied once per change of the data into contiguous fixed-size blocks (NR = 8 is a whole
+/// number of SIMD packets, which a 9 x 9 matrix is not). A violated structure is reported as a
+/// numerical failure, never silently ignored.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -32,8 +42,10 @@
 
 namespace mavmpc {
 
-template <int NX, int NU>
+template <int NX, int NU, int NR = NX>
 class RiccatiBoxQp {
+  static_assert(NR >= 1 && NR <= NX, "NR: the leading reachable states, 1..NX");
+
  public:
   using StateMatrix = Eigen::Matrix<double, NX, NX>;
   using InputMatrix = Eigen::Matrix<double, NX, NU>;
@@ -55,7 +67,10 @@ class RiccatiBoxQp {
   void set_stage_matrices(const StateMatrix* a, const InputMatrix* b,
                           const StateMatrix* q) noexcept;
   /// The stage matrices changed in place: the next factorisation starts from scratch.
-  void invalidate_factorization() noexcept { factor_from_ = n_ - 1; }
+  void invalidate_factorization() noexcept {
+    factor_from_ = n_ - 1;
+    data_stale_ = true;
+  }
 
   /// Riccati matrix recursion for the current warm-start working set (the inputs that the next
   /// solve will first fix at a bound). Optional: solve() factorises what it needs. Returns false
@@ -72,12 +87,14 @@ class RiccatiBoxQp {
 
   /// U of the last solve.
   const Eigen::VectorXd& solution() const { return u_; }
-  /// States x_0..x_N of U (the last solve's forward simulation).
+  /// States x_0..x_N of U (the last solve's forward simulation; kOptimal, kIterationLimit).
   const StateTrajectory& states() const { return xs_; }
   /// Bound multipliers y with dJ/dU + y = 0 on the working set (signs as BoxQpSolver).
   const Eigen::VectorXd& multipliers() const { return y_; }
-  /// Condensed gradient g = dJ/dU at U = 0 of the last solve (for comparison with BoxQpSolver).
-  const Eigen::VectorXd& condensed_gradient() const { return g0_; }
+  /// Condensed gradient g = dJ/dU at U = 0 for the data of the last solve (for comparison with
+  /// BoxQpSolver). Computed when first needed: the solve only needs it to scale the multiplier
+  /// test when a bound is in the working set. Never allocates.
+  const Eigen::VectorXd& condensed_gradient() noexcept;
   const BoxQpInfo& info() const { return info_; }
   const std::vector<BoundState>& working_set() const { return state_; }
   /// Number of stage factorisations (matrix recursion steps) in the last solve.
@@ -93,10 +110,22 @@ class RiccatiBoxQp {
 
   /// dJ/dU at `u` for the data of the last solve (forward simulation and adjoint recursion,
   /// independent of the Riccati factor): the certificate's stationarity. Never allocates.
-  void reduced_gradient(const Eigen::VectorXd& u, Eigen::VectorXd* grad) noexcept;
+  void reduced_gradient(const Eigen::VectorXd& u, Eigen::VectorXd* grad) noexcept {
+    simulate(u, &xr_scratch_);
+    adjoint_gradient(u, xr_scratch_, grad);
+  }
 
  private:
-  static constexpr int kNz = NX + NU;  // augmented state (x_k, u_k-1) when Rd != 0
+  static constexpr int kNy = NX - NR;            // unreachable trailing states
+  static constexpr int kNyStore = kNy > 0 ? kNy : 1;
+  using RMatrix = Eigen::Matrix<double, NR, NR>;  // reduced stage data
+  using RInputMatrix = Eigen::Matrix<double, NR, NU>;
+  using RCoupling = Eigen::Matrix<double, NR, kNyStore>;
+  using YMatrix = Eigen::Matrix<double, kNyStore, kNyStore>;
+  using RVector = Eigen::Matrix<double, NR, 1>;
+  using RTrajectory = Eigen::Matrix<double, NR, Eigen::Dynamic>;
+  static constexpr int kNz = NR + NU;  // augmented state (x_k, u_k-1) when Rd != 0
+  static constexpr std::uint8_t kAllFree = static_cast<std::uint8_t>((1u << NU) - 1u);
   template <int NZ>
   struct Factor {
     using ZMatrix = Eigen::Matrix<double, NZ, NZ>;
@@ -106,7 +135,7 @@ class RiccatiBoxQp {
     std::vector<KMatrix, Eigen::aligned_allocator<KMatrix>> qux;  // S + B'PA (unmasked)
     std::vector<KMatrix, Eigen::aligned_allocator<KMatrix>> k;    // feedback gain (masked)
     std::vector<InputWeight, Eigen::aligned_allocator<InputWeight>> quu;  // R + B'PB
-    std::vector<Eigen::LLT<InputWeight>, Eigen::aligned_allocator<Eigen::LLT<InputWeight>>> llt;
+    std::vector<InputWeight, Eigen::aligned_allocator<InputWeight>> quu_inv;  // masked Quu^-1
     Eigen::Matrix<double, NZ, Eigen::Dynamic> pvec;  // p_k of the vector pass
     void allocate(int n);
   };
@@ -125,6 +154,16 @@ class RiccatiBoxQp {
                   const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept;
   bool out_of_time() noexcept;
   std::uint8_t free_mask(int stage) const noexcept;
+  // Points ar_/br_/qr_ at the reduced stage data (copies them when NR < NX) and checks the
+  // unreachable structure; false if it does not hold. Runs once per change of the data.
+  bool load_stage_data() noexcept;
+  // Forward simulation of the reduced states for inputs u.
+  void simulate(const Eigen::VectorXd& u, RTrajectory* xr) const noexcept;
+  // dJ/dU at u from the states xr of u (adjoint recursion).
+  void adjoint_gradient(const Eigen::VectorXd& u, const RTrajectory& xr,
+                        Eigen::VectorXd* grad) const noexcept;
+  // tolerance * (1 + |g0|): computes g0 on first use in a solve.
+  double dual_tolerance() noexcept;
 
   int n_;
   BoxQpSettings settings_;
@@ -134,13 +173,25 @@ class RiccatiBoxQp {
   const StateMatrix* a_ = nullptr;
   const InputMatrix* b_ = nullptr;
   const StateMatrix* q_ = nullptr;
-  // Vector data of the current solve (views copied into owned storage: no aliasing worries).
-  StateVector x0_ = StateVector::Zero();
-  StateTrajectory c_;
-  StateTrajectory ql_;
+  // Reduced stage data: the owner's matrices (NR == NX) or the copies below (NR < NX).
+  const RMatrix* ar_ = nullptr;
+  const RInputMatrix* br_ = nullptr;
+  const RMatrix* qr_ = nullptr;
+  std::vector<RMatrix, Eigen::aligned_allocator<RMatrix>> ar_store_;
+  std::vector<RInputMatrix, Eigen::aligned_allocator<RInputMatrix>> br_store_;
+  std::vector<RMatrix, Eigen::aligned_allocator<RMatrix>> qr_store_;
+  std::vector<RCoupling, Eigen::aligned_allocator<RCoupling>> ary_store_;  // A_ry
+  std::vector<YMatrix, Eigen::aligned_allocator<YMatrix>> ayy_store_;      // A_yy
+  bool data_stale_ = true;
+  bool data_ok_ = false;
+  // Vector data of the current solve (reduced: c_ holds c_r + A_ry y_k).
+  RVector x0_ = RVector::Zero();
+  RTrajectory c_;
+  RTrajectory ql_;
   InputTrajectory rl_;
+  Eigen::Matrix<double, kNyStore, Eigen::Dynamic> ys_;  // unreachable states y_0..y_N
 
-  Factor<NX> f_;    // used when !rate_
+  Factor<NR> f_;    // used when !rate_
   Factor<kNz> fz_;  // used when rate_
   std::vector<std::uint8_t> factor_mask_;  // free-input mask each stage's factor was built for
   int factor_from_ = 0;                    // stages <= this must be refactorised (-1: none)
@@ -153,9 +204,13 @@ class RiccatiBoxQp {
   Eigen::VectorXd y_;      // multipliers
   Eigen::VectorXd g0_;     // dJ/dU at 0
   Eigen::VectorXd zero_;   // U = 0
+  bool g0_valid_ = false;  // g0_ belongs to the last solve's data
+  bool xr_holds_u_ = false;  // xr_ holds the states of u_
+  bool g0_trouble_ = false;  // g0_ was not finite
   InputTrajectory qu_;     // stage gradients' constant parts of the vector pass
-  StateTrajectory xs_;     // forward simulation
-  StateTrajectory lam_;    // adjoint
+  RTrajectory xr_;         // reduced states of us_ (the subproblem's forward pass)
+  RTrajectory xr_scratch_;  // forward simulations for g0 and reduced_gradient()
+  StateTrajectory xs_;     // states of the solution (xr_ and ys_)
   std::vector<BoundState> state_;
   std::vector<int> drop_;
   BoxQpInfo info_;
@@ -165,5 +220,6 @@ class RiccatiBoxQp {
 
 extern template class RiccatiBoxQp<8, 3>;
 extern template class RiccatiBoxQp<9, 3>;
+extern template class RiccatiBoxQp<9, 3, 8>;
 
 }  // namespace mavmpc

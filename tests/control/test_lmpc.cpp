@@ -199,7 +199,13 @@ TEST(LinearMpc, HorizonAndStepAreRunTimeSettings) {
     LinearMpc c(test_vehicle(), s);
     EXPECT_EQ(c.horizon_steps(), nd.first);
     EXPECT_DOUBLE_EQ(c.horizon_dt_s(), nd.second);
-    EXPECT_EQ(c.condensed_hessian().rows(), 3 * nd.first);
+    if (nd.first < kLmpcRiccatiFrom) {
+      EXPECT_EQ(c.qp_method(), QpMethod::kCondensed);
+      EXPECT_EQ(c.condensed_hessian().rows(), 3 * nd.first);
+    } else {
+      ASSERT_NE(c.riccati_qp(), nullptr);  // auto: the Riccati path from kLmpcRiccatiFrom
+      EXPECT_EQ(c.riccati_qp()->size(), 3 * nd.first);
+    }
     const LoopResult r = run_linear_loop(s, Vec3(2.0, -2.0, 0.0), Vec3::Zero(), 0.3, 12.0);
     EXPECT_TRUE(r.converged) << "N " << nd.first << " dt " << nd.second << " error "
                              << r.final_error_m;

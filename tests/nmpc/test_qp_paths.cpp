@@ -109,11 +109,7 @@ INSTANTIATE_TEST_SUITE_P(HorizonsAndRate, QpPaths,
 TEST(QpPaths, AutoPicksByHorizon) {
   const VehicleParams v = nmpc_test::test_vehicle();
   NonlinearMpcSettings s;
-  // The NMPC's Riccati path is the faster one at every horizon (docs/nmpc.md).
-  EXPECT_EQ(NonlinearMpc(v, s).qp_method(), QpMethod::kRiccati);
-  s.qp_method = QpMethod::kCondensed;
   EXPECT_EQ(NonlinearMpc(v, s).qp_method(), QpMethod::kCondensed);
-  s.qp_method = QpMethod::kAuto;
   s.horizon_steps = kNmpcRiccatiFrom;
   s.dt_s = 2.0 / s.horizon_steps;
   EXPECT_EQ(NonlinearMpc(v, s).qp_method(), QpMethod::kRiccati);

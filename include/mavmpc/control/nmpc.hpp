@@ -89,10 +89,11 @@ struct NonlinearMpcSettings {
 /// NMPC defaults for everything else), so both controllers minimise the same cost.
 NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc);
 
-/// Horizon from which qp_method = kAuto picks the Riccati path for the nonlinear MPC: every N
-/// (since the recursion runs on the 8 reachable states it is faster than condensing from N = 5
-/// on, docs/nmpc.md; the condensed path stays available as qp_method: condensed).
-inline constexpr int kNmpcRiccatiFrom = 1;
+/// Horizon from which qp_method = kAuto picks the Riccati path for the nonlinear MPC. The Riccati
+/// path is the faster one at every measured N (5 to 160, docs/nmpc.md), but it does not carry the
+/// tilt curvature of the Hessian yet (issue #16: without it the heavy NEO's RTI chatters and
+/// sinks at the thrust limit), so auto keeps the condensed QP below N = 30 until it does.
+inline constexpr int kNmpcRiccatiFrom = 30;
 
 /// Nonlinear MPC for trajectory tracking (paper §5) with the real-time iteration.
 class NonlinearMpc final : public Controller {

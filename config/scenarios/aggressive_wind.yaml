@@ -25,9 +25,3 @@ sensor:
   velocity_noise_mps: 0.01
 metrics:
   start_s: 0
-
-# The paper's run starts with the vehicle already hovering in this wind and its observer
-# converged; the metrics count from t = 0. The kick-free engagement ramp (docs/simulator.md) would
-# hold back the wind's 3.8 N estimate for its first second and cost that start ~1.4 cm of RMSE.
-observer:
-  engagement_ramp_s: 0

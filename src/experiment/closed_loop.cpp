@@ -12,6 +12,7 @@
 #include "mavmpc/estimation/disturbance_observer.hpp"
 #include "mavmpc/estimation/force_engagement.hpp"
 #include "mavmpc/estimation/state_predictor.hpp"
+#include "mavmpc/experiment/outer_loop.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
 #include "mavmpc/trajectory/trajectory_stats.hpp"
@@ -59,14 +60,6 @@ std::string crossing_text(double value, double bound) {
   return detail::format_text("%.17g", value);
 }
 
-bool command_within_limits(const AttitudeCommand& c, const CommandLimits& l) {
-  const double eps = 1e-9;
-  return is_finite(c) && std::abs(c.roll_rad) <= l.roll_max_rad + eps &&
-         std::abs(c.pitch_rad) <= l.pitch_max_rad + eps &&
-         std::abs(c.yaw_rate_radps) <= l.yaw_rate_max_radps + eps &&
-         c.thrust_n >= l.thrust_min_n - eps && c.thrust_n <= l.thrust_max_n + eps;
-}
-
 }  // namespace
 
 RunResult run_closed_loop(const Scenario& scenario, Controller& controller,
@@ -92,21 +85,15 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
   plant.set_external_force(scenario.external_force_n);
   // The observer shares the controllers' (possibly wrong) model; the plant keeps the true one.
   const VehicleParams model = model_vehicle(scenario.vehicle, scenario.faults);
-  DisturbanceObserver observer(model, scenario.observer);
-  PositionIntegralAction integral(model.mass_kg, scenario.integral_action);
   const double tick_s = 1.0 / scenario.control_rate_hz;
   OdometrySensor sensor(scenario.sensor, plant.step_s(), scenario.seed ^ kSensorSeedSalt);
   OdometryFaultInjector odometry_faults(scenario.faults, scenario.seed ^ kFaultSeedSalt);
   const std::optional<RotorFailure> rotor_failure = scenario.faults.rotor_failure;
   bool rotor_failed = false;
   bool rotor_failure_detected = false;
-  controller.reset();
-  // Delay compensation (estimation/state_predictor.hpp) with the controllers' model of the delay.
-  StatePredictor predictor(model, scenario.predictor, tick_s);
-  const AttitudeCommand hover_command{0.0, 0.0, 0.0, scenario.vehicle.hover_thrust_n()};
-  predictor.reset(on_ground ? AttitudeCommand{} : hover_command);
-  const double lead_s = predictor.enabled() ? predictor.delay_s() : 0.0;
-  ForceEngagementRamp engagement(scenario.engagement);
+  // Observer, F_ext ramp, integral action, delay compensation and the controller call: the one
+  // outer-loop tick that `mavmpc fly` runs as well.
+  OuterLoop loop(scenario, model, controller, tick_s);
   LandDetector land_detector(scenario.land_detector);
   bool landed = false;
   int touchdowns_seen = 0;
@@ -114,12 +101,9 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
   VehicleState odometry = plant.state();
   sensor.update(plant.state(), &odometry);
   bool fresh = true;
-  // What the controller gets: the latest message the observer accepted (all finite messages
-  // without an observer), with its age.
-  VehicleState accepted = odometry;
-  observer.set_command(AttitudeCommand{0.0, 0.0, 0.0, scenario.vehicle.hover_thrust_n()});
+  const AttitudeCommand hover_command{0.0, 0.0, 0.0, scenario.vehicle.hover_thrust_n()};
+  loop.reset(on_ground ? AttitudeCommand{} : hover_command, odometry, on_ground);
 
-  ReferenceHorizon horizon(std::max(controller.horizon_steps(), 0), controller.horizon_dt_s());
   const int steps_per_tick =
       static_cast<int>(std::lround(scenario.sim.rate_hz / scenario.control_rate_hz));
   const long ticks = static_cast<long>(std::floor(scenario.duration_s * scenario.control_rate_hz));
@@ -150,57 +134,9 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
     rec.truth = plant.state();
     rec.odometry_fresh = fresh;
     rec.wind_mps = plant.wind_velocity();
-    // The controller plans from the state at t + delay (the predictor's target): its reference
-    // starts there too.
-    if (scenario.reference_preview) {
-      scenario.trajectory->sample_horizon(rec.time_s + lead_s, horizon);
-    } else {
-      const ReferencePoint now = scenario.trajectory->sample(rec.time_s + lead_s);
-      for (ReferencePoint& p : horizon.points) p = now;
-    }
-    rec.reference = scenario.trajectory->sample(rec.time_s);
-    lowest_reference_z = std::min(lowest_reference_z, rec.reference.position_m.z());
     rec.external_force_true_n = plant.model_disturbance_force_n();
-    if (fresh) {
-      bool ok = is_finite(odometry);
-      if (scenario.observer_enabled) {
-        // The observer's prediction over the last interval runs on the command that acted then.
-        if (predictor.enabled()) observer.set_command(predictor.command_acting_at(observer.time_s()));
-        const ObserverStatus st = observer.update(odometry);
-        ok = st != ObserverStatus::kRejectedNonFinite && st != ObserverStatus::kRejectedOutlier &&
-             st != ObserverStatus::kRejectedOutOfOrder;
-        rec.odometry_outlier = st == ObserverStatus::kRejectedOutlier;
-      }
-      if (ok) accepted = odometry;
-      rec.odometry_rejected = !ok;
-    }
-    if (scenario.observer_enabled) {
-      rec.external_force_est_n = engagement.apply(observer.external_force_n(), tick_s);
-    }
-    if (scenario.integral_action.enabled) {
-      rec.external_force_est_n +=
-          integral.update(accepted.position_m - rec.reference.position_m, tick_s);
-    }
-    // What the controller sees: the accepted message brought forward to t + delay.
-    rec.estimate = predictor.predict(accepted, rec.time_s + lead_s, rec.external_force_est_n);
-
-    ControllerOutput out;
-    if (!landed) {
-      ControllerInput input;
-      input.state = rec.estimate;
-      input.state_age_s = rec.time_s - accepted.time_s;
-      input.reference = &horizon;
-      input.external_force_n = rec.external_force_est_n;
-      const auto t0 = std::chrono::steady_clock::now();
-      out = controller.update(input);
-      const auto t1 = std::chrono::steady_clock::now();
-      // The runner times every controller the same way: wall time of update().
-      out.info.solve_time_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
-    }
-    rec.command = out.command;
-    rec.status = out.status;
-    rec.info = out.info;
-    rec.saturated = out.saturated;
+    const ControllerOutput out = loop.tick(rec.time_s, fresh ? &odometry : nullptr, !landed, &rec);
+    lowest_reference_z = std::min(lowest_reference_z, rec.reference.position_m.z());
     rec.landed = landed;
     result.ticks.push_back(rec);
 
@@ -211,8 +147,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
       break;
     }
     plant.set_command(out.command);  // after the landing: zero thrust, the rotors idle
-    observer.set_command(out.command);
-    predictor.record_command(rec.time_s, out.command);
+    loop.command_sent(rec.time_s, out.command);
     // Landing: once the vehicle no longer follows the reference down, cut the thrust to idle.
     if (!landed && scenario.trajectory->phase(rec.time_s) == TrajectoryPhase::kLanding &&
         land_detector.update(rec.estimate, rec.reference.position_m.z(), tick_s)) {

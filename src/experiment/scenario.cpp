@@ -235,6 +235,8 @@ void observer_from_yaml(const detail::YamlMap& m, Scenario* s) {
   o.force_offset_n = m.vec3_or("force_offset_n", o.force_offset_n, Range::closed(-1e5, 1e5));
   s->engagement.ramp_s =
       m.number_or("engagement_ramp_s", s->engagement.ramp_s, Range::closed(0.0, 10.0));
+  s->engagement.pass_sigma =
+      m.number_or("engagement_pass_sigma", s->engagement.pass_sigma, Range::closed(0.0, 100.0));
   if (m.has("integral")) {
     const detail::YamlMap im = m.map("integral");
     IntegralActionSettings& i = s->integral_action;

@@ -7,6 +7,7 @@
 
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/estimation/disturbance_observer.hpp"
+#include "mavmpc/experiment/outer_loop.hpp"
 #include "mavmpc/experiment/faults.hpp"
 #include "mavmpc/mavlink/conversions.hpp"
 #include "mavmpc/mavlink/throttle_map.hpp"
@@ -113,9 +114,7 @@ class Session {
         on_event_(on_event),
         model_(model_vehicle(scenario.vehicle, scenario.faults)),
         throttle_(*scenario.vehicle.mavlink, model_.hover_thrust_n()),
-        observer_(model_, scenario.observer),
-        integral_(model_.mass_kg, scenario.integral_action),
-        horizon_(std::max(controller.horizon_steps(), 0), controller.horizon_dt_s()),
+        loop_(scenario, model_, controller, 1.0 / scenario.control_rate_hz),
         start_(Clock::now()) {
     const double ticks = settings.duration_s * scenario.control_rate_hz;
     const std::size_t capacity = static_cast<std::size_t>(ticks * 1.6) + 1000;
@@ -419,16 +418,17 @@ class Session {
     }
     event(std::string("first state (") + (uses_odometry_ ? "ODOMETRY" : "LOCAL_POSITION_NED + ATTITUDE_QUATERNION") +
           "): the reference clock starts");
-    accepted_ = latest_;
     last_tick_s_ = now_s() - 1.0;
     return true;
   }
 
   void control_loop() {
     const double period = 1.0 / scenario_.control_rate_hz;
-    controller_.reset();
-    observer_.reset();
-    observer_.set_command(hover_command());
+    // On the ground (a take-off first, or the scenario says so) the ramp alone admits the
+    // observer's force: the ground's reaction must not pass as a disturbance.
+    const bool on_ground = scenario_.trajectory->phase(0.0) == TrajectoryPhase::kTakeoff ||
+                           (scenario_.initial_state && scenario_.initial_state->on_ground);
+    loop_.reset(hover_command(), latest_, on_ground);
     bool stale = false;
     while (!ended_) {
       if (stop_) {
@@ -455,7 +455,7 @@ class Session {
       const double since = now_s() - last_tick_s_;
       if ((fresh_ && since >= 0.5 * period) || since >= 1.5 * period) {
         const bool was_fresh = fresh_;
-        tick(period);
+        tick();
         const bool now_stale = report_.run.ticks.back().status == ControllerStatus::kStaleState;
         if (now_stale && !stale) {
           event("state stale (no valid odometry for " +
@@ -478,56 +478,22 @@ class Session {
     return AttitudeCommand{0.0, 0.0, 0.0, model_.hover_thrust_n()};
   }
 
-  void tick(double period) {
+  void tick() {
     const double t = flight_s();
     const bool fresh = fresh_;
     fresh_ = false;
     TickRecord rec;
     rec.time_s = t;
     rec.odometry_fresh = fresh;
-    if (scenario_.reference_preview) {
-      scenario_.trajectory->sample_horizon(t, horizon_);
-    } else {
-      const ReferencePoint p = scenario_.trajectory->sample(t);
-      for (ReferencePoint& q : horizon_.points) q = p;
-    }
-    rec.reference = horizon_.now();
-    if (fresh) {
-      bool ok = is_finite(latest_);
-      if (scenario_.observer_enabled) {
-        const ObserverStatus st = observer_.update(latest_);
-        ok = st != ObserverStatus::kRejectedNonFinite && st != ObserverStatus::kRejectedOutlier &&
-             st != ObserverStatus::kRejectedOutOfOrder;
-        rec.odometry_outlier = st == ObserverStatus::kRejectedOutlier;
-      }
-      if (ok) accepted_ = latest_;
-      rec.odometry_rejected = !ok;
-    }
-    rec.estimate = accepted_;
-    rec.truth = accepted_;  // no ground truth on a vehicle: its own estimate
-    if (scenario_.observer_enabled) rec.external_force_est_n = observer_.external_force_n();
-    if (scenario_.integral_action.enabled) {
-      rec.external_force_est_n +=
-          integral_.update(accepted_.position_m - rec.reference.position_m, period);
-    }
-    ControllerInput input;
-    input.state = accepted_;
-    input.state_age_s = t - accepted_.time_s;
-    input.reference = &horizon_;
-    input.external_force_n = rec.external_force_est_n;
-    const auto t_a = Clock::now();
-    const ControllerOutput out = controller_.update(input);
-    const auto t_b = Clock::now();
-    rec.command = out.command;
-    rec.status = out.status;
-    rec.info = out.info;
-    rec.info.solve_time_us = std::chrono::duration<double, std::micro>(t_b - t_a).count();
-    rec.saturated = out.saturated;
+    // The runner's tick (experiment/outer_loop.hpp): observer, F_ext ramp, integral action, the
+    // predictor from the message's TIMESYNC-corrected stamp to t + delay, and the controller.
+    const ControllerOutput out = loop_.tick(t, fresh ? &latest_ : nullptr, true, &rec);
+    rec.truth = loop_.accepted();  // no ground truth on a vehicle: its own estimate
     send_setpoint(out.command);
     if (fresh && latencies_us_.size() < latencies_us_.capacity()) {
       latencies_us_.push_back((now_s() - arrival_s_) * 1e6);
     }
-    observer_.set_command(out.command);
+    loop_.command_sent(t, out.command);
     last_tick_s_ = now_s();
     if (report_.run.ticks.size() < report_.run.ticks.capacity()) report_.run.ticks.push_back(rec);
     ++setpoints_sent_;
@@ -536,7 +502,7 @@ class Session {
   }
 
   void send_setpoint(const AttitudeCommand& command) {
-    const double yaw = euler_from_quaternion(accepted_.attitude).yaw_rad;
+    const double yaw = euler_from_quaternion(loop_.accepted().attitude).yaw_rad;
     // The heading set-point moves with the commanded rate, from the current heading.
     SetAttitudeTarget sp =
         setpoint_from_command(command, wrap_angle(yaw + command.yaw_rate_radps / scenario_.control_rate_hz), throttle_);
@@ -577,13 +543,13 @@ class Session {
   void check_safety(const TickRecord& rec) {
     const SafetyLimits& lim = scenario_.safety;
     char text[200] = {0};
-    if (tilt_rad(rec.estimate) > lim.max_tilt_rad) {
+    if (tilt_rad(rec.truth) > lim.max_tilt_rad) {
       std::snprintf(text, sizeof(text), "estimated tilt %.0f deg beyond %.0f deg",
-                    tilt_rad(rec.estimate) * 180 / kPi, lim.max_tilt_rad * 180 / kPi);
-    } else if ((rec.estimate.position_m - rec.reference.position_m).norm() >
+                    tilt_rad(rec.truth) * 180 / kPi, lim.max_tilt_rad * 180 / kPi);
+    } else if ((rec.truth.position_m - rec.reference.position_m).norm() >
                lim.max_position_error_m) {
       std::snprintf(text, sizeof(text), "estimate %.2f m from the reference (limit %.2f m)",
-                    (rec.estimate.position_m - rec.reference.position_m).norm(),
+                    (rec.truth.position_m - rec.reference.position_m).norm(),
                     lim.max_position_error_m);
     }
     if (text[0] != '\0') {
@@ -624,9 +590,7 @@ class Session {
   const std::function<void(const std::string&)>& on_event_;
   VehicleParams model_;
   ThrottleMap throttle_;
-  DisturbanceObserver observer_;
-  PositionIntegralAction integral_;
-  ReferenceHorizon horizon_;
+  OuterLoop loop_;
   Clock::time_point start_;
   OffboardReport report_;
   ClockOffset clock_;
@@ -650,7 +614,6 @@ class Session {
   double arrival_s_ = 0.0;
   double last_tick_s_ = 0.0;
   VehicleState latest_;
-  VehicleState accepted_;
   long setpoints_sent_ = 0;
   long bad_states_ = 0;
   std::vector<double> ages_ms_;

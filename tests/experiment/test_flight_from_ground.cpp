@@ -178,6 +178,25 @@ disturbance: {force_n: [5, 0, 0]}
   EXPECT_LT((last.truth.position_m - last.reference.position_m).norm(), 0.01);
 }
 
+// A disturbance present at engagement is not held back by the ramp: the paper's aggressive run
+// starts in an 11 m/s wind (3.8 N on the NEO). The significance gate passes the estimate once the
+// observer rates it as real (0.2-0.4 s), so the run flies as well as with no ramp at all (seeds
+// 1-3: +4 %, +3.5 %, +5 %); the ramp alone costs about half again (2.95 -> 4.39 cm on seed 1).
+// About 10 s of CPU (3 LMPC runs of 16 simulated s).
+TEST(Engagement, AWindPresentAtEngagementIsNotHeldBack) {
+  const Scenario gated = load_scenario_file(kScenarios + "aggressive_wind.yaml");
+  ASSERT_GT(gated.engagement.ramp_s, 0.0);  // the shipped file flies the default
+  Scenario no_ramp = gated;
+  no_ramp.engagement.ramp_s = 0.0;
+  Scenario ramp_only = gated;
+  ramp_only.engagement.pass_sigma = 0.0;
+  const double with_gate = fly("lmpc", gated).summary.rmse.xyz;
+  const double without_ramp = fly("lmpc", no_ramp).summary.rmse.xyz;
+  const double held_back = fly("lmpc", ramp_only).summary.rmse.xyz;
+  EXPECT_LE(with_gate, 1.06 * without_ramp) << without_ramp << " -> " << with_gate;
+  EXPECT_GT(held_back, 1.3 * without_ramp) << "the ramp alone must cost, or this measures nothing";
+}
+
 // A plant the runner has never heard of: the reduced model behind the Plant interface.
 TEST(PlantInterface, TheRunnerFliesAnyPlant) {
   const Scenario s = from_text(R"(duration_s: 6

@@ -1,0 +1,108 @@
+#include "mavmpc/experiment/outer_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace mavmpc {
+
+OuterLoop::OuterLoop(const Scenario& scenario, const VehicleParams& model, Controller& controller,
+                     double tick_s)
+    : scenario_(scenario),
+      controller_(controller),
+      tick_s_(tick_s),
+      observer_(model, scenario.observer),
+      integral_(model.mass_kg, scenario.integral_action),
+      predictor_(model, scenario.predictor, tick_s),
+      engagement_(scenario.engagement),
+      horizon_(std::max(controller.horizon_steps(), 0), controller.horizon_dt_s()),
+      lead_s_(predictor_.enabled() ? predictor_.delay_s() : 0.0) {}
+
+void OuterLoop::reset(const AttitudeCommand& acting, const VehicleState& odometry,
+                      bool on_ground) noexcept {
+  gate_ = !on_ground;
+  controller_.reset();
+  observer_.reset();
+  observer_.set_command(acting);
+  predictor_.reset(acting);
+  engagement_.reset();
+  integral_.reset();
+  accepted_ = odometry;
+}
+
+ControllerOutput OuterLoop::tick(double time_s, const VehicleState* odometry, bool engaged,
+                                 TickRecord* rec) noexcept {
+  // The controller plans from the state at t + delay (the predictor's target): its reference
+  // starts there too.
+  if (scenario_.reference_preview) {
+    scenario_.trajectory->sample_horizon(time_s + lead_s_, horizon_);
+  } else {
+    const ReferencePoint now = scenario_.trajectory->sample(time_s + lead_s_);
+    for (ReferencePoint& p : horizon_.points) p = now;
+  }
+  rec->reference = scenario_.trajectory->sample(time_s);
+  if (odometry != nullptr) {
+    bool ok = is_finite(*odometry);
+    if (scenario_.observer_enabled) {
+      // The observer's prediction over the last interval runs on the command that acted then.
+      if (predictor_.enabled()) {
+        observer_.set_command(predictor_.command_acting_at(observer_.time_s()));
+      }
+      const ObserverStatus st = observer_.update(*odometry);
+      ok = st != ObserverStatus::kRejectedNonFinite && st != ObserverStatus::kRejectedOutlier &&
+           st != ObserverStatus::kRejectedOutOfOrder;
+      rec->odometry_outlier = st == ObserverStatus::kRejectedOutlier;
+    }
+    if (ok) accepted_ = *odometry;
+    rec->odometry_rejected = !ok;
+  }
+  rec->external_force_est_n = Vec3::Zero();
+  if (scenario_.observer_enabled) {
+    rec->external_force_est_n =
+        gate_ ? engagement_.apply(observer_.external_force_n(),
+                                  observer_.covariance().block<3, 3>(DisturbanceObserver::kForce,
+                                                                     DisturbanceObserver::kForce),
+                                  tick_s_)
+              : engagement_.apply(observer_.external_force_n(), tick_s_);
+  }
+  if (scenario_.integral_action.enabled) {
+    rec->external_force_est_n +=
+        integral_.update(accepted_.position_m - rec->reference.position_m, tick_s_);
+  }
+  // What the controller sees: the accepted message brought forward to t + delay.
+  rec->estimate = predictor_.predict(accepted_, time_s + lead_s_, rec->external_force_est_n);
+
+  ControllerOutput out;
+  if (engaged) {
+    ControllerInput input;
+    input.state = rec->estimate;
+    input.state_age_s = time_s - accepted_.time_s;
+    input.reference = &horizon_;
+    input.external_force_n = rec->external_force_est_n;
+    const auto t0 = std::chrono::steady_clock::now();
+    out = controller_.update(input);
+    const auto t1 = std::chrono::steady_clock::now();
+    // Every controller is timed the same way: wall time of update().
+    out.info.solve_time_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+  }
+  rec->command = out.command;
+  rec->status = out.status;
+  rec->info = out.info;
+  rec->saturated = out.saturated;
+  return out;
+}
+
+void OuterLoop::command_sent(double time_s, const AttitudeCommand& command) noexcept {
+  observer_.set_command(command);
+  predictor_.record_command(time_s, command);
+}
+
+bool command_within_limits(const AttitudeCommand& c, const CommandLimits& l) {
+  const double eps = 1e-9;
+  return is_finite(c) && std::abs(c.roll_rad) <= l.roll_max_rad + eps &&
+         std::abs(c.pitch_rad) <= l.pitch_max_rad + eps &&
+         std::abs(c.yaw_rate_radps) <= l.yaw_rate_max_radps + eps &&
+         c.thrust_n >= l.thrust_min_n - eps && c.thrust_n <= l.thrust_max_n + eps;
+}
+
+}  // namespace mavmpc

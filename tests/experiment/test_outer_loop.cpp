@@ -1,0 +1,142 @@
+// The outer-loop tick shared by the runner and `mavmpc fly` (experiment/outer_loop.hpp): what the
+// controller is handed (predicted state, its age, the reference from the predicted time, F_ext),
+// the observer's acceptance of a message, and a tick without the controller (after a landing).
+// Both owners call this one tick, so fly's commands equal the runner's for the same inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "mavmpc/experiment/outer_loop.hpp"
+#include "mavmpc/experiment/scenario.hpp"
+
+namespace mavmpc {
+namespace {
+
+const std::string kScenarios = std::string(MAVMPC_SOURCE_DIR) + "/config/scenarios/";
+
+Scenario from_text(const std::string& body) {
+  return parse_scenario_yaml("vehicle: ../vehicles/neo.yaml\nduration_s: 1\n" + body, "test.yaml",
+                             kScenarios);
+}
+
+// Records what it was handed; commands a fixed small pitch at hover thrust.
+class RecordingController : public Controller {
+ public:
+  std::string name() const override { return "recording"; }
+  int horizon_steps() const override { return 3; }
+  double horizon_dt_s() const override { return 0.1; }
+  ControllerOutput update(const ControllerInput& input) noexcept override {
+    ++calls;
+    last = input;
+    reference_now = input.reference->now();
+    ControllerOutput o;
+    o.command = AttitudeCommand{0.0, 0.05, 0.0, 33.0};
+    return o;
+  }
+  void reset() noexcept override { ++resets; }
+  int calls = 0, resets = 0;
+  ControllerInput last;
+  ReferencePoint reference_now;
+};
+
+VehicleState hover_at(double t, const Vec3& p) {
+  VehicleState s;
+  s.time_s = t;
+  s.position_m = p;
+  return s;
+}
+
+TEST(OuterLoop, TheControllerGetsThePredictedStateAndTheReferenceFromThePredictedTime) {
+  Scenario s = from_text(
+      "trajectory: {type: circle, center_m: [0, 0, 1], radius_m: 2, speed_mps: 2, "
+      "ramp_time_s: 0}\n");
+  s.vehicle.attitude_model.delay_s = 0.04;
+  RecordingController c;
+  OuterLoop loop(s, s.vehicle, c, 0.01);
+  EXPECT_DOUBLE_EQ(loop.lead_s(), 0.04);
+  const VehicleState first = hover_at(0.0, Vec3(2.0, 0.0, 1.0));
+  loop.reset(AttitudeCommand{0.0, 0.0, 0.0, s.vehicle.hover_thrust_n()}, first, false);
+  EXPECT_EQ(c.resets, 1);
+  TickRecord rec;
+  loop.tick(0.0, &first, true, &rec);
+  loop.command_sent(0.0, AttitudeCommand{0.0, 0.05, 0.0, 33.0});
+  // A tick without a new message: the message is 0.01 s old and predicted to 0.01 + 0.04.
+  TickRecord rec2;
+  const ControllerOutput out = loop.tick(0.01, nullptr, true, &rec2);
+  EXPECT_EQ(c.calls, 2);
+  EXPECT_NEAR(c.last.state.time_s, 0.05, 1e-12);
+  EXPECT_NEAR(c.last.state_age_s, 0.01, 1e-12);
+  EXPECT_EQ(c.last.state.time_s, rec2.estimate.time_s);
+  // The reference horizon starts at the predicted time; the logged reference is the tick's.
+  const ReferencePoint ahead = s.trajectory->sample(0.05);
+  EXPECT_NEAR((c.reference_now.position_m - ahead.position_m).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((rec2.reference.position_m - s.trajectory->sample(0.01).position_m).norm(), 0.0,
+              1e-12);
+  // Hover thrust acted until 0.04 (the delay), then the 33 N and 0.05 rad pitch command: the
+  // prediction moved the state (the vehicle at rest at hover thrust would not move at all).
+  EXPECT_GT((c.last.state.velocity_mps).norm(), 1e-4);
+  EXPECT_EQ(out.command.pitch_rad, 0.05);
+  EXPECT_EQ(rec2.command.pitch_rad, 0.05);
+}
+
+TEST(OuterLoop, AnOutlierIsNotAcceptedAndTheLastGoodMessageIsUsed) {
+  const Scenario s = from_text("trajectory: {type: hover, position_m: [0, 0, 1]}\n");
+  RecordingController c;
+  OuterLoop loop(s, s.vehicle, c, 0.01);
+  VehicleState m = hover_at(0.0, Vec3(0.0, 0.0, 1.0));
+  loop.reset(AttitudeCommand{0.0, 0.0, 0.0, s.vehicle.hover_thrust_n()}, m, false);
+  TickRecord rec;
+  const AttitudeCommand hover{0.0, 0.0, 0.0, s.vehicle.hover_thrust_n()};
+  for (int k = 0; k < 20; ++k) {  // arm the gate (5 updates after initialising)
+    m.time_s = 0.01 * k;
+    loop.tick(m.time_s, &m, true, &rec);
+    loop.command_sent(m.time_s, hover);
+    EXPECT_FALSE(rec.odometry_rejected);
+  }
+  VehicleState spike = m;
+  spike.time_s = 0.2;
+  spike.position_m.x() += 1.0;  // hundreds of sigma of 2 mm noise
+  loop.tick(0.2, &spike, true, &rec);
+  EXPECT_TRUE(rec.odometry_rejected);
+  EXPECT_TRUE(rec.odometry_outlier);
+  EXPECT_EQ(loop.accepted().time_s, m.time_s);
+  EXPECT_NEAR(c.last.state.position_m.x(), 0.0, 1e-3);
+  // A NaN message is rejected too, and does not reach the controller.
+  VehicleState bad = m;
+  bad.time_s = 0.21;
+  bad.position_m.y() = std::nan("");
+  loop.tick(0.21, &bad, true, &rec);
+  EXPECT_TRUE(rec.odometry_rejected);
+  EXPECT_TRUE(c.last.state.position_m.allFinite());
+}
+
+TEST(OuterLoop, WithoutTheControllerTheCommandIsIdleAndTheHistoryStillAdvances) {
+  const Scenario s = from_text("trajectory: {type: hover, position_m: [0, 0, 1]}\n");
+  RecordingController c;
+  OuterLoop loop(s, s.vehicle, c, 0.01);
+  const VehicleState m = hover_at(0.0, Vec3(0.0, 0.0, 1.0));
+  loop.reset(AttitudeCommand{}, m, true);
+  TickRecord rec;
+  const ControllerOutput out = loop.tick(0.0, &m, false, &rec);
+  EXPECT_EQ(c.calls, 0);
+  EXPECT_EQ(out.command.thrust_n, 0.0);
+  EXPECT_EQ(rec.command.thrust_n, 0.0);
+  loop.command_sent(0.0, out.command);
+  EXPECT_EQ(loop.predictor().command_acting_at(0.0).thrust_n, 0.0);
+}
+
+TEST(OuterLoop, CommandLimits) {
+  const CommandLimits l =
+      from_text("trajectory: {type: hover, position_m: [0, 0, 1]}\n").vehicle.limits;
+  AttitudeCommand c{0.0, 0.0, 0.0, 0.5 * (l.thrust_min_n + l.thrust_max_n)};
+  EXPECT_TRUE(command_within_limits(c, l));
+  c.pitch_rad = l.pitch_max_rad + 1e-6;
+  EXPECT_FALSE(command_within_limits(c, l));
+  c.pitch_rad = 0.0;
+  c.thrust_n = std::nan("");
+  EXPECT_FALSE(command_within_limits(c, l));
+}
+
+}  // namespace
+}  // namespace mavmpc

@@ -51,10 +51,17 @@ TEST_P(LatencyTargets, FortyMillisecondCommandDelayWithTheMatchingKey) {
 
 // Odometry at 50 Hz under a 100 Hz loop: the predictor advances the state between messages, so
 // the loop loses nothing against 100 Hz odometry, and does better than reusing the stale message.
-// (The issue's literal target, "no worse than the loop at 50 Hz", is not met: on this circle a
-// 50 Hz loop is 7-10 % better than a 100 Hz loop even with 100 Hz odometry, because its
-// zero-order hold lags the response and so cancels part of the MPCs' 1 cm inward radial bias;
-// see the report of issue 15.)
+// (The issue's literal target, "no worse than the loop at 50 Hz", is not met, and the cause is
+// not the predictor: split the error into its mean in the circle's rotating frame (a bias) and the
+// rest, and the rest is the same for the two (LMPC 0.43 vs 0.42 cm, NMPC 0.36 vs 0.35 cm with
+// the model below); the gap is all bias. Both MPCs fly the circle about 1 cm inside it because
+// their first-order attitude model, fitted to step responses (Table 2: tau 0.19 s), attenuates
+// the tilt at the circle's 1 rad/s by 0.7 % more than the simulated third-order attitude loop
+// does (attitude P 5.45 /s, rate loop, motors): the vehicle gets more centripetal acceleration
+// than planned. The 50 Hz loop's extra 5 ms of command hold cancels part of that. With the model
+// matched at 1 rad/s (tau 0.147 / 0.129 s) the LMPC's RMSE falls from 1.24 to 0.48 cm and its
+// bias from 1.15 to 0.44 cm (the rest: its small-angle tilt, g theta against the g tan theta that
+// eq. 9's thrust compensation delivers). See the report of issue 15b.)
 TEST_P(LatencyTargets, FiftyHertzOdometryUnderAHundredHertzLoop) {
   const Scenario fast = load_scenario_file(kScenarios + "circle_latency.yaml");
   Scenario slow = fast;

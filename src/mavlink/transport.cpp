@@ -6,6 +6,7 @@
 #include <poll.h>
 #include <sys/socket.h>
 #include <termios.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -61,7 +62,12 @@ std::string system_error(const std::string& what) {
 }
 
 /// Waits for input on fd for up to timeout_us; true when readable.
-bool wait_readable(int fd, std::int64_t timeout_us) {
+enum class Readiness { kReadable, kTimeout, kHungUp };
+
+/// Waits up to timeout_us for input. A hang-up or error condition counts as readable when
+/// `hangup_is_input` (a socket's pending error is read, and judged, by recvfrom), and as
+/// kHungUp otherwise (a serial device that was unplugged: every later wait would return at once).
+Readiness wait_readable(int fd, std::int64_t timeout_us, bool hangup_is_input) {
   pollfd p{fd, POLLIN, 0};
   timespec ts{};
   if (timeout_us > 0) {
@@ -69,7 +75,21 @@ bool wait_readable(int fd, std::int64_t timeout_us) {
     ts.tv_nsec = static_cast<long>((timeout_us % 1000000) * 1000);
   }
   const int r = ppoll(&p, 1, &ts, nullptr);
-  return r > 0 && (p.revents & POLLIN);
+  if (r <= 0) return Readiness::kTimeout;
+  if (p.revents & POLLIN) return Readiness::kReadable;
+  if (p.revents & (POLLHUP | POLLERR | POLLNVAL)) {
+    return hangup_is_input ? Readiness::kReadable : Readiness::kHungUp;
+  }
+  return Readiness::kTimeout;
+}
+
+/// Sleeps for timeout_us, so a caller that polls a dead device in a loop does not spin.
+void sleep_for_us(std::int64_t timeout_us) {
+  if (timeout_us <= 0) return;
+  timespec ts{static_cast<time_t>(timeout_us / 1000000),
+              static_cast<long>((timeout_us % 1000000) * 1000)};
+  while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
+  }
 }
 
 class UdpTransport : public Transport {
@@ -107,7 +127,7 @@ class UdpTransport : public Transport {
   }
 
   long receive(std::uint8_t* buffer, std::size_t capacity, std::int64_t timeout_us) override {
-    if (!wait_readable(fd_, timeout_us)) return 0;
+    if (wait_readable(fd_, timeout_us, true) != Readiness::kReadable) return 0;
     sockaddr_in from{};
     socklen_t from_len = sizeof(from);
     const ssize_t n = ::recvfrom(fd_, buffer, capacity, MSG_DONTWAIT,
@@ -179,10 +199,15 @@ class SerialTransport : public Transport {
   }
 
   long receive(std::uint8_t* buffer, std::size_t capacity, std::int64_t timeout_us) override {
-    if (!wait_readable(fd_, timeout_us)) return 0;
-    const ssize_t n = ::read(fd_, buffer, capacity);
-    if (n < 0) return (errno == EAGAIN || errno == EINTR) ? 0 : -1;
-    return static_cast<long>(n);
+    const Readiness r = wait_readable(fd_, timeout_us, false);
+    if (r == Readiness::kTimeout) return 0;
+    const ssize_t n = r == Readiness::kReadable ? ::read(fd_, buffer, capacity) : -1;
+    if (n > 0) return static_cast<long>(n);
+    if (n < 0 && (errno == EAGAIN || errno == EINTR)) return 0;
+    // Hung up (device unplugged, pty closed: EIO or end of file). Report it, and take the
+    // timeout's time so that the caller's loop keeps its pace instead of spinning.
+    sleep_for_us(timeout_us);
+    return -1;
   }
 
   std::string describe() const override { return text_; }

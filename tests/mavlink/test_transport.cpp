@@ -1,11 +1,16 @@
-// Connection strings, UDP over loopback through two links, and the link's statistics.
+// Connection strings, UDP over loopback through two links, a serial link over a pseudo-terminal
+// pair, and the link's statistics.
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <poll.h>
+#include <pty.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <string>
+#include <vector>
 
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/mavlink/link.hpp"
@@ -119,6 +124,107 @@ TEST(MavlinkLinkTest, SequenceGapsCountLostFrames) {
   for (int i = 0; i < 40 && got < 4; ++i) listener.poll(50000, [&](const Frame&) { ++got; });
   ASSERT_EQ(got, 4);
   EXPECT_EQ(listener.stats().sequence_gaps, 3u + 254u);
+}
+
+/// A pseudo-terminal pair: the transport opens the slave's path as its serial device, the test
+/// plays the vehicle on the master side.
+struct PseudoTerminal {
+  PseudoTerminal() {
+    char name[128] = {};
+    if (openpty(&master, &slave, name, nullptr, nullptr) == 0) path = name;
+  }
+  ~PseudoTerminal() {
+    if (master >= 0) ::close(master);
+    if (slave >= 0) ::close(slave);
+  }
+  void close_master() {
+    ::close(master);
+    master = -1;
+  }
+  int master = -1;
+  int slave = -1;
+  std::string path;
+};
+
+std::vector<std::uint8_t> frame_bytes(const Heartbeat& hb, std::uint8_t seq) {
+  std::uint8_t payload[kMaxPayloadLength];
+  std::uint8_t frame[kMaxFrameLength];
+  const std::size_t n = encode(hb, payload);
+  const std::size_t len = encode_frame(seq, 1, kCompIdAutopilot1, kIdHeartbeat, payload, n, frame);
+  return {frame, frame + len};
+}
+
+TEST(SerialTransport, CarriesFramesBothWaysOverAPseudoTerminal) {
+  PseudoTerminal pty;
+  ASSERT_FALSE(pty.path.empty()) << "openpty failed";
+  MavlinkLink link(open_transport(parse_connection_url("serial://" + pty.path + ":921600")), 1,
+                   kCompIdOnboardComputer);
+  // One frame split across two writes (a UART delivers bytes as they come), then 40 frames in
+  // one write (the parser's bulk path), each with its own custom_mode to check order.
+  std::vector<std::uint8_t> first = frame_bytes(Heartbeat{}, 0);
+  ASSERT_EQ(::write(pty.master, first.data(), 5), 5);
+  std::vector<std::uint32_t> modes;
+  const auto collect = [&](const Frame& f) {
+    ASSERT_EQ(f.message_id, kIdHeartbeat);
+    Heartbeat hb;
+    decode(f, &hb);
+    modes.push_back(hb.custom_mode);
+  };
+  link.poll(100000, collect);
+  EXPECT_TRUE(modes.empty()) << "half a frame must not be delivered";
+  ASSERT_EQ(::write(pty.master, first.data() + 5, first.size() - 5),
+            static_cast<ssize_t>(first.size() - 5));
+  std::vector<std::uint8_t> burst;
+  for (std::uint32_t i = 1; i <= 40; ++i) {
+    Heartbeat hb;
+    hb.custom_mode = i;
+    const std::vector<std::uint8_t> f = frame_bytes(hb, static_cast<std::uint8_t>(i));
+    burst.insert(burst.end(), f.begin(), f.end());
+  }
+  ASSERT_EQ(::write(pty.master, burst.data(), burst.size()), static_cast<ssize_t>(burst.size()));
+  for (int i = 0; i < 50 && modes.size() < 41; ++i) link.poll(100000, collect);
+  ASSERT_EQ(modes.size(), 41u);
+  for (std::uint32_t i = 0; i <= 40; ++i) EXPECT_EQ(modes[i], i);
+  EXPECT_EQ(link.stats().sequence_gaps, 0u);
+
+  // The other way: what the link sends arrives byte-exact and parses on the vehicle's side.
+  Heartbeat ours;
+  ours.custom_mode = 12345;
+  ASSERT_TRUE(link.send(ours));
+  std::uint8_t rx[kMaxFrameLength * 2];
+  std::size_t got = 0;
+  FrameParser vehicle;
+  std::vector<Frame> frames;
+  for (int i = 0; i < 50 && frames.empty(); ++i) {
+    pollfd p{pty.master, POLLIN, 0};
+    if (::poll(&p, 1, 100) <= 0) continue;
+    const ssize_t n = ::read(pty.master, rx, sizeof(rx));
+    ASSERT_GT(n, 0);
+    got += static_cast<std::size_t>(n);
+    vehicle.parse(rx, static_cast<std::size_t>(n), [&](const Frame& f) { frames.push_back(f); });
+  }
+  ASSERT_EQ(frames.size(), 1u);
+  ASSERT_EQ(frames[0].message_id, kIdHeartbeat);
+  Heartbeat back;
+  decode(frames[0], &back);
+  EXPECT_EQ(back.custom_mode, 12345u);
+  EXPECT_EQ(frames[0].component_id, kCompIdOnboardComputer);
+  EXPECT_EQ(got, link.stats().bytes_sent);
+}
+
+TEST(SerialTransport, AVanishedDeviceIsAReceiveErrorNotATimeout) {
+  PseudoTerminal pty;
+  ASSERT_FALSE(pty.path.empty()) << "openpty failed";
+  MavlinkLink link(open_transport(parse_connection_url("serial://" + pty.path + ":57600")), 1,
+                   kCompIdOnboardComputer);
+  link.poll(10000, [](const Frame&) {});
+  EXPECT_EQ(link.stats().receive_errors, 0u) << "a quiet line is a timeout";
+  // Closing the master side is what unplugging a USB adapter looks like: reads fail with EIO.
+  pty.close_master();
+  ::close(pty.slave);  // the test's own slave handle; the transport holds its own
+  pty.slave = -1;
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(link.poll(10000, [](const Frame&) {}), 0);
+  EXPECT_EQ(link.stats().receive_errors, 3u);
 }
 
 }  // namespace

@@ -2,8 +2,9 @@
 // (config/scenarios/circle_latency.yaml), asserted for both MPCs: with 20 ms odometry latency the
 // state predictor keeps each MPC's RMSE within 1.5x of its RMSE without latency (uncompensated
 // it is about 3x); with a 40 ms command delay in the plant and the matching vehicle-file key,
-// within 1.5x of no delay; with odometry at 50 Hz the 100 Hz loop is as good as with 100 Hz odometry.
-// About 15 s of CPU in all (12 runs of 15 simulated s; the NMPC's are most of it).
+// within 1.5x of no delay; with odometry at 50 Hz the 100 Hz loop is as good as with 100 Hz odometry
+// (MPCs) and no worse than a 50 Hz loop (PID; the MPCs miss that by their model's bias, below).
+// About 15 s of CPU in all (14 runs of 15 simulated s; the NMPC's are most of it).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -74,6 +75,20 @@ TEST_P(LatencyTargets, FiftyHertzOdometryUnderAHundredHertzLoop) {
   if (std::string(GetParam()) == "lmpc") {
     EXPECT_LT(predicted, rmse(GetParam(), stale));  // 1.23 vs 1.34 cm
   }
+}
+
+// The literal target holds for the PID (no model, so no model-driven bias that a longer
+// command hold would cancel): with 50 Hz odometry the 100 Hz loop is no worse than the loop at
+// 50 Hz (8.12 vs 8.25 cm; its 8 cm are an outward lag of the cascade, the same in both).
+TEST(LatencyTargetsPid, FiftyHertzOdometryUnderAHundredHertzLoopIsNoWorseThanAFiftyHertzLoop) {
+  const Scenario fast = load_scenario_file(kScenarios + "circle_latency.yaml");
+  Scenario predicted = fast;
+  predicted.sensor.rate_hz = 50.0;
+  Scenario slow_loop = predicted;
+  slow_loop.control_rate_hz = 50.0;
+  const double at_100 = rmse("pid", predicted);
+  const double at_50 = rmse("pid", slow_loop);
+  EXPECT_LE(at_100, at_50) << "50 Hz loop " << at_50 << ", 100 Hz loop " << at_100;
 }
 
 INSTANTIATE_TEST_SUITE_P(BothMpcs, LatencyTargets, ::testing::Values("lmpc", "nmpc"));

@@ -2,9 +2,9 @@
 // (config/scenarios/circle_latency.yaml), asserted for both MPCs: with 20 ms odometry latency the
 // state predictor keeps each MPC's RMSE within 1.5x of its RMSE without latency (uncompensated
 // it is about 3x); with a 40 ms command delay in the plant and the matching vehicle-file key,
-// within 1.5x of no delay; with odometry at 50 Hz the 100 Hz loop is as good as with 100 Hz odometry
-// (MPCs) and no worse than a 50 Hz loop (PID; the MPCs miss that by their model's bias, below).
-// About 15 s of CPU in all (14 runs of 15 simulated s; the NMPC's are most of it).
+// within 1.5x of no delay; with odometry at 50 Hz the 100 Hz loop is as good as with 100 Hz
+// odometry (MPCs) and no worse than a 50 Hz loop (PID; the MPCs miss that by their model's bias,
+// below). About 15 s of CPU in all (14 runs of 15 simulated s; the NMPC's are most of it).
 #include <gtest/gtest.h>
 
 #include <string>

@@ -50,8 +50,11 @@ ShootingIntegrator::ShootingIntegrator(IntegratorType type, double interval_s, i
   require_in_range("integrator", "substeps", substeps, Range::closed(1, 1000));
 }
 
-bool ShootingIntegrator::rk4_step(const AttitudeLoopDynamics& model, double h, const Input& u,
-                                  State* x, Sensitivity* s) const noexcept {
+namespace {
+// One RK4 step; from_identity: *s is [I 0] on entry (the first step of an interval).
+bool rk4(const AttitudeLoopDynamics& model, double h, const AttitudeLoopDynamics::Input& u,
+         AttitudeLoopDynamics::State* x, Sensitivity* s, bool from_identity) noexcept {
+  using State = AttitudeLoopDynamics::State;
   // Classic RK4; with s the stage sensitivities dk_i/d(x0, u) = J_x,i dX_i + [0, J_u,i] are
   // carried along (the derivative of the scheme itself, not an approximation of it).
   const State& x0 = *x;
@@ -67,8 +70,14 @@ bool ShootingIntegrator::rk4_step(const AttitudeLoopDynamics& model, double h, c
   AttitudeLoopDynamics::InputJacobian ju;
   Sensitivity dk, dsum, ds;
   const State k1 = model.derivative(x0, u, &jx, &ju);
-  jacobian_times(jx, *s, &dk);
-  dk.rightCols<kNu>() += ju;
+  if (from_identity) {
+    // S = [I 0] (the first step of the interval): J_x S + [0 J_u] is [J_x J_u] itself.
+    dk.leftCols<kNx>() = jx;
+    dk.rightCols<kNu>() = ju;
+  } else {
+    jacobian_times(jx, *s, &dk);
+    dk.rightCols<kNu>() += ju;
+  }
   dsum = dk;
   ds = *s + 0.5 * h * dk;
   const State k2 = model.derivative(x0 + 0.5 * h * k1, u, &jx, &ju);
@@ -88,6 +97,12 @@ bool ShootingIntegrator::rk4_step(const AttitudeLoopDynamics& model, double h, c
   *x = x0 + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   *s += (h / 6.0) * dsum;
   return x->allFinite() && s->allFinite();
+}
+}  // namespace
+
+bool ShootingIntegrator::rk4_step(const AttitudeLoopDynamics& model, double h, const Input& u,
+                                  State* x, Sensitivity* s) const noexcept {
+  return rk4(model, h, u, x, s, false);
 }
 
 bool ShootingIntegrator::gl4_step(const AttitudeLoopDynamics& model, double h, const Input& u,
@@ -154,7 +169,7 @@ bool ShootingIntegrator::integrate(const AttitudeLoopDynamics& model, const Stat
   }
   Sensitivity* sp = want_sens ? &s : nullptr;
   for (int i = 0; i < substeps_; ++i) {
-    const bool ok = type_ == IntegratorType::kRk4 ? rk4_step(model, h, u, &xs, sp)
+    const bool ok = type_ == IntegratorType::kRk4 ? rk4(model, h, u, &xs, sp, i == 0)
                                                   : gl4_step(model, h, u, &xs, sp);
     if (!ok) return false;
   }

@@ -26,7 +26,7 @@ constexpr double kA22 = 0.25;
 void jacobian_times(const AttitudeLoopDynamics::StateJacobian& j, const Sensitivity& s,
                     Sensitivity* out) {
   out->topRows<3>() = s.middleRows<3>(3);
-  out->middleRows<3>(3).noalias() = j.block<3, 6>(3, 3).lazyProduct(s.bottomRows<6>());
+  out->middleRows<3>(3).noalias() = j.block<3, 6>(3, 3) * s.bottomRows<6>();
   out->row(6) = j(6, 6) * s.row(6);
   out->row(7) = j(7, 7) * s.row(7);
   out->row(8).setZero();

@@ -188,8 +188,10 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
   if (method_ == QpMethod::kRiccati) {
     ql_ = StateTrajectory::Zero(kNx, n_ + 1);
     rl_ = InputTrajectory::Zero(kNu, n_);
+    qh_.assign(static_cast<std::size_t>(n_) + 1, StateMatrix::Zero());
+    tilt_.assign(static_cast<std::size_t>(n_) + 1, Eigen::Matrix2d::Zero());
     rqp_.emplace(n_, qp_settings(settings_), r_, r_delta_);
-    rqp_->set_stage_matrices(a_.data(), b_.data(), q_.data());
+    rqp_->set_stage_matrices(a_.data(), b_.data(), qh_.data());
   } else {
     s_ = Eigen::Matrix<double, kNu, Eigen::Dynamic>::Zero(kNu, kNr * n_);
     h_ = Eigen::MatrixXd::Zero(nv, nv);
@@ -335,8 +337,23 @@ bool NonlinearMpc::condense() noexcept {
   }
   q_[static_cast<std::size_t>(n_)] = rotate_weight(p_hover_, xs_(Dyn::kYaw, n_));
   if (rqp_) {
-    // Riccati path: the stage matrices are read in place; factorise for the warm start's
-    // working set (the feedback then usually needs only the O(N nx^2) vector pass).
+    // Riccati path: the stage matrices are read in place, the state Hessian blocks from qh_:
+    // Q_k plus the tilt curvature at stage k (as in the condensed H below; the gradient keeps
+    // Q_k). Then factorise for the warm start's working set (the feedback then usually needs
+    // only the O(N nx^2) vector pass).
+    State lam;
+    lam.noalias() = q_[static_cast<std::size_t>(n_)] * (xs_.col(n_) - x_ref_.col(n_));
+    State tmp;
+    qh_[static_cast<std::size_t>(n_)] = q_[static_cast<std::size_t>(n_)];
+    for (int k = n_ - 1; k >= 1; --k) {
+      const auto ku = static_cast<std::size_t>(k);
+      tilt_[ku] = tilt_curvature(xs_.col(k), us_(Dyn::kThrust, k), lam, settings_.dt_s);
+      qh_[ku] = q_[ku];
+      qh_[ku].block<2, 2>(Dyn::kRoll, Dyn::kRoll) += tilt_[ku];
+      tmp.noalias() = a_[ku].transpose() * lam;
+      lam = tmp;
+      lam.noalias() += q_[ku] * (xs_.col(k) - x_ref_.col(k));
+    }
     rqp_->invalidate_factorization();
     return rqp_->factorize();
   }
@@ -424,6 +441,11 @@ bool NonlinearMpc::solve_qp(const State& x0, bool warm, ControllerOutput* out) n
   if (rqp_) {
     // Stage-wise: the same cost's linear terms at the iterate, q_k = Q_k (x_k - x_ref,k),
     // r_k = R (u_k - u_ref,k) + the rate terms; RiccatiBoxQp does the rest in O(N).
+    // The condensed H carries the tilt curvature T_k on the input-driven part of the step only;
+    // in the stage Hessian Q_k + T_k it would also meet the free response f_k (from dx_0 and the
+    // defects), so q_k loses T_k f_k and both paths solve the same QP. On (phi, theta), A_k is
+    // diagonal (see a_times), so f_k there costs O(N).
+    Eigen::Vector2d free_tilt = dx_.col(0).segment<2>(Dyn::kRoll);
     for (int k = 0; k < n_; ++k) {
       Input rk = r_ * (us_.col(k) - u_ref_.col(k));
       const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
@@ -434,6 +456,12 @@ bool NonlinearMpc::solve_qp(const State& x0, bool warm, ControllerOutput* out) n
       ub_.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_).cwiseMax(0.0);
       ql_.col(k + 1).noalias() =
           q_[static_cast<std::size_t>(k + 1)] * (xs_.col(k + 1) - x_ref_.col(k + 1));
+      const StateMatrix& ak = a_[static_cast<std::size_t>(k)];
+      free_tilt = Eigen::Vector2d(ak(Dyn::kRoll, Dyn::kRoll) * free_tilt(0),
+                                  ak(Dyn::kPitch, Dyn::kPitch) * free_tilt(1)) +
+                  defect_.col(k).segment<2>(Dyn::kRoll);
+      ql_.col(k + 1).segment<2>(Dyn::kRoll).noalias() -=
+          tilt_[static_cast<std::size_t>(k + 1)] * free_tilt;
     }
     const State dx0 = dx_.col(0);
     status = rqp_->solve(dx0, defect_, ql_, rl_, lb_, ub_, warm);

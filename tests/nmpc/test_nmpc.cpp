@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/control/nmpc.hpp"
@@ -136,6 +137,48 @@ TEST(NonlinearMpc, AttitudeWeightIsRotatedToThePredictedYaw) {
 
 // The condensed Hessian against an independent dense construction Gamma' Qbar Gamma + Rbar +
 // D' Rdelta D from the shooting Jacobians at the prepared iterate (the condensing is recursive).
+// The tilt curvature (issue #16) of stages k = 1..N-1 computed independently of the NMPC's
+// code: lambda_k+1' d2F/dx_k^2 on the (phi, theta) block, with F's velocity and position rows
+// ~ T R e_z (dt, dt^2/2), projected onto the PSD cone. The Hessian of R e_z comes from central
+// differences of the rotation, the costates from the dense recursion lambda_N = P e_N,
+// lambda_k = Q_k e_k + A_k' lambda_k+1 at the controller's iterate. Entry 0 is unused.
+std::vector<Eigen::Matrix2d> tilt_curvatures_by_differences(const NonlinearMpc& c) {
+  const int n = c.horizon_steps();
+  const double dt = c.horizon_dt_s();
+  const auto& xs = c.planned_states();
+  const auto& us = c.planned_inputs();
+  std::vector<Eigen::Matrix2d> out(static_cast<std::size_t>(n), Eigen::Matrix2d::Zero());
+  NonlinearMpc::State lam = c.terminal_weight() * (xs.col(n) - c.state_reference().col(n));
+  for (int k = n - 1; k >= 1; --k) {
+    const double hstep = 1e-4;
+    auto z = [&](double dphi, double dtheta) {
+      return Vec3(AttitudeLoopDynamics::rotation(xs(AttitudeLoopDynamics::kRoll, k) + dphi,
+                                                 xs(AttitudeLoopDynamics::kPitch, k) + dtheta,
+                                                 xs(AttitudeLoopDynamics::kYaw, k)) *
+                  Vec3::UnitZ());
+    };
+    const Vec3 d_ff = (z(hstep, 0) - 2.0 * z(0, 0) + z(-hstep, 0)) / (hstep * hstep);
+    const Vec3 d_tt = (z(0, hstep) - 2.0 * z(0, 0) + z(0, -hstep)) / (hstep * hstep);
+    const Vec3 d_ft = (z(hstep, hstep) - z(hstep, -hstep) - z(-hstep, hstep) + z(-hstep, -hstep)) /
+                      (4.0 * hstep * hstep);
+    const Vec3 w = dt * lam.segment<3>(AttitudeLoopDynamics::kVelocity) +
+                   0.5 * dt * dt * lam.segment<3>(AttitudeLoopDynamics::kPosition);
+    Eigen::Matrix2d curv;
+    curv << w.dot(d_ff), w.dot(d_ft), w.dot(d_ft), w.dot(d_tt);
+    curv *= us(AttitudeLoopDynamics::kThrust, k);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(curv);
+    out[static_cast<std::size_t>(k)] = eig.eigenvectors() *
+                                       eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
+                                       eig.eigenvectors().transpose();
+    NonlinearMpc::State xn;
+    NonlinearMpc::StateMatrix a;
+    NonlinearMpc::InputMatrix b;
+    c.integrator().integrate(c.model(), xs.col(k), us.col(k), &xn, &a, &b);
+    lam = c.stage_state_weight(k) * (xs.col(k) - c.state_reference().col(k)) + a.transpose() * lam;
+  }
+  return out;
+}
+
 TEST(NonlinearMpc, CondensedHessianIsTheDenseGaussNewtonHessianWithTheTiltCurvature) {
   NonlinearMpcSettings s;
   s.horizon_steps = 12;
@@ -180,40 +223,11 @@ TEST(NonlinearMpc, CondensedHessianIsTheDenseGaussNewtonHessianWithTheTiltCurvat
       rbar.block(nu * k, nu * k, nu, nu) = c.input_weight();
       rdbar.block(nu * k, nu * k, nu, nu) = c.input_rate_weight();
     }
-    // Plus the tilt curvature (issue #16): lambda_k+1' d2F/dx_k^2 on the (phi, theta) block,
-    // with F's velocity and position rows ~ T R e_z (dt, dt^2/2), projected onto the PSD cone.
-    // Here the Hessian of R e_z comes from central differences of the rotation, the costates
-    // from the dense recursion lambda_N = P e_N, lambda_k = Q_k e_k + A_k' lambda_k+1.
-    NonlinearMpc::State lam = c.terminal_weight() * (xs.col(n) - c.state_reference().col(n));
-    for (int k = n - 1; k >= 1; --k) {
-      const double hstep = 1e-4;
-      auto z = [&](double dphi, double dtheta) {
-        return Vec3(AttitudeLoopDynamics::rotation(xs(AttitudeLoopDynamics::kRoll, k) + dphi,
-                                                   xs(AttitudeLoopDynamics::kPitch, k) + dtheta,
-                                                   xs(AttitudeLoopDynamics::kYaw, k)) *
-                    Vec3::UnitZ());
-      };
-      const Vec3 d_ff = (z(hstep, 0) - 2.0 * z(0, 0) + z(-hstep, 0)) / (hstep * hstep);
-      const Vec3 d_tt = (z(0, hstep) - 2.0 * z(0, 0) + z(0, -hstep)) / (hstep * hstep);
-      const Vec3 d_ft =
-          (z(hstep, hstep) - z(hstep, -hstep) - z(-hstep, hstep) + z(-hstep, -hstep)) /
-          (4.0 * hstep * hstep);
-      const Vec3 w = s.dt_s * lam.segment<3>(AttitudeLoopDynamics::kVelocity) +
-                     0.5 * s.dt_s * s.dt_s * lam.segment<3>(AttitudeLoopDynamics::kPosition);
-      Eigen::Matrix2d curv;
-      curv << w.dot(d_ff), w.dot(d_ft), w.dot(d_ft), w.dot(d_tt);
-      curv *= us(AttitudeLoopDynamics::kThrust, k);
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(curv);
-      curv = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
-             eig.eigenvectors().transpose();
+    // Plus the tilt curvature (issue #16) on each stage's (phi, theta) block.
+    const std::vector<Eigen::Matrix2d> curv = tilt_curvatures_by_differences(c);
+    for (int k = 1; k < n; ++k) {
       qbar.block<2, 2>(nx * (k - 1) + AttitudeLoopDynamics::kRoll,
-                       nx * (k - 1) + AttitudeLoopDynamics::kRoll) += curv;
-      NonlinearMpc::State xn;
-      NonlinearMpc::StateMatrix a;
-      NonlinearMpc::InputMatrix b;
-      ASSERT_TRUE(c.integrator().integrate(c.model(), xs.col(k), us.col(k), &xn, &a, &b));
-      lam =
-          c.stage_state_weight(k) * (xs.col(k) - c.state_reference().col(k)) + a.transpose() * lam;
+                       nx * (k - 1) + AttitudeLoopDynamics::kRoll) += curv[k];
     }
     const Eigen::MatrixXd h_ref =
         gamma.transpose() * qbar * gamma + rbar + d.transpose() * rdbar * d;
@@ -223,6 +237,46 @@ TEST(NonlinearMpc, CondensedHessianIsTheDenseGaussNewtonHessianWithTheTiltCurvat
     EXPECT_LT((c.condensed_hessian() - h_ref).cwiseAbs().maxCoeff(), 1e-8 * scale)
         << "trial " << trial;
   }
+}
+
+// The Riccati path carries the same term inside its stage structure: its state Hessian block of
+// stage k is Q_k plus the tilt curvature (the gradient keeps Q_k alone). Both paths then solve
+// the same QP (QpPaths.NonlinearMpcRtiPathsAgree checks the iterates tick by tick).
+TEST(NonlinearMpc, RiccatiStateHessianIsTheWeightPlusTheTiltCurvature) {
+  NonlinearMpcSettings s;
+  s.horizon_steps = 12;
+  s.q_attitude = Eigen::Vector2d(5.0, 30.0);
+  s.qp_method = QpMethod::kRiccati;
+  const VehicleParams v = test_vehicle();
+  std::mt19937 rng(7);
+  int curved = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    if (trial == 2) s.r_delta_command = Vec3(3.0, 1.0, 0.5);  // the augmented recursion
+    NonlinearMpc c(v, s);
+    ASSERT_EQ(c.qp_method(), QpMethod::kRiccati);
+    const RandomProblem p = random_problem(rng, s.horizon_steps, s.dt_s, 3.0);
+    ControllerInput in;
+    in.reference = &p.reference;
+    in.state = state_from_model(p.x0, 0.0);
+    in.external_force_n = p.force_n;
+    c.update(in);  // feedback, then prepare(): the blocks belong to the shifted iterate
+    c.update(in);
+    const int n = s.horizon_steps;
+    const std::vector<Eigen::Matrix2d> curv = tilt_curvatures_by_differences(c);
+    for (int k = 1; k < n; ++k) {
+      NonlinearMpc::StateMatrix expected = c.stage_state_weight(k);
+      expected.block<2, 2>(AttitudeLoopDynamics::kRoll, AttitudeLoopDynamics::kRoll) +=
+          curv[static_cast<std::size_t>(k)];
+      const double scale = expected.cwiseAbs().maxCoeff();
+      // 1e-7: the second differences of the rotation carry ~3e-8 of rounding relative to the
+      // curvature, which is as large as Q_k here (a wrong sign or a missing term is O(1)).
+      EXPECT_LT((c.riccati_state_hessian(k) - expected).cwiseAbs().maxCoeff(), 1e-7 * scale)
+          << "trial " << trial << " stage " << k;
+      if (curv[static_cast<std::size_t>(k)].norm() > 1e-3 * scale) ++curved;
+    }
+    EXPECT_EQ(c.riccati_state_hessian(n), c.terminal_weight()) << "trial " << trial;
+  }
+  EXPECT_GE(curved, 3);  // the term is exercised, not zero everywhere
 }
 
 TEST(NonlinearMpc, HoversAtTheReferenceWithTheHoverCommand) {

@@ -88,10 +88,8 @@ TEST_P(QpPaths, LinearMpcPathsAgree) {
 }
 
 TEST_P(QpPaths, NonlinearMpcRtiPathsAgree) {
-  // Issue #16 merged with #19: the condensed path now carries the tilt curvature of the Hessian
-  // (src/control/nmpc.cpp), the Riccati path not yet, so their RTI iterates differ. Re-enable when
-  // the Riccati path has the term (docs/nmpc.md, open item).
-  GTEST_SKIP() << "tilt curvature not yet on the Riccati path (issue #16 open item)";
+  // Both paths carry the tilt curvature of the Hessian (issue #16): the condensed one in H, the
+  // Riccati one in its stage state Hessians.
   NonlinearMpcSettings s;
   s.horizon_steps = GetParam().horizon;
   s.dt_s = 2.0 / s.horizon_steps;

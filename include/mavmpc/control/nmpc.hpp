@@ -165,6 +165,9 @@ class NonlinearMpc final : public Controller {
   const BoxQpInfo& qp_info() const { return rqp_ ? rqp_->info() : qp_.info(); }
   /// Riccati solver of the Riccati path (nullptr on the condensed path).
   const RiccatiBoxQp<kNx, kNu>* riccati_qp() const { return rqp_ ? &*rqp_ : nullptr; }
+  /// State Hessian block of stage k = 1..N in the Riccati path's QP: Q_k plus the tilt
+  /// curvature on (phi, theta) (k = N: P). Riccati path only.
+  const StateMatrix& riccati_state_hessian(int k) const { return qh_[static_cast<std::size_t>(k)]; }
   QpStatus last_qp_status() const { return last_qp_status_; }
   /// Max-norm of the last full SQP step (x and u, before any line-search shortening).
   double last_step_norm() const { return last_step_norm_; }
@@ -235,6 +238,8 @@ class NonlinearMpc final : public Controller {
   QpMethod method_;
   BoxQpSolver qp_;
   std::optional<RiccatiBoxQp<kNx, kNu>> rqp_;  // the Riccati path's solver
+  std::vector<StateMatrix, Eigen::aligned_allocator<StateMatrix>> qh_;            // its Q_k + T_k
+  std::vector<Eigen::Matrix2d, Eigen::aligned_allocator<Eigen::Matrix2d>> tilt_;  // T_k (tilt)
   StateTrajectory ql_;                         // its linear state terms Q_k (x_k - x_ref,k)
   InputTrajectory rl_;                         // and input terms
   Input u_prev_ = Input::Zero();

@@ -11,8 +11,10 @@
 #include <cmath>
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpTNLP.hpp>
+#include <cstdio>
 #include <map>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "mavmpc/control/nmpc.hpp"
@@ -369,53 +371,113 @@ TEST(NonlinearMpcVsIpopt, ConvergedSqpEqualsIpoptWithRk4) {
   compare_with_ipopt(IntegratorType::kRk4, 6, 11);
 }
 
+// First-order optimality of the converged iterate, independently of both solvers: the reduced
+// cost J(U) (x_0 given, x_k+1 = F(x_k, u_k) simulated, the cost of eval_f above) differentiated
+// by central differences in every input; at a KKT point its projection onto the input box is
+// zero (free inputs: dJ/du = 0; at a lower bound dJ/du >= 0, at an upper bound <= 0). Returns
+// the largest violation.
+double projected_gradient_by_differences(const NonlinearMpc& c) {
+  const int n = c.horizon_steps();
+  auto cost = [&c, n](const NonlinearMpc::InputTrajectory& us) {
+    NonlinearMpc::State x = c.planned_states().col(0);
+    double j = 0.0;
+    for (int k = 0; k < n; ++k) {
+      NonlinearMpc::State xn;
+      c.integrator().integrate(c.model(), x, us.col(k), &xn);
+      x = xn;
+      const NonlinearMpc::State e = x - c.state_reference().col(k + 1);
+      j += 0.5 * e.dot((k + 1 < n ? c.stage_state_weight(k + 1) : c.terminal_weight()) * e);
+      const Eigen::Vector3d eu = us.col(k) - c.input_reference().col(k);
+      j += 0.5 * eu.dot(c.input_weight() * eu);
+      const Eigen::Vector3d d = us.col(k) - (k > 0 ? Eigen::Vector3d(us.col(k - 1))
+                                                   : Eigen::Vector3d(c.previous_input()));
+      j += 0.5 * d.dot(c.input_rate_weight() * d);
+    }
+    return j;
+  };
+  const double h = 1e-5;
+  double worst = 0.0;
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < kNu; ++i) {
+      NonlinearMpc::InputTrajectory up = c.planned_inputs(), um = c.planned_inputs();
+      up(i, k) += h;
+      um(i, k) -= h;
+      const double g = (cost(up) - cost(um)) / (2.0 * h);
+      const double u = c.planned_inputs()(i, k);
+      double violation = std::abs(g);
+      if (u <= c.input_lower_bound()(i) + 1e-9) violation = std::max(-g, 0.0);
+      if (u >= c.input_upper_bound()(i) - 1e-9) violation = std::max(g, 0.0);
+      worst = std::max(worst, violation);
+    }
+  }
+  return worst;
+}
+
 // Issue 19: 20 random problems far from a hover reference at the origin (positions within
-// +-3 m, velocities +-2 m/s, roll and pitch +-0.3 rad), the shipped weights, at most 100 SQP
-// iterations. The status must say whether the SQP converged (it used to report ok at its cap,
-// with steps around 1e-3), and where it converged the solution must be IPOPT's. The goal of the
-// issue, convergence on all 20, is NOT met: on 11 of these the Gauss-Newton iteration stalls
-// with steps of about 1e-6 (see docs/nmpc.md); the count below guards against regressions.
-// About 2 s.
+// +-3 m, velocities +-2 m/s, roll and pitch +-0.3 rad), the shipped weights and vehicle, at most
+// 100 SQP iterations, on both QP paths. Every one must converge (status ok, full step below
+// 1e-10): the Gauss-Newton Hessian alone stalled on 11 of them (steps about 1e-6, reported as
+// iteration_limit), the tilt curvature (issue #16) restores the contraction. The result must
+// be a KKT point by finite differences of the reduced cost, and its first inputs IPOPT's to
+// 2e-10 (IPOPT with the exact Hessian, solved once per problem). About 4 s.
 TEST(NonlinearMpcVsIpopt, ConvergedSqpConvergesOnTwentyFarProblems) {
   const VehicleParams v = nmpc_test::test_vehicle();
   std::mt19937 rng(19);
   std::uniform_real_distribution<double> ud(-1.0, 1.0);
-  int converged = 0;
+  int max_iterations = 0;
+  double worst_u0 = 0.0, worst_gradient = 0.0;
   for (int trial = 0; trial < 20; ++trial) {
-    NonlinearMpcSettings s;
-    s.sqp_converge = true;
-    s.sqp_iterations = 100;
-    NonlinearMpc c(v, s);
     NonlinearMpc::State x0 = NonlinearMpc::State::Zero();
     x0.segment<3>(0) = 3.0 * Vec3(ud(rng), ud(rng), ud(rng));
     x0.segment<3>(3) = 2.0 * Vec3(ud(rng), ud(rng), ud(rng));
     x0(6) = 0.3 * ud(rng);
     x0(7) = 0.3 * ud(rng);
-    const ReferenceHorizon ref =
-        nmpc_test::hover_reference(s.horizon_steps, s.dt_s, Vec3::Zero());
-    ControllerInput in;
-    in.reference = &ref;
-    in.state = nmpc_test::state_from_model(x0, 0.0);
-    const ControllerOutput out = c.feedback(in);
-    const bool done = c.last_step_norm() < s.sqp_step_tolerance;
-    if (!done) {
-      EXPECT_EQ(out.status, ControllerStatus::kIterationLimit) << "trial " << trial;
-      EXPECT_EQ(c.last_sqp_iterations(), 100) << "trial " << trial;
-      continue;
+    Eigen::Vector3d ipopt_u0 = Eigen::Vector3d::Zero();
+    for (const QpMethod method : {QpMethod::kCondensed, QpMethod::kRiccati}) {
+      NonlinearMpcSettings s;
+      s.sqp_converge = true;
+      s.sqp_iterations = 100;
+      s.qp_method = method;
+      NonlinearMpc c(v, s);
+      const ReferenceHorizon ref =
+          nmpc_test::hover_reference(s.horizon_steps, s.dt_s, Vec3::Zero());
+      ControllerInput in;
+      in.reference = &ref;
+      in.state = nmpc_test::state_from_model(x0, 0.0);
+      const ControllerOutput out = c.feedback(in);
+      const std::string where =
+          "trial " + std::to_string(trial) + " " + std::string(to_string(method));
+      ASSERT_EQ(out.status, ControllerStatus::kOk) << where;
+      ASSERT_LT(c.last_step_norm(), s.sqp_step_tolerance) << where;
+      ASSERT_LE(c.last_sqp_iterations(), 100) << where;
+      max_iterations = std::max(max_iterations, c.last_sqp_iterations());
+      // Rounding of the differences ~1e-7; an iterate whose step is still 1e-6 (where the
+      // Gauss-Newton iteration stalled) shows 1e-5 to 1e-3 here (measured after 12 iterations).
+      const double grad = projected_gradient_by_differences(c);
+      EXPECT_LT(grad, 1e-6) << where;
+      worst_gradient = std::max(worst_gradient, grad);
+      if (method == QpMethod::kCondensed) {
+        Ipopt::SmartPtr<ShootingNlp> nlp = new ShootingNlp(c);
+        Ipopt::SmartPtr<Ipopt::IpoptApplication> app = tight_ipopt();
+        ASSERT_FALSE(Ipopt::IsNull(app));
+        const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+        ASSERT_TRUE(st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level)
+            << where << " ipopt status " << st;
+        ipopt_u0 = nlp->sol_.segment<kNu>(nlp->ui(0));
+      }
+      const double du0 = (ipopt_u0 - c.planned_inputs().col(0)).cwiseAbs().maxCoeff();
+      EXPECT_LT(du0, 2e-10) << where;
+      worst_u0 = std::max(worst_u0, du0);
     }
-    EXPECT_EQ(out.status, ControllerStatus::kOk) << "trial " << trial;
-    EXPECT_LE(c.last_sqp_iterations(), 100);
-    ++converged;
-    Ipopt::SmartPtr<ShootingNlp> nlp = new ShootingNlp(c);
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = tight_ipopt();
-    ASSERT_FALSE(Ipopt::IsNull(app));
-    const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
-    if (st != Ipopt::Solve_Succeeded && st != Ipopt::Solved_To_Acceptable_Level) continue;
-    const double du0 =
-        (nlp->sol_.segment<kNu>(nlp->ui(0)) - c.planned_inputs().col(0)).cwiseAbs().maxCoeff();
-    EXPECT_LT(du0, 1e-6) << "trial " << trial;
   }
-  EXPECT_GE(converged, 9);
+  ::testing::Test::RecordProperty("max_sqp_iterations", max_iterations);
+  auto sci = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", x);
+    return std::string(buf);
+  };
+  ::testing::Test::RecordProperty("max_u0_difference_to_ipopt", sci(worst_u0));
+  ::testing::Test::RecordProperty("max_projected_gradient", sci(worst_gradient));
 }
 
 TEST(NonlinearMpcVsIpopt, ConvergedSqpOnRiccatiPathEqualsIpopt) {

@@ -1,10 +1,11 @@
 #include "cli_values.hpp"
 
 #include <algorithm>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+
+#include "mavmpc/experiment/controller_factory.hpp"
 
 namespace mavmpc::cli {
 
@@ -54,6 +55,15 @@ void apply_duration_override(const std::string& text, Scenario* scenario) {
   }
   scenario->duration_s = d;
   scenario->metrics_start_s = std::min(scenario->metrics_start_s, 0.5 * d);
+}
+
+std::string controller_option_help() {
+  const std::vector<std::string> names = controller_names();
+  std::string help = "Controller: ";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    help += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  }
+  return help;
 }
 
 }  // namespace mavmpc::cli

@@ -24,4 +24,8 @@ double parse_number(const std::string& option, const std::string& text, const Ra
 /// tick; the metrics window start is kept inside the shorter run.
 void apply_duration_override(const std::string& text, Scenario* scenario);
 
+/// Help text of a `--controller` option: "Controller: pid, lmpc or nmpc", from controller_names()
+/// (the one list of controllers).
+std::string controller_option_help();
+
 }  // namespace mavmpc::cli

@@ -2,6 +2,7 @@
 #include <memory>
 #include <string>
 
+#include "cli_values.hpp"
 #include "commands.hpp"
 #include "data_files.hpp"
 #include "mavmpc/control/lmpc.hpp"
@@ -75,7 +76,7 @@ void add_bench_command(CLI::App& app) {
   auto opts = std::make_shared<BenchOptions>();
   CLI::App* bench = app.add_subcommand(
       "bench", "Solve-time statistics of a controller (static cases and a closed-loop run)");
-  bench->add_option("--controller", opts->controller, "Controller: pid, lmpc or nmpc")->required();
+  bench->add_option("--controller", opts->controller, cli::controller_option_help())->required();
   bench->add_option("--scenario", opts->scenario,
                     "Scenario for the closed-loop case and the vehicle/controller settings "
                     "(default: the shipped config/scenarios/step_x.yaml)");

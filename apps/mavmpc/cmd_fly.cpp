@@ -110,7 +110,7 @@ void add_fly_command(CLI::App& app) {
       "limit, 2 bad input, 3 link (no heartbeat, no odometry, lost), 4 arming or mode refused, "
       "130 interrupted");
   fly->add_option("--scenario", o->scenario, "Scenario file (YAML)")->required();
-  fly->add_option("--controller", o->controller, "Controller: pid, lmpc or nmpc")->required();
+  fly->add_option("--controller", o->controller, cli::controller_option_help())->required();
   fly->add_option("--mavlink", o->url,
                   "Connection: udpin://HOST:PORT (listen), udpout://HOST:PORT (send to), "
                   "serial://DEVICE:BAUD (UART, 8N1)")

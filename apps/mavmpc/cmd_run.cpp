@@ -137,7 +137,7 @@ void add_run_command(CLI::App& app) {
   // No CLI11 file check: the loader says why a file cannot be read (a symlink loop, no
   // permission, ...).
   run->add_option("--scenario", opts->scenario, "Scenario file (YAML)")->required();
-  run->add_option("--controller", opts->controller, "Controller: pid, lmpc or nmpc")->required();
+  run->add_option("--controller", opts->controller, cli::controller_option_help())->required();
   run->add_option("--out", opts->out, "Output directory (locked while the run writes it)")
       ->required();
   run->add_option("--seed", opts->seed,

@@ -144,20 +144,26 @@ void bind_plant_settings(py::module_& m) {
       .finish();
 }
 
-void bind_controller_settings(py::module_& m) {
-  SettingsClass<LinearMpcSettings>(m, "LinearMpcSettings",
-                                   "Settings of the linear MPC (paper §4); the scenario key "
-                                   "`controller: lmpc:`. Weights are diagonals.",
-                                   "lmpc")
-      .field("horizon_steps", &LinearMpcSettings::horizon_steps, "N [-], in [1, 200]")
-      .field("dt_s", &LinearMpcSettings::dt_s, "prediction step [s], in (0, 1]")
-      .field("q_position", &LinearMpcSettings::q_position, "Q_x on p [1/m^2], shape (3,)")
-      .field("q_velocity", &LinearMpcSettings::q_velocity, "Q_x on v [s^2/m^2], shape (3,)")
-      .field("q_attitude", &LinearMpcSettings::q_attitude, "Q_x on (phi, theta) [1/rad^2], (2,)")
-      .field("r_command", &LinearMpcSettings::r_command,
+// The fields of MpcCostSettings, which both MPC settings types are.
+template <class Settings>
+SettingsClass<Settings>& cost_fields(SettingsClass<Settings>& c) {
+  return c.field("horizon_steps", &MpcCostSettings::horizon_steps, "N [-], in [1, 200]")
+      .field("dt_s", &MpcCostSettings::dt_s, "prediction step / shooting interval [s], in (0, 1]")
+      .field("q_position", &MpcCostSettings::q_position, "Q_x on p [1/m^2], shape (3,)")
+      .field("q_velocity", &MpcCostSettings::q_velocity, "Q_x on v [s^2/m^2], shape (3,)")
+      .field("q_attitude", &MpcCostSettings::q_attitude, "Q_x on (phi, theta) [1/rad^2], (2,)")
+      .field("r_command", &MpcCostSettings::r_command,
              "R_u on (phi_cmd, theta_cmd, T) [1/rad^2, 1/rad^2, s^4/m^2], > 0")
-      .field("r_delta_command", &LinearMpcSettings::r_delta_command, "weight on u_k - u_k-1")
-      .field("yaw_gain_per_s", &LinearMpcSettings::yaw_gain_per_s, "yaw-rate P gain [1/s]")
+      .field("r_delta_command", &MpcCostSettings::r_delta_command, "weight on u_k - u_k-1")
+      .field("yaw_gain_per_s", &MpcCostSettings::yaw_gain_per_s, "yaw-rate P gain [1/s]");
+}
+
+void bind_controller_settings(py::module_& m) {
+  SettingsClass<LinearMpcSettings> lmpc(m, "LinearMpcSettings",
+                                        "Settings of the linear MPC (paper §4); the scenario key "
+                                        "`controller: lmpc:`. Weights are diagonals.",
+                                        "lmpc");
+  cost_fields(lmpc)
       .field("qp_max_iterations", &LinearMpcSettings::qp_max_iterations, "[-]")
       .field("qp_tolerance", &LinearMpcSettings::qp_tolerance, "[-]")
       .field("deadline_us", &LinearMpcSettings::deadline_us, "per-tick budget [us] or None")
@@ -167,19 +173,13 @@ void bind_controller_settings(py::module_& m) {
       .value("rk4", IntegratorType::kRk4)
       .value("gauss_legendre4", IntegratorType::kGaussLegendre4);
 
-  SettingsClass<NonlinearMpcSettings>(m, "NonlinearMpcSettings",
-                                      "Settings of the nonlinear MPC (paper §5). In a scenario "
-                                      "the horizon and weights are the linear MPC's; see "
-                                      "nonlinear_mpc_settings_from().",
-                                      "nmpc")
-      .field("horizon_steps", &NonlinearMpcSettings::horizon_steps, "N [-], in [1, 200]")
-      .field("dt_s", &NonlinearMpcSettings::dt_s, "shooting interval [s], in (0, 1]")
-      .field("q_position", &NonlinearMpcSettings::q_position, "[1/m^2], shape (3,)")
-      .field("q_velocity", &NonlinearMpcSettings::q_velocity, "[s^2/m^2], shape (3,)")
-      .field("q_attitude", &NonlinearMpcSettings::q_attitude, "[1/rad^2], shape (2,)")
-      .field("r_command", &NonlinearMpcSettings::r_command, "R_u, shape (3,), > 0")
-      .field("r_delta_command", &NonlinearMpcSettings::r_delta_command, "shape (3,)")
-      .field("yaw_gain_per_s", &NonlinearMpcSettings::yaw_gain_per_s, "[1/s]")
+  SettingsClass<NonlinearMpcSettings> nmpc(
+      m, "NonlinearMpcSettings",
+      "Settings of the nonlinear MPC (paper §5). In a scenario "
+      "the horizon and weights are the linear MPC's; see "
+      "nonlinear_mpc_settings_from().",
+      "nmpc");
+  cost_fields(nmpc)
       .field("integrator", &NonlinearMpcSettings::integrator, "IntegratorType")
       .field("integrator_substeps", &NonlinearMpcSettings::integrator_substeps, "[-]")
       .field("sqp_iterations", &NonlinearMpcSettings::sqp_iterations,
@@ -204,7 +204,7 @@ void bind_controller_settings(py::module_& m) {
       .field("max_horizontal_speed_mps", &PidSettings::max_horizontal_speed_mps, "[m/s]")
       .field("max_vertical_speed_mps", &PidSettings::max_vertical_speed_mps, "[m/s]")
       .field("tilt_max_rad", &PidSettings::tilt_max_rad, "[rad]")
-      .field("yaw_p", &PidSettings::yaw_p, "[1/s]")
+      .field("yaw_gain_per_s", &PidSettings::yaw_gain_per_s, "[1/s]")
       .field("use_feedforward", &PidSettings::use_feedforward,
              "add reference velocity/acceleration")
       .finish();

@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "mavmpc/core/config_error.hpp"
@@ -33,8 +34,10 @@ class SettingsClass {
         names_(std::make_shared<std::vector<std::string>>()),
         where_(std::move(where)) {}
 
-  template <class F>
-  SettingsClass& field(const char* name, F T::*member, const char* doc) {
+  /// A field of T or of one of its bases (MpcCostSettings for both MPC settings).
+  template <class F, class Base>
+  SettingsClass& field(const char* name, F Base::*member, const char* doc) {
+    static_assert(std::is_base_of_v<Base, T>, "a field of T or of a base of T");
     cls_->def_readwrite(name, member, doc);
     names_->push_back(name);
     return *this;

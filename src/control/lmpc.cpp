@@ -6,6 +6,7 @@
 
 #include "control/mpc_common.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/model/command_limits.hpp"
 
 namespace mavmpc {
 namespace {
@@ -22,7 +23,7 @@ using namespace hover_index;
 }  // namespace
 
 void LinearMpcSettings::validate(const std::string& where) const {
-  mpc_detail::validate_horizon_and_weights(*this, where);
+  mpc_detail::validate_cost_and_deadline(*this, where);
   require_in_range(where, "qp_max_iterations", qp_max_iterations, Range::closed(0, 10000));
   require_in_range(where, "qp_tolerance", qp_tolerance, Range::open_closed(0.0, 1e-3));
 }
@@ -235,23 +236,13 @@ void LinearMpc::compose_command(const HoverInputVector& u, double roll, double p
   out->command.pitch_rad = clamp(pitch_cmd, -lim.pitch_max_rad, lim.pitch_max_rad);
   // eq. (9): thrust compensation with the measured attitude, whose angles are limited to the
   // command limits so the division stays well conditioned; then newtons and the thrust box.
-  const double r = std::clamp(roll, -lim.roll_max_rad, lim.roll_max_rad);
-  const double p = std::clamp(pitch, -lim.pitch_max_rad, lim.pitch_max_rad);
-  const double thrust = vehicle_.mass_kg * (u(kThrust) + kGravity) / (std::cos(r) * std::cos(p));
+  const double thrust =
+      tilt_compensated_thrust_n(vehicle_.mass_kg * (u(kThrust) + kGravity), roll, pitch, lim);
   out->command.thrust_n = clamp(thrust, lim.thrust_min_n, lim.thrust_max_n);
   bool yaw_sat = false;
   out->command.yaw_rate_radps =
       yaw_.command(yaw, ref_now.yaw_rad, ref_now.yaw_rate_radps, &yaw_sat);
   out->saturated = out->saturated || saturated || yaw_sat;
-}
-
-void LinearMpc::safe_hover_command(ControllerOutput* out) const noexcept {
-  const auto& lim = vehicle_.limits;
-  out->command.roll_rad = 0.0;
-  out->command.pitch_rad = 0.0;
-  out->command.yaw_rate_radps = 0.0;
-  out->command.thrust_n =
-      std::clamp(vehicle_.mass_kg * kGravity, lim.thrust_min_n, lim.thrust_max_n);
 }
 
 ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
@@ -271,7 +262,7 @@ ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
   if (!state_ok || !ref_now_ok) {
     // Nothing trustworthy to feed back on: level attitude at hover thrust.
     out.status = ControllerStatus::kInvalidInput;
-    safe_hover_command(&out);
+    out.command = hover_command(vehicle_);
     reset();
     stamp();
     return out;

@@ -32,31 +32,15 @@ BoxQpSettings qp_settings(const Settings& s) {
 template <class Settings>
 YawControllerSettings yaw_settings(const Settings& s, const VehicleParams& v) {
   YawControllerSettings y;
-  y.gain_per_s = s.yaw_gain_per_s;
+  y.yaw_gain_per_s = s.yaw_gain_per_s;
   y.rate_limit_radps = v.limits.yaw_rate_max_radps;
   return y;
 }
 
-/// The horizon and weight fields both MPCs share (the costs are identical, as in the paper).
+/// The checks both MPCs share: the cost (MpcCostSettings::validate) and the tick budget.
 template <class Settings>
-void validate_horizon_and_weights(const Settings& s, const std::string& where) {
-  require_in_range(where, "horizon_steps", s.horizon_steps, Range::closed(1, 200));
-  require_in_range(where, "dt_s", s.dt_s, Range::open_closed(0.0, 1.0));
-  const char* axes3[] = {"[0]", "[1]", "[2]"};
-  for (int i = 0; i < 3; ++i) {
-    require_in_range(where, std::string("q_position") + axes3[i], s.q_position[i],
-                     Range::non_negative());
-    require_in_range(where, std::string("q_velocity") + axes3[i], s.q_velocity[i],
-                     Range::non_negative());
-    require_in_range(where, std::string("r_command") + axes3[i], s.r_command[i], Range::positive());
-    require_in_range(where, std::string("r_delta_command") + axes3[i], s.r_delta_command[i],
-                     Range::non_negative());
-  }
-  for (int i = 0; i < 2; ++i) {
-    require_in_range(where, std::string("q_attitude") + axes3[i], s.q_attitude[i],
-                     Range::non_negative());
-  }
-  require_in_range(where, "yaw_gain_per_s", s.yaw_gain_per_s, Range::closed(0.0, 100.0));
+void validate_cost_and_deadline(const Settings& s, const std::string& where) {
+  s.MpcCostSettings::validate(where);
   if (s.deadline_us) require_in_range(where, "deadline_us", *s.deadline_us, Range::closed(0, 1e6));
 }
 

@@ -106,7 +106,7 @@ void at_times(const NonlinearMpc::StateMatrix& a, const Eigen::Matrix<double, kN
 }  // namespace
 
 void NonlinearMpcSettings::validate(const std::string& where) const {
-  mpc_detail::validate_horizon_and_weights(*this, where);
+  mpc_detail::validate_cost_and_deadline(*this, where);
   if (integrator != IntegratorType::kRk4 && integrator != IntegratorType::kGaussLegendre4) {
     throw ConfigError(where + ": 'integrator' = " + std::to_string(static_cast<int>(integrator)) +
                       ": must be rk4 or gauss_legendre4");
@@ -122,14 +122,7 @@ void NonlinearMpcSettings::validate(const std::string& where) const {
 
 NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc) {
   NonlinearMpcSettings s;
-  s.horizon_steps = lmpc.horizon_steps;
-  s.dt_s = lmpc.dt_s;
-  s.q_position = lmpc.q_position;
-  s.q_velocity = lmpc.q_velocity;
-  s.q_attitude = lmpc.q_attitude;
-  s.r_command = lmpc.r_command;
-  s.r_delta_command = lmpc.r_delta_command;
-  s.yaw_gain_per_s = lmpc.yaw_gain_per_s;
+  static_cast<MpcCostSettings&>(s) = lmpc;  // the same cost, as in the paper
   s.qp_max_iterations = lmpc.qp_max_iterations;
   s.qp_tolerance = lmpc.qp_tolerance;
   s.qp_method = lmpc.qp_method;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/model/command_limits.hpp"
 
 namespace mavmpc {
 
@@ -21,13 +22,14 @@ void PidSettings::validate(const std::string& where) const {
   require_in_range(where, "max_horizontal_speed_mps", max_horizontal_speed_mps, Range::positive());
   require_in_range(where, "max_vertical_speed_mps", max_vertical_speed_mps, Range::positive());
   require_in_range(where, "tilt_max_deg", tilt_max_rad * 180.0 / kPi, {0.0, 90.0, false, false});
-  require_in_range(where, "yaw_p", yaw_p, Range::non_negative());
+  require_in_range(where, "yaw_gain_per_s", yaw_gain_per_s, Range::non_negative());
 }
 
 PidController::PidController(const VehicleParams& vehicle, const PidSettings& settings)
     : vehicle_(vehicle),
       settings_(settings),
-      yaw_(YawControllerSettings{settings.yaw_p, vehicle.limits.yaw_rate_max_radps, true}) {
+      yaw_(
+          YawControllerSettings{settings.yaw_gain_per_s, vehicle.limits.yaw_rate_max_radps, true}) {
   vehicle_.validate();
   settings_.validate();
 }
@@ -39,19 +41,12 @@ void PidController::reset() noexcept {
   has_previous_ = false;
 }
 
-AttitudeCommand PidController::hover_command() const {
-  AttitudeCommand c;
-  c.thrust_n = std::clamp(vehicle_.hover_thrust_n(), vehicle_.limits.thrust_min_n,
-                          vehicle_.limits.thrust_max_n);
-  return c;
-}
-
 ControllerOutput PidController::update(const ControllerInput& input) noexcept {
   ControllerOutput out;
   const VehicleState& s = input.state;
   if (input.reference == nullptr || input.reference->points.empty() || !is_finite(s) ||
       !input.external_force_n.allFinite()) {
-    out.command = hover_command();
+    out.command = hover_command(vehicle_);
     out.status = ControllerStatus::kInvalidInput;
     return out;
   }
@@ -59,7 +54,7 @@ ControllerOutput PidController::update(const ControllerInput& input) noexcept {
   if (!ref.position_m.allFinite() || !ref.velocity_mps.allFinite() ||
       !ref.acceleration_mps2.allFinite() || !std::isfinite(ref.yaw_rad) ||
       !std::isfinite(ref.yaw_rate_radps)) {
-    out.command = hover_command();
+    out.command = hover_command(vehicle_);
     out.status = ControllerStatus::kInvalidInput;
     return out;
   }
@@ -126,16 +121,10 @@ ControllerOutput PidController::update(const ControllerInput& input) noexcept {
   c.pitch_rad = std::atan2(fh_frame.x(), fh_frame.z());
   c.roll_rad = std::atan2(-fh_frame.y(), std::hypot(fh_frame.x(), fh_frame.z()));
   c.thrust_n = f.norm();
-  const double roll_c =
-      std::clamp(c.roll_rad, -vehicle_.limits.roll_max_rad, vehicle_.limits.roll_max_rad);
-  const double pitch_c =
-      std::clamp(c.pitch_rad, -vehicle_.limits.pitch_max_rad, vehicle_.limits.pitch_max_rad);
-  const double thrust_c =
-      std::clamp(c.thrust_n, vehicle_.limits.thrust_min_n, vehicle_.limits.thrust_max_n);
-  saturated = saturated || roll_c != c.roll_rad || pitch_c != c.pitch_rad || thrust_c != c.thrust_n;
-  c.roll_rad = roll_c;
-  c.pitch_rad = pitch_c;
-  c.thrust_n = thrust_c;
+  const AttitudeCommand clamped = clamp_to_limits(c, vehicle_.limits);  // yaw rate still 0
+  saturated = saturated || clamped.roll_rad != c.roll_rad || clamped.pitch_rad != c.pitch_rad ||
+              clamped.thrust_n != c.thrust_n;
+  c = clamped;
 
   bool yaw_saturated = false;
   c.yaw_rate_radps = yaw_.command(yaw, ref.yaw_rad, ref.yaw_rate_radps, &yaw_saturated);

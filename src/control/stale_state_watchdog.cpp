@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/model/command_limits.hpp"
 
 namespace mavmpc {
 
@@ -18,8 +19,7 @@ StaleStateWatchdog::StaleStateWatchdog(std::unique_ptr<Controller> inner,
   if (!inner_) throw ConfigError("watchdog: no controller to guard");
   settings_.validate();
   vehicle.validate(vehicle.name);
-  hover_.thrust_n = std::clamp(vehicle.hover_thrust_n(), vehicle.limits.thrust_min_n,
-                               vehicle.limits.thrust_max_n);
+  hover_ = hover_command(vehicle);
 }
 
 ControllerOutput StaleStateWatchdog::update(const ControllerInput& input) noexcept {

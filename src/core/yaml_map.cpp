@@ -108,6 +108,19 @@ void YamlMap::fail(const std::string& key, const std::string& message) const {
   throw ConfigError(where(key) + " " + message);
 }
 
+void YamlMap::rethrow_at_field(const ConfigError& error, const std::string& where) const {
+  const std::string message = error.what();
+  const std::string prefix = where + ": '";
+  const std::size_t close = message.find('\'', prefix.size());
+  if (message.compare(0, prefix.size(), prefix) != 0 || close == std::string::npos) {
+    throw ConfigError(source_ + line_of(node_) + ": '" + path_ + "': " + message);
+  }
+  const std::string field = message.substr(prefix.size(), close - prefix.size());
+  const YAML::Node n = node_[field.substr(0, field.find('['))];
+  throw ConfigError(source_ + (n ? line_of(n) : line_of(node_)) + ": '" + full_key(field) + "'" +
+                    message.substr(close + 1));
+}
+
 bool YamlMap::has(const std::string& key) const {
   known_->insert(key);
   const YAML::Node n = node_[key];

@@ -65,6 +65,11 @@ class YamlMap {
   std::string full_key(const std::string& key) const;
   /// ConfigError with "<file>:<line>: '<key>' ..." prefix.
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+  /// Rethrows the ConfigError of a settings' validate(where), "<where>: '<field>' <rest>", at the
+  /// line of the field in this mapping: "<file>:<line>: '<path>.<field>' <rest>". A field with an
+  /// index ("q_position[1]") is found by its name; one this mapping does not hold gets the
+  /// mapping's line. So each range is stated once, in validate(), and a file still names its line.
+  [[noreturn]] void rethrow_at_field(const ConfigError& error, const std::string& where) const;
 
  private:
   YAML::Node get(const std::string& key) const;  // required: throws if missing

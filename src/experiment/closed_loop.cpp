@@ -12,6 +12,7 @@
 #include "mavmpc/estimation/disturbance_observer.hpp"
 #include "mavmpc/estimation/force_engagement.hpp"
 #include "mavmpc/estimation/state_predictor.hpp"
+#include "mavmpc/model/command_limits.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
 #include "mavmpc/trajectory/trajectory_stats.hpp"
@@ -59,14 +60,6 @@ std::string crossing_text(double value, double bound) {
   return detail::format_text("%.17g", value);
 }
 
-bool command_within_limits(const AttitudeCommand& c, const CommandLimits& l) {
-  const double eps = 1e-9;
-  return is_finite(c) && std::abs(c.roll_rad) <= l.roll_max_rad + eps &&
-         std::abs(c.pitch_rad) <= l.pitch_max_rad + eps &&
-         std::abs(c.yaw_rate_radps) <= l.yaw_rate_max_radps + eps &&
-         c.thrust_n >= l.thrust_min_n - eps && c.thrust_n <= l.thrust_max_n + eps;
-}
-
 }  // namespace
 
 RunResult run_closed_loop(const Scenario& scenario, Controller& controller,
@@ -103,8 +96,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
   controller.reset();
   // Delay compensation (estimation/state_predictor.hpp) with the controllers' model of the delay.
   StatePredictor predictor(model, scenario.predictor, tick_s);
-  const AttitudeCommand hover_command{0.0, 0.0, 0.0, scenario.vehicle.hover_thrust_n()};
-  predictor.reset(on_ground ? AttitudeCommand{} : hover_command);
+  predictor.reset(on_ground ? AttitudeCommand{} : hover_command(scenario.vehicle));
   const double lead_s = predictor.enabled() ? predictor.delay_s() : 0.0;
   ForceEngagementRamp engagement(scenario.engagement);
   LandDetector land_detector(scenario.land_detector);
@@ -117,7 +109,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
   // What the controller gets: the latest message the observer accepted (all finite messages
   // without an observer), with its age.
   VehicleState accepted = odometry;
-  observer.set_command(AttitudeCommand{0.0, 0.0, 0.0, scenario.vehicle.hover_thrust_n()});
+  observer.set_command(hover_command(scenario.vehicle));
 
   ReferenceHorizon horizon(std::max(controller.horizon_steps(), 0), controller.horizon_dt_s());
   const int steps_per_tick =
@@ -204,7 +196,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
     rec.landed = landed;
     result.ticks.push_back(rec);
 
-    if (!landed && !command_within_limits(out.command, scenario.vehicle.limits)) {
+    if (!landed && !within_limits(out.command, scenario.vehicle.limits)) {
       result.summary.crashed = true;
       result.summary.crash_reason = detail::format_text(
           "controller sent a non-finite or out-of-limit command at t = %.2f s", rec.time_s);

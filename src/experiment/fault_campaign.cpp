@@ -6,15 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "mavmpc/model/command_limits.hpp"
+
 namespace mavmpc {
 namespace {
-
-bool command_ok(const AttitudeCommand& c, const CommandLimits& l) {
-  return is_finite(c) && std::abs(c.roll_rad) <= l.roll_max_rad &&
-         std::abs(c.pitch_rad) <= l.pitch_max_rad &&
-         std::abs(c.yaw_rate_radps) <= l.yaw_rate_max_radps && c.thrust_n >= l.thrust_min_n &&
-         c.thrust_n <= l.thrust_max_n;
-}
 
 std::string num(double v, int digits) {
   if (!std::isfinite(v)) return "—";
@@ -51,7 +46,7 @@ FaultRunAssessment assess_fault_run(const Scenario& scenario, const RunResult& r
     if (c.second > 0) a.events[c.first] = c.second;
   }
   for (const TickRecord& t : run.ticks) {
-    if (!command_ok(t.command, scenario.vehicle.limits)) a.commands_within_limits = false;
+    if (!within_limits(t.command, scenario.vehicle.limits)) a.commands_within_limits = false;
   }
 
   // Recovery: the last tick at or after the clock start whose error is outside the band.

@@ -139,7 +139,6 @@ bool OdometryFaultInjector::deliver(double now_s, VehicleState* message) {
     if (!outlier_done_[i] && now_s >= faults_.outliers[i].time_s) {
       message->position_m += faults_.outliers[i].offset_m;
       outlier_done_[i] = true;
-      ++outliers_injected_;
     }
   }
   return true;

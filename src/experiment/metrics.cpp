@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
+
+#include "mavmpc/core/config_error.hpp"
 
 namespace mavmpc {
 namespace {
@@ -13,8 +14,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void require_same_size(const char* what, std::size_t expected, std::size_t got) {
   if (expected != got) {
-    throw std::invalid_argument(std::string(what) + ": signal has " + std::to_string(got) +
-                                " samples, time vector has " + std::to_string(expected));
+    throw ConfigError(std::string(what) + ": signal has " + std::to_string(got) +
+                      " samples, time vector has " + std::to_string(expected));
   }
 }
 

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "core/yaml_map.hpp"
+#include "experiment/faults_yaml.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/trajectory/mission_trajectory.hpp"
 #include "mavmpc/trajectory/step_trajectory.hpp"
@@ -133,48 +135,70 @@ LandingSettings landing_from_yaml(const detail::YamlMap& m) {
   return l;
 }
 
-PidSettings pid_from_yaml(const detail::YamlMap& m) {
-  PidSettings p;
-  p.position_p = m.vec3_or("position_p", p.position_p, Range::closed(0.0, 1e3));
-  p.velocity_p = m.vec3_or("velocity_p", p.velocity_p, Range::open_closed(0.0, 1e3));
-  p.velocity_i = m.vec3_or("velocity_i", p.velocity_i, Range::closed(0.0, 1e3));
-  p.velocity_d = m.vec3_or("velocity_d", p.velocity_d, Range::closed(0.0, 1e3));
-  p.integral_limit_mps2 =
-      m.vec3_or("integral_limit_mps2", p.integral_limit_mps2, Range::closed(0.0, 1e3));
-  p.max_horizontal_speed_mps = m.number_or("max_horizontal_speed_mps", p.max_horizontal_speed_mps,
-                                           Range::open_closed(0.0, 100.0));
-  p.max_vertical_speed_mps = m.number_or("max_vertical_speed_mps", p.max_vertical_speed_mps,
-                                         Range::open_closed(0.0, 100.0));
-  p.tilt_max_rad = m.angle_deg_or("tilt_max_deg", p.tilt_max_rad, {0.0, 90.0, false, false});
-  p.yaw_p = m.number_or("yaw_p", p.yaw_p, Range::closed(0.0, 100.0));
-  p.use_feedforward = m.boolean_or("use_feedforward", p.use_feedforward);
-  m.finish();
-  return p;
-}
-
 QpMethod qp_method_from_yaml(const detail::YamlMap& m, QpMethod current) {
   const std::string def = to_string(current);
   const std::string v = m.choice_or("qp_method", def, {"auto", "condensed", "riccati"});
-  return v == "auto" ? QpMethod::kAuto : v == "condensed" ? QpMethod::kCondensed : QpMethod::kRiccati;
+  return v == "auto"        ? QpMethod::kAuto
+         : v == "condensed" ? QpMethod::kCondensed
+                            : QpMethod::kRiccati;
+}
+
+// The weights of MpcCostSettings (both MPC sections may give them). Values only: their ranges
+// are MpcCostSettings::validate()'s, checked by the caller.
+void cost_weights_from_yaml(const detail::YamlMap& m, MpcCostSettings* c) {
+  const Range any = Range::any();
+  c->q_position = m.vec3_or("q_position", c->q_position, any);
+  c->q_velocity = m.vec3_or("q_velocity", c->q_velocity, any);
+  if (m.has("q_attitude")) {
+    const std::vector<double> q = m.numbers("q_attitude", 2, 2, any);
+    c->q_attitude = Eigen::Vector2d(q[0], q[1]);
+  }
+  c->r_command = m.vec3_or("r_command", c->r_command, any);
+  c->r_delta_command = m.vec3_or("r_delta_command", c->r_delta_command, any);
+}
+
+constexpr int kAnyInt = std::numeric_limits<int>::max();
+
+// Reads values only; validate() holds every range and is rethrown at the field's line.
+template <class Settings>
+void validate_at(const detail::YamlMap& m, const Settings& s, const std::string& where) {
+  try {
+    s.validate(where);
+  } catch (const ConfigError& e) {
+    m.rethrow_at_field(e, where);
+  }
+}
+
+PidSettings pid_from_yaml(const detail::YamlMap& m) {
+  PidSettings p;
+  const Range any = Range::any();
+  p.position_p = m.vec3_or("position_p", p.position_p, any);
+  p.velocity_p = m.vec3_or("velocity_p", p.velocity_p, any);
+  p.velocity_i = m.vec3_or("velocity_i", p.velocity_i, any);
+  p.velocity_d = m.vec3_or("velocity_d", p.velocity_d, any);
+  p.integral_limit_mps2 = m.vec3_or("integral_limit_mps2", p.integral_limit_mps2, any);
+  p.max_horizontal_speed_mps =
+      m.number_or("max_horizontal_speed_mps", p.max_horizontal_speed_mps, any);
+  p.max_vertical_speed_mps = m.number_or("max_vertical_speed_mps", p.max_vertical_speed_mps, any);
+  p.tilt_max_rad = m.angle_deg_or("tilt_max_deg", p.tilt_max_rad, any);
+  p.yaw_gain_per_s = m.number_or("yaw_gain_per_s", p.yaw_gain_per_s, any);
+  p.use_feedforward = m.boolean_or("use_feedforward", p.use_feedforward);
+  m.finish();
+  validate_at(m, p, "pid");
+  return p;
 }
 
 LinearMpcSettings lmpc_from_yaml(const detail::YamlMap& m) {
   LinearMpcSettings l;
-  l.horizon_steps = m.integer_or("horizon_steps", l.horizon_steps, 1, 200);
-  l.dt_s = m.number_or("dt_s", l.dt_s, Range::open_closed(0.0, 1.0));
-  l.q_position = m.vec3_or("q_position", l.q_position, Range::closed(0.0, 1e8));
-  l.q_velocity = m.vec3_or("q_velocity", l.q_velocity, Range::closed(0.0, 1e8));
-  if (m.has("q_attitude")) {
-    const std::vector<double> q = m.numbers("q_attitude", 2, 2, Range::closed(0.0, 1e8));
-    l.q_attitude = Eigen::Vector2d(q[0], q[1]);
-  }
-  l.r_command = m.vec3_or("r_command", l.r_command, Range::open_closed(0.0, 1e8));
-  l.r_delta_command = m.vec3_or("r_delta_command", l.r_delta_command, Range::closed(0.0, 1e8));
-  l.yaw_gain_per_s = m.number_or("yaw_gain_per_s", l.yaw_gain_per_s, Range::closed(0.0, 100.0));
-  l.qp_max_iterations = m.integer_or("qp_max_iterations", l.qp_max_iterations, 0, 10000);
-  l.qp_tolerance = m.number_or("qp_tolerance", l.qp_tolerance, Range::open_closed(0.0, 1e-3));
+  l.horizon_steps = m.integer_or("horizon_steps", l.horizon_steps, -kAnyInt, kAnyInt);
+  l.dt_s = m.number_or("dt_s", l.dt_s, Range::any());
+  cost_weights_from_yaml(m, &l);
+  l.yaw_gain_per_s = m.number_or("yaw_gain_per_s", l.yaw_gain_per_s, Range::any());
+  l.qp_max_iterations = m.integer_or("qp_max_iterations", l.qp_max_iterations, -kAnyInt, kAnyInt);
+  l.qp_tolerance = m.number_or("qp_tolerance", l.qp_tolerance, Range::any());
   l.qp_method = qp_method_from_yaml(m, l.qp_method);
   m.finish();
+  validate_at(m, l, "lmpc");
   return l;
 }
 
@@ -182,205 +206,56 @@ LinearMpcSettings lmpc_from_yaml(const detail::YamlMap& m) {
 // come from the linear MPC's section (identical costs, as in the paper); a weight given here
 // replaces that one weight for the NMPC only (the per-controller ablation, docs/sweeps.md).
 void nmpc_from_yaml(const detail::YamlMap& m, NonlinearMpcSettings* n) {
-  n->q_position = m.vec3_or("q_position", n->q_position, Range::non_negative());
-  n->q_velocity = m.vec3_or("q_velocity", n->q_velocity, Range::non_negative());
-  if (m.has("q_attitude")) {
-    const std::vector<double> q = m.numbers("q_attitude", 2, 2, Range::non_negative());
-    n->q_attitude = Eigen::Vector2d(q[0], q[1]);
-  }
-  n->r_command = m.vec3_or("r_command", n->r_command, Range::positive());
-  n->r_delta_command = m.vec3_or("r_delta_command", n->r_delta_command, Range::non_negative());
+  cost_weights_from_yaml(m, n);
   const std::string integrator = m.choice_or("integrator", "rk4", {"rk4", "gauss_legendre4"});
   n->integrator = integrator == "rk4" ? IntegratorType::kRk4 : IntegratorType::kGaussLegendre4;
-  n->integrator_substeps = m.integer_or("integrator_substeps", n->integrator_substeps, 1, 100);
-  n->sqp_iterations = m.integer_or("sqp_iterations", n->sqp_iterations, 1, 1000);
+  n->integrator_substeps =
+      m.integer_or("integrator_substeps", n->integrator_substeps, -kAnyInt, kAnyInt);
+  n->sqp_iterations = m.integer_or("sqp_iterations", n->sqp_iterations, -kAnyInt, kAnyInt);
   n->sqp_converge = m.boolean_or("sqp_converge", n->sqp_converge);
-  n->sqp_step_tolerance =
-      m.number_or("sqp_step_tolerance", n->sqp_step_tolerance, Range::open_closed(0.0, 1.0));
-  n->qp_max_iterations = m.integer_or("qp_max_iterations", n->qp_max_iterations, 0, 10000);
-  n->qp_tolerance = m.number_or("qp_tolerance", n->qp_tolerance, Range::open_closed(0.0, 1e-3));
-  n->trust_region_angle_rad = m.number_or("trust_region_angle_rad", n->trust_region_angle_rad,
-                                          Range::open_closed(0.0, 3.0));
+  n->sqp_step_tolerance = m.number_or("sqp_step_tolerance", n->sqp_step_tolerance, Range::any());
+  n->qp_max_iterations = m.integer_or("qp_max_iterations", n->qp_max_iterations, -kAnyInt, kAnyInt);
+  n->qp_tolerance = m.number_or("qp_tolerance", n->qp_tolerance, Range::any());
+  n->trust_region_angle_rad =
+      m.number_or("trust_region_angle_rad", n->trust_region_angle_rad, Range::any());
   n->qp_method = qp_method_from_yaml(m, n->qp_method);
   m.finish();
+  validate_at(m, *n, "nmpc");
 }
 
 void observer_from_yaml(const detail::YamlMap& m, Scenario* s) {
   DisturbanceObserverSettings& o = s->observer;
+  const Range any = Range::any();
   s->observer_enabled = m.boolean_or("enabled", true);
-  o.position_noise_m =
-      m.number_or("position_noise_m", o.position_noise_m, Range::open_closed(0.0, 10.0));
-  o.velocity_noise_mps =
-      m.number_or("velocity_noise_mps", o.velocity_noise_mps, Range::open_closed(0.0, 10.0));
-  o.attitude_noise_rad =
-      m.number_or("attitude_noise_rad", o.attitude_noise_rad, Range::open_closed(0.0, 1.0));
-  o.position_process_noise =
-      m.number_or("position_process_noise", o.position_process_noise, Range::open_closed(0.0, 1e3));
-  o.velocity_process_noise =
-      m.number_or("velocity_process_noise", o.velocity_process_noise, Range::open_closed(0.0, 1e3));
-  o.attitude_process_noise =
-      m.number_or("attitude_process_noise", o.attitude_process_noise, Range::open_closed(0.0, 1e3));
-  o.force_random_walk_n =
-      m.number_or("force_random_walk_n", o.force_random_walk_n, Range::open_closed(0.0, 1e4));
-  o.initial_force_std_n =
-      m.number_or("initial_force_std_n", o.initial_force_std_n, Range::open_closed(0.0, 1e4));
-  o.max_force_n = m.number_or("max_force_n", o.max_force_n, Range::open_closed(0.0, 1e5));
-  o.max_gap_s = m.number_or("max_gap_s", o.max_gap_s, Range::open_closed(0.0, 1e4));
-  o.outlier_gate_sigma =
-      m.number_or("outlier_gate_sigma", o.outlier_gate_sigma, Range::closed(0.0, 1e3));
+  o.position_noise_m = m.number_or("position_noise_m", o.position_noise_m, any);
+  o.velocity_noise_mps = m.number_or("velocity_noise_mps", o.velocity_noise_mps, any);
+  o.attitude_noise_rad = m.number_or("attitude_noise_rad", o.attitude_noise_rad, any);
+  o.position_process_noise = m.number_or("position_process_noise", o.position_process_noise, any);
+  o.velocity_process_noise = m.number_or("velocity_process_noise", o.velocity_process_noise, any);
+  o.attitude_process_noise = m.number_or("attitude_process_noise", o.attitude_process_noise, any);
+  o.force_random_walk_n = m.number_or("force_random_walk_n", o.force_random_walk_n, any);
+  o.initial_force_std_n = m.number_or("initial_force_std_n", o.initial_force_std_n, any);
+  o.max_force_n = m.number_or("max_force_n", o.max_force_n, any);
+  o.max_gap_s = m.number_or("max_gap_s", o.max_gap_s, any);
+  o.outlier_gate_sigma = m.number_or("outlier_gate_sigma", o.outlier_gate_sigma, any);
   o.outlier_max_consecutive =
-      m.integer_or("outlier_max_consecutive", o.outlier_max_consecutive, 1, 1000);
-  o.calibration_duration_s =
-      m.number_or("calibration_duration_s", o.calibration_duration_s, Range::closed(0.0, 1e4));
-  o.force_offset_n = m.vec3_or("force_offset_n", o.force_offset_n, Range::closed(-1e5, 1e5));
+      m.integer_or("outlier_max_consecutive", o.outlier_max_consecutive, -kAnyInt, kAnyInt);
+  o.calibration_duration_s = m.number_or("calibration_duration_s", o.calibration_duration_s, any);
+  o.force_offset_n = m.vec3_or("force_offset_n", o.force_offset_n, any);
   s->engagement.ramp_s =
       m.number_or("engagement_ramp_s", s->engagement.ramp_s, Range::closed(0.0, 10.0));
   if (m.has("integral")) {
     const detail::YamlMap im = m.map("integral");
     IntegralActionSettings& i = s->integral_action;
     i.enabled = im.boolean_or("enabled", true);
-    i.gain_per_s2 = im.number_or("gain_per_s2", i.gain_per_s2, Range::closed(0.0, 1e3));
-    i.ball_radius_m = im.number_or("ball_radius_m", i.ball_radius_m, Range::open_closed(0.0, 1e3));
-    i.limit_n = im.number_or("limit_n", i.limit_n, Range::closed(0.0, 1e5));
+    i.gain_per_s2 = im.number_or("gain_per_s2", i.gain_per_s2, any);
+    i.ball_radius_m = im.number_or("ball_radius_m", i.ball_radius_m, any);
+    i.limit_n = im.number_or("limit_n", i.limit_n, any);
     im.finish();
+    validate_at(im, i, "observer.integral");
   }
   m.finish();
-}
-
-// The `faults:` section (docs/faults.md). Sensor, wind and trajectory faults are folded into
-// the scenario's own settings here; the rest is applied by the runner.
-void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
-  FaultSettings& f = s->faults;
-  if (m.has("odometry")) {
-    const detail::YamlMap om = m.map("odometry");
-    f.drop_probability = om.number_or("drop_probability", 0.0, {0.0, 1.0, true, false});
-    if (om.has("gaps")) {
-      for (const detail::YamlMap& g : om.maps("gaps")) {
-        OdometryGap gap;
-        gap.start_s = g.number("start_s", Range::closed(0.0, 1e6));
-        gap.duration_s = g.number("duration_s", Range::open_closed(0.0, 1e4));
-        g.finish();
-        f.gaps.push_back(gap);
-      }
-    }
-    f.extra_latency_s = om.number_or("extra_latency_s", 0.0, Range::closed(0.0, 1.0));
-    f.latency_jitter_s = om.number_or("latency_jitter_s", 0.0, Range::closed(0.0, 1.0));
-    if (om.has("outliers")) {
-      for (const detail::YamlMap& o : om.maps("outliers")) {
-        OdometryOutlier out;
-        out.time_s = o.number("time_s", Range::closed(0.0, 1e6));
-        out.offset_m = o.vec3("offset_m", Range::closed(-1e3, 1e3));
-        o.finish();
-        f.outliers.push_back(out);
-      }
-    }
-    om.finish();
-    s->sensor.latency_s += f.extra_latency_s;
-    s->sensor.latency_jitter_s = f.latency_jitter_s;
-  }
-  if (m.has("model")) {
-    const detail::YamlMap mm = m.map("model");
-    f.model_mass_scale = mm.number_or("mass_scale", 1.0, Range::closed(0.5, 2.0));
-    f.model_time_constant_scale = mm.number_or("time_constant_scale", 1.0, Range::closed(0.5, 2.0));
-    f.model_gain_scale = mm.number_or("gain_scale", 1.0, Range::closed(0.5, 2.0));
-    mm.finish();
-  }
-  if (m.has("gusts")) {
-    for (const detail::YamlMap& g : m.maps("gusts")) {
-      Gust gust;
-      gust.start_s = g.number("start_s", Range::closed(0.0, 1e6));
-      gust.duration_s = g.number("duration_s", Range::open_closed(0.0, 1e6));
-      const double speed = g.number("speed_mps", Range::closed(0.0, 100.0));
-      const Vec3 dir = g.vec3("direction", Range::closed(-1e3, 1e3));
-      if (!(dir.norm() > 1e-6)) g.fail("direction", "must not be the zero vector");
-      gust.velocity_mps = speed * dir.normalized();
-      g.finish();
-      s->wind.gusts.push_back(gust);
-      f.last_gust_end_s = std::max(f.last_gust_end_s, gust.start_s + gust.duration_s);
-    }
-  }
-  if (m.has("rotor_failure")) {
-    const detail::YamlMap rm = m.map("rotor_failure");
-    RotorFailure r;
-    r.time_s = rm.number("time_s", Range::closed(0.0, 1e6));
-    r.rotor_index = rm.integer("rotor", 0, static_cast<int>(s->vehicle.rotors.size()) - 1);
-    r.detection_delay_s = rm.number_or("detection_delay_s", 0.0, Range::closed(0.0, 10.0));
-    rm.finish();
-    f.rotor_failure = r;
-  }
-  if (m.has("reference_jump")) {
-    const detail::YamlMap jm = m.map("reference_jump");
-    ReferenceJump j;
-    j.time_s = jm.number("time_s", Range::closed(0.0, 1e6));
-    j.offset_m = jm.vec3("offset_m", Range::closed(-1e3, 1e3));
-    jm.finish();
-    f.reference_jump = j;
-    s->trajectory = with_reference_fault(s->trajectory, f);
-  }
-  if (m.has("assessment")) {
-    const detail::YamlMap am = m.map("assessment");
-    FaultAssessment& a = f.assessment;
-    a.max_error_m = am.number_or("max_error_m", a.max_error_m, Range::open_closed(0.0, 1e4));
-    a.recovery_band_m =
-        am.number_or("recovery_band_m", a.recovery_band_m, Range::open_closed(0.0, 1e4));
-    if (am.has("recovery_from_s")) {
-      a.recovery_from_s = am.number("recovery_from_s", Range::closed(0.0, 1e6));
-    }
-    am.finish();
-  }
-  if (m.has("expect")) {
-    const detail::YamlMap em = m.map("expect");
-    if (em.has("outcomes")) {
-      f.expected_outcomes.clear();
-      const YAML::Node list = em.raw("outcomes");
-      if (!list.IsSequence() || list.size() == 0) {
-        em.fail("outcomes", "must be a non-empty list of survived, degraded, crashed");
-      }
-      for (const YAML::Node& n : list) {
-        const std::string o = n.IsScalar() ? n.Scalar() : "";
-        if (o == "survived") {
-          f.expected_outcomes.push_back(FaultOutcome::kSurvived);
-        } else if (o == "degraded") {
-          f.expected_outcomes.push_back(FaultOutcome::kDegraded);
-        } else if (o == "crashed") {
-          f.expected_outcomes.push_back(FaultOutcome::kCrashed);
-        } else {
-          em.fail("outcomes", "= '" + o + "': allowed: survived, degraded, crashed");
-        }
-      }
-    }
-    if (em.has("known_issues")) {
-      for (const detail::YamlMap& km : em.maps("known_issues")) {
-        KnownFaultIssue k;
-        k.controller = km.text("controller");
-        const std::string o = km.choice("outcome", {"survived", "degraded", "crashed"});
-        k.outcome = o == "survived"   ? FaultOutcome::kSurvived
-                    : o == "degraded" ? FaultOutcome::kDegraded
-                                      : FaultOutcome::kCrashed;
-        k.note = km.text("note");
-        km.finish();
-        f.known_issues.push_back(k);
-      }
-    }
-    if (em.has("events")) {
-      const YAML::Node list = em.raw("events");
-      const std::vector<std::string> allowed = {
-          "stale_state",     "deadline",         "invalid_input",    "solver_failed",
-          "iteration_limit", "odometry_outlier", "reference_limited"};
-      if (!list.IsSequence()) em.fail("events", "must be a list");
-      for (const YAML::Node& n : list) {
-        const std::string e = n.IsScalar() ? n.Scalar() : "";
-        if (std::find(allowed.begin(), allowed.end(), e) == allowed.end()) {
-          std::string a;
-          for (const std::string& x : allowed) a += (a.empty() ? "" : ", ") + x;
-          em.fail("events", "= '" + e + "': allowed: " + a);
-        }
-        f.expected_events.push_back(e);
-      }
-    }
-    em.finish();
-  }
-  m.finish();
+  validate_at(m, o, "observer");
 }
 
 // `initial_state:`. On the ground the vehicle rests level: a velocity or a tilt is contradictory.
@@ -516,20 +391,23 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
     s.nmpc = nonlinear_mpc_settings_from(s.lmpc);  // identical costs, as in the paper
     if (cm.has("nmpc")) nmpc_from_yaml(cm.map("nmpc"), &s.nmpc);
     if (cm.has("deadline_us")) {
-      s.lmpc.deadline_us = cm.number("deadline_us", Range::closed(0.0, 1e6));
+      s.lmpc.deadline_us = cm.number("deadline_us", Range::any());
       s.nmpc.deadline_us = s.lmpc.deadline_us;
+      validate_at(cm, s.lmpc, "lmpc");
     }
     s.watchdog.timeout_s =
-        cm.number_or("stale_state_timeout_s", s.watchdog.timeout_s, Range::open_closed(0.0, 10.0));
+        cm.number_or("stale_state_timeout_s", s.watchdog.timeout_s, Range::any());
+    validate_at(cm, s.watchdog, "watchdog");
     if (cm.has("reference_governor")) {
       const detail::YamlMap gm = cm.map("reference_governor");
       ReferenceGovernorSettings& g = s.reference_governor;
       g.enabled = gm.boolean_or("enabled", g.enabled);
-      g.max_position_error_m = gm.number_or("max_position_error_m", g.max_position_error_m,
-                                            Range::open_closed(0.0, 1000.0));
-      g.infeasible_thrust_ratio = gm.number_or("infeasible_thrust_ratio", g.infeasible_thrust_ratio,
-                                               Range::closed(1.0, 100.0));
+      g.max_position_error_m =
+          gm.number_or("max_position_error_m", g.max_position_error_m, Range::any());
+      g.infeasible_thrust_ratio =
+          gm.number_or("infeasible_thrust_ratio", g.infeasible_thrust_ratio, Range::any());
       gm.finish();
+      validate_at(gm, g, "reference_governor");
     }
     cm.finish();
   }

@@ -10,6 +10,7 @@
 #include "mavmpc/experiment/faults.hpp"
 #include "mavmpc/mavlink/conversions.hpp"
 #include "mavmpc/mavlink/throttle_map.hpp"
+#include "mavmpc/model/command_limits.hpp"
 
 namespace mavmpc::mavlink {
 
@@ -474,9 +475,7 @@ class Session {
     }
   }
 
-  AttitudeCommand hover_command() const {
-    return AttitudeCommand{0.0, 0.0, 0.0, model_.hover_thrust_n()};
-  }
+  AttitudeCommand hover_command() const { return mavmpc::hover_command(model_); }
 
   void tick(double period) {
     const double t = flight_s();

@@ -9,6 +9,7 @@
 #include "mavmpc/mavlink/conversions.hpp"
 #include "mavmpc/mavlink/ned_frames.hpp"
 #include "mavmpc/mavlink/throttle_map.hpp"
+#include "mavmpc/model/command_limits.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
 
@@ -129,9 +130,7 @@ class SimulatedVehicle {
   }
 
  private:
-  AttitudeCommand hover() const {
-    return AttitudeCommand{0.0, 0.0, 0.0, scenario_.vehicle.hover_thrust_n()};
-  }
+  AttitudeCommand hover() const { return hover_command(scenario_.vehicle); }
 
   void event(const std::string& text) {
     char stamp[32];

@@ -34,7 +34,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-/// Factor from the file's unit to SI, chosen by the column-name convention of DESIGN.md.
+/// Factor from the file's unit to SI, chosen by the column-name convention of docs/design.md.
 double unit_scale(const std::string& name) {
   return (ends_with(name, "_deg") || ends_with(name, "_deg_s")) ? kPi / 180.0 : 1.0;
 }

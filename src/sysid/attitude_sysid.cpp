@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <nlohmann/json.hpp>
 
 #include "mavmpc/core/config_error.hpp"
 
@@ -192,6 +191,212 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+// The input checks of fit_first_order_axis (ConfigError naming the axis).
+void check_axis_data(const std::vector<double>& u, const std::vector<double>& y, double ts,
+                     const std::string& axis) {
+  if (u.size() != y.size() || u.size() < 3) {
+    throw ConfigError("sysid " + axis + ": command and response need the same length >= 3 (got " +
+                      std::to_string(u.size()) + " and " + std::to_string(y.size()) + ")");
+  }
+  if (!(ts > 0.0) || !std::isfinite(ts)) {
+    throw ConfigError("sysid " + axis + ": sample time " + format_number(ts) + " must be > 0");
+  }
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    if (!std::isfinite(u[i]) || !std::isfinite(y[i])) {
+      throw ConfigError("sysid " + axis + ": sample " + std::to_string(i) + " is not finite");
+    }
+  }
+}
+
+// Step 1's result: the starting guess, the delay (in samples) it picked and the delay grid.
+struct ArxPick {
+  OeParams guess;
+  int delay_steps;
+  int max_delay_steps;
+};
+
+// Step 1. ARX over the delay grid (integer multiples of Ts), best residual wins; its pole and
+// gain give the output-error fit's starting k and tau (k = 1, tau = 0.2 s if it is unstable).
+ArxPick arx_initial_guess(const std::vector<double>& u, const std::vector<double>& y, double ts,
+                          const SysidSettings& settings, AxisFit* out) {
+  AxisFit& fit = *out;
+  const std::size_t n = y.size();
+  const int max_m = settings.fit_delay
+                        ? std::min(static_cast<int>(std::floor(settings.max_delay_s / ts + 1e-9)),
+                                   static_cast<int>(n) - 3)
+                        : 0;
+  double a = 0.0, b = 0.0, best_rss = kInf;
+  int best_m = 0;
+  for (int m = 0; m <= max_m; ++m) {
+    double am = 0.0, bm = 0.0;
+    const double rss = fit_arx(u, y, m, &am, &bm);
+    if (rss < best_rss) {
+      best_rss = rss;
+      best_m = m;
+      a = am;
+      b = bm;
+    }
+  }
+  OeParams q{1.0, 0.2, y[0], 0.0};
+  if (std::isfinite(a) && std::isfinite(b) && a > 0.0 && a < 1.0) {
+    q.tau = -ts / std::log(a);
+    q.gain = b / (1.0 - a);
+    fit.arx_time_constant_s = q.tau;
+    fit.arx_gain = q.gain;
+  } else {
+    warn(&fit, SysidWarningKind::kFitFailed,
+         "ARX gave a = " + fmt("%.6g", a) +
+             " outside (0, 1) (no stable first-order model); output-error fit started from "
+             "k = 1, tau = 0.2 s");
+    fit.arx_time_constant_s = std::numeric_limits<double>::quiet_NaN();
+    fit.arx_gain = std::numeric_limits<double>::quiet_NaN();
+  }
+  if (!std::isfinite(q.gain)) q.gain = 1.0;
+  return {q, best_m, max_m};
+}
+
+// Step 2. Output-error refinement (LM on the simulated response). With the delay fitted: the
+// integer grid by output error around the ARX pick, then the fractional delay by golden section
+// on the output-error cost (it has kinks at multiples of Ts, which LM dislikes).
+OeParams refine_output_error(const OeProblem& p, const ArxPick& pick, const SysidSettings& settings,
+                             int* iterations) {
+  OeParams q = pick.guess;
+  if (!settings.fit_delay) {
+    fit_output_error(p, 3, settings.max_iterations, &q, iterations);
+    return q;
+  }
+  const double ts = p.ts;
+  int best_m = pick.delay_steps;
+  auto cost_at = [&](double d, OeParams* guess) {
+    OeParams g = *guess;
+    g.delay = d;
+    const double c = fit_output_error(p, 3, settings.max_iterations, &g, iterations);
+    *guess = g;
+    return c;
+  };
+  double best = kInf;
+  OeParams best_q = q;
+  for (int m = 0; m <= pick.max_delay_steps; ++m) {
+    OeParams g = q;
+    const double c = cost_at(m * ts, &g);
+    if (c < best) {
+      best = c;
+      best_q = g;
+      best_m = m;
+    }
+  }
+  double lo = std::max(0.0, (best_m - 1) * ts), hi = std::min(p.delay_max, (best_m + 1) * ts);
+  const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+  OeParams g1 = best_q, g2 = best_q;
+  double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo);
+  double c1 = cost_at(x1, &g1), c2 = cost_at(x2, &g2);
+  for (int it = 0; it < 30 && hi - lo > 1e-4 * ts; ++it) {
+    if (c1 < c2) {
+      hi = x2;
+      x2 = x1;
+      c2 = c1;
+      g2 = g1;
+      x1 = hi - r * (hi - lo);
+      c1 = cost_at(x1, &g1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      c1 = c2;
+      g1 = g2;
+      x2 = lo + r * (hi - lo);
+      c2 = cost_at(x2, &g2);
+    }
+  }
+  q = best_q;
+  if (c1 < best) q = g1, best = c1;
+  if (c2 < best) q = g2, best = c2;
+  return q;
+}
+
+// Step 3. Confidence bounds: cov = sigma^2 (J^T J)^-1, sigma^2 = SSE / (N - p), with the
+// condition number of the scaled J^T J. cost is the SSE of the fitted response.
+void confidence_bounds(const OeProblem& p, const OeParams& q, double cost,
+                       const SysidSettings& settings, AxisFit* out) {
+  AxisFit& fit = *out;
+  const std::size_t n = p.y.size();
+  const int n_params = settings.fit_delay ? 4 : 3;
+  const Eigen::MatrixXd j = jacobian(p, q, n_params);
+  const Eigen::MatrixXd jtj = j.transpose() * j;
+  Eigen::VectorXd scale(n_params);
+  bool degenerate = false;
+  for (int c = 0; c < n_params; ++c) {
+    degenerate = degenerate || !(jtj(c, c) > 0.0);
+    scale(c) = jtj(c, c) > 0.0 ? 1.0 / std::sqrt(jtj(c, c)) : 0.0;
+  }
+  fit.gain_ci95 = fit.time_constant_ci95_s = kInf;
+  fit.delay_ci95_s = settings.fit_delay ? kInf : 0.0;
+  fit.condition_number = kInf;
+  if (!degenerate && jtj.allFinite()) {
+    const Eigen::MatrixXd scaled = scale.asDiagonal() * jtj * scale.asDiagonal();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scaled);
+    const double lmin = eig.eigenvalues().minCoeff(), lmax = eig.eigenvalues().maxCoeff();
+    fit.condition_number = lmin > 0.0 ? lmax / lmin : kInf;
+    if (lmin > 1e-14 * lmax) {
+      const double dof = static_cast<double>(n) - n_params;
+      const double sigma2 = cost / std::max(dof, 1.0);
+      const Eigen::MatrixXd cov =
+          sigma2 * scale.asDiagonal() * scaled.inverse() * scale.asDiagonal();
+      fit.gain_ci95 = kZ95 * std::sqrt(cov(0, 0));
+      fit.time_constant_ci95_s = kZ95 * std::sqrt(cov(1, 1));
+      if (settings.fit_delay) fit.delay_ci95_s = kZ95 * std::sqrt(cov(3, 3));
+    }
+  }
+}
+
+// Step 4. Excitation and fit quality warnings.
+void quality_warnings(const OeProblem& p, double cost, const SysidSettings& settings,
+                      AxisFit* out) {
+  AxisFit& fit = *out;
+  const std::vector<double>& u = p.u;
+  const double ts = p.ts;
+  const std::size_t n = p.y.size();
+  const double u_std = std::sqrt(variance(u));
+  if (u_std < settings.min_command_std_rad) {
+    warn(&fit, SysidWarningKind::kConstantCommand,
+         "command nearly constant (std " + fmt("%.3g", u_std * 180.0 / kPi) + " deg < " +
+             fmt("%.3g", settings.min_command_std_rad * 180.0 / kPi) +
+             " deg): excite the axis with steps, doublets, a chirp or a PRBS");
+  }
+  if (static_cast<int>(n) < settings.min_samples) {
+    warn(&fit, SysidWarningKind::kTooFewSamples,
+         "only " + std::to_string(n) + " samples (< " + std::to_string(settings.min_samples) + ")");
+  }
+  const double duration = static_cast<double>(n - 1) * ts;
+  if (std::isfinite(fit.time_constant_s) &&
+      duration < settings.min_duration_time_constants * fit.time_constant_s) {
+    warn(&fit, SysidWarningKind::kShortLog,
+         "log spans " + fmt("%.3g", duration) + " s, fewer than " +
+             fmt("%.3g", settings.min_duration_time_constants) +
+             " time constants (tau = " + fmt("%.3g", fit.time_constant_s) + " s)");
+  }
+  const double res_var = cost / static_cast<double>(n);
+  const double sig_var = variance(fit.model_response_rad);
+  fit.signal_to_noise = res_var > 0.0 ? sig_var / res_var : kInf;
+  if (fit.signal_to_noise < settings.min_signal_to_noise) {
+    warn(&fit, SysidWarningKind::kLowSignalToNoise,
+         "response variance only " + fmt("%.3g", fit.signal_to_noise) +
+             " times the residual variance (< " + fmt("%.3g", settings.min_signal_to_noise) +
+             "): increase the amplitude");
+  }
+  if (!(fit.condition_number <= settings.max_condition_number)) {
+    warn(&fit, SysidWarningKind::kIllConditioned,
+         "J^T J badly conditioned (condition number " + fmt("%.3g", fit.condition_number) + " > " +
+             fmt("%.3g", settings.max_condition_number) +
+             "): k, tau and the delay are not separately identifiable from this log");
+  }
+  if (!(fit.time_constant_s > p.tau_min) || !std::isfinite(fit.gain) ||
+      !std::isfinite(fit.time_constant_s)) {
+    warn(&fit, SysidWarningKind::kFitFailed,
+         "no usable model (k = " + fmt("%.4g", fit.gain) +
+             ", tau = " + fmt("%.4g", fit.time_constant_s) + " s)");
+  }
+}
+
 }  // namespace
 
 const char* to_string(SysidWarningKind kind) {
@@ -259,107 +464,15 @@ double nrmse_fit_percent(const std::vector<double>& y, const std::vector<double>
 AxisFit fit_first_order_axis(const std::vector<double>& u, const std::vector<double>& y, double ts,
                              const SysidSettings& settings, const std::string& axis) {
   settings.validate();
-  if (u.size() != y.size() || u.size() < 3) {
-    throw ConfigError("sysid " + axis + ": command and response need the same length >= 3 (got " +
-                      std::to_string(u.size()) + " and " + std::to_string(y.size()) + ")");
-  }
-  if (!(ts > 0.0) || !std::isfinite(ts)) {
-    throw ConfigError("sysid " + axis + ": sample time " + format_number(ts) + " must be > 0");
-  }
-  for (std::size_t i = 0; i < u.size(); ++i) {
-    if (!std::isfinite(u[i]) || !std::isfinite(y[i])) {
-      throw ConfigError("sysid " + axis + ": sample " + std::to_string(i) + " is not finite");
-    }
-  }
+  check_axis_data(u, y, ts, axis);
   AxisFit fit;
   fit.axis = axis;
   const std::size_t n = y.size();
 
-  // 1. ARX over the delay grid (integer multiples of Ts), best residual wins.
-  const int max_m = settings.fit_delay
-                        ? std::min(static_cast<int>(std::floor(settings.max_delay_s / ts + 1e-9)),
-                                   static_cast<int>(n) - 3)
-                        : 0;
-  double a = 0.0, b = 0.0, best_rss = kInf;
-  int best_m = 0;
-  for (int m = 0; m <= max_m; ++m) {
-    double am = 0.0, bm = 0.0;
-    const double rss = fit_arx(u, y, m, &am, &bm);
-    if (rss < best_rss) {
-      best_rss = rss;
-      best_m = m;
-      a = am;
-      b = bm;
-    }
-  }
-  OeParams q{1.0, 0.2, y[0], 0.0};
-  if (std::isfinite(a) && std::isfinite(b) && a > 0.0 && a < 1.0) {
-    q.tau = -ts / std::log(a);
-    q.gain = b / (1.0 - a);
-    fit.arx_time_constant_s = q.tau;
-    fit.arx_gain = q.gain;
-  } else {
-    warn(&fit, SysidWarningKind::kFitFailed,
-         "ARX gave a = " + fmt("%.6g", a) +
-             " outside (0, 1) (no stable first-order model); output-error fit started from "
-             "k = 1, tau = 0.2 s");
-    fit.arx_time_constant_s = std::numeric_limits<double>::quiet_NaN();
-    fit.arx_gain = std::numeric_limits<double>::quiet_NaN();
-  }
-  if (!std::isfinite(q.gain)) q.gain = 1.0;
-
-  // 2. Output-error refinement (LM on the simulated response).
-  OeProblem p{u, y, ts, 1e-3 * ts, 0.0, settings.fit_delay ? settings.max_delay_s : 0.0};
+  const ArxPick pick = arx_initial_guess(u, y, ts, settings, &fit);  // step 1
+  const OeProblem p{u, y, ts, 1e-3 * ts, 0.0, settings.fit_delay ? settings.max_delay_s : 0.0};
   int iterations = 0;
-  if (!settings.fit_delay) {
-    fit_output_error(p, 3, settings.max_iterations, &q, &iterations);
-  } else {
-    // Integer grid by output error around the ARX pick, then the fractional delay by golden
-    // section on the output-error cost (it has kinks at multiples of Ts, which LM dislikes).
-    auto cost_at = [&](double d, OeParams* guess) {
-      OeParams g = *guess;
-      g.delay = d;
-      const double c = fit_output_error(p, 3, settings.max_iterations, &g, &iterations);
-      *guess = g;
-      return c;
-    };
-    double best = kInf;
-    OeParams best_q = q;
-    for (int m = 0; m <= max_m; ++m) {
-      OeParams g = q;
-      const double c = cost_at(m * ts, &g);
-      if (c < best) {
-        best = c;
-        best_q = g;
-        best_m = m;
-      }
-    }
-    double lo = std::max(0.0, (best_m - 1) * ts), hi = std::min(p.delay_max, (best_m + 1) * ts);
-    const double r = 0.5 * (std::sqrt(5.0) - 1.0);
-    OeParams g1 = best_q, g2 = best_q;
-    double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo);
-    double c1 = cost_at(x1, &g1), c2 = cost_at(x2, &g2);
-    for (int it = 0; it < 30 && hi - lo > 1e-4 * ts; ++it) {
-      if (c1 < c2) {
-        hi = x2;
-        x2 = x1;
-        c2 = c1;
-        g2 = g1;
-        x1 = hi - r * (hi - lo);
-        c1 = cost_at(x1, &g1);
-      } else {
-        lo = x1;
-        x1 = x2;
-        c1 = c2;
-        g1 = g2;
-        x2 = lo + r * (hi - lo);
-        c2 = cost_at(x2, &g2);
-      }
-    }
-    q = best_q;
-    if (c1 < best) q = g1, best = c1;
-    if (c2 < best) q = g2, best = c2;
-  }
+  const OeParams q = refine_output_error(p, pick, settings, &iterations);  // step 2
   fit.iterations = iterations;
   fit.gain = q.gain;
   fit.time_constant_s = q.tau;
@@ -370,76 +483,8 @@ AxisFit fit_first_order_axis(const std::vector<double>& u, const std::vector<dou
   fit.fit_percent = nrmse_fit_percent(y, fit.model_response_rad);
   fit.rmse_rad = std::sqrt(cost / static_cast<double>(n));
 
-  // 3. Confidence bounds: cov = sigma^2 (J^T J)^-1, sigma^2 = SSE / (N - p).
-  const int n_params = settings.fit_delay ? 4 : 3;
-  const Eigen::MatrixXd j = jacobian(p, q, n_params);
-  const Eigen::MatrixXd jtj = j.transpose() * j;
-  Eigen::VectorXd scale(n_params);
-  bool degenerate = false;
-  for (int c = 0; c < n_params; ++c) {
-    degenerate = degenerate || !(jtj(c, c) > 0.0);
-    scale(c) = jtj(c, c) > 0.0 ? 1.0 / std::sqrt(jtj(c, c)) : 0.0;
-  }
-  fit.gain_ci95 = fit.time_constant_ci95_s = kInf;
-  fit.delay_ci95_s = settings.fit_delay ? kInf : 0.0;
-  fit.condition_number = kInf;
-  if (!degenerate && jtj.allFinite()) {
-    const Eigen::MatrixXd scaled = scale.asDiagonal() * jtj * scale.asDiagonal();
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scaled);
-    const double lmin = eig.eigenvalues().minCoeff(), lmax = eig.eigenvalues().maxCoeff();
-    fit.condition_number = lmin > 0.0 ? lmax / lmin : kInf;
-    if (lmin > 1e-14 * lmax) {
-      const double dof = static_cast<double>(n) - n_params;
-      const double sigma2 = cost / std::max(dof, 1.0);
-      const Eigen::MatrixXd cov =
-          sigma2 * scale.asDiagonal() * scaled.inverse() * scale.asDiagonal();
-      fit.gain_ci95 = kZ95 * std::sqrt(cov(0, 0));
-      fit.time_constant_ci95_s = kZ95 * std::sqrt(cov(1, 1));
-      if (settings.fit_delay) fit.delay_ci95_s = kZ95 * std::sqrt(cov(3, 3));
-    }
-  }
-
-  // 4. Excitation and fit quality warnings.
-  const double u_std = std::sqrt(variance(u));
-  if (u_std < settings.min_command_std_rad) {
-    warn(&fit, SysidWarningKind::kConstantCommand,
-         "command nearly constant (std " + fmt("%.3g", u_std * 180.0 / kPi) + " deg < " +
-             fmt("%.3g", settings.min_command_std_rad * 180.0 / kPi) +
-             " deg): excite the axis with steps, doublets, a chirp or a PRBS");
-  }
-  if (static_cast<int>(n) < settings.min_samples) {
-    warn(&fit, SysidWarningKind::kTooFewSamples,
-         "only " + std::to_string(n) + " samples (< " + std::to_string(settings.min_samples) + ")");
-  }
-  const double duration = static_cast<double>(n - 1) * ts;
-  if (std::isfinite(fit.time_constant_s) &&
-      duration < settings.min_duration_time_constants * fit.time_constant_s) {
-    warn(&fit, SysidWarningKind::kShortLog,
-         "log spans " + fmt("%.3g", duration) + " s, fewer than " +
-             fmt("%.3g", settings.min_duration_time_constants) +
-             " time constants (tau = " + fmt("%.3g", fit.time_constant_s) + " s)");
-  }
-  const double res_var = cost / static_cast<double>(n);
-  const double sig_var = variance(fit.model_response_rad);
-  fit.signal_to_noise = res_var > 0.0 ? sig_var / res_var : kInf;
-  if (fit.signal_to_noise < settings.min_signal_to_noise) {
-    warn(&fit, SysidWarningKind::kLowSignalToNoise,
-         "response variance only " + fmt("%.3g", fit.signal_to_noise) +
-             " times the residual variance (< " + fmt("%.3g", settings.min_signal_to_noise) +
-             "): increase the amplitude");
-  }
-  if (!(fit.condition_number <= settings.max_condition_number)) {
-    warn(&fit, SysidWarningKind::kIllConditioned,
-         "J^T J badly conditioned (condition number " + fmt("%.3g", fit.condition_number) + " > " +
-             fmt("%.3g", settings.max_condition_number) +
-             "): k, tau and the delay are not separately identifiable from this log");
-  }
-  if (!(fit.time_constant_s > p.tau_min) || !std::isfinite(fit.gain) ||
-      !std::isfinite(fit.time_constant_s)) {
-    warn(&fit, SysidWarningKind::kFitFailed,
-         "no usable model (k = " + fmt("%.4g", fit.gain) +
-             ", tau = " + fmt("%.4g", fit.time_constant_s) + " s)");
-  }
+  confidence_bounds(p, q, cost, settings, &fit);  // step 3
+  quality_warnings(p, cost, settings, &fit);      // step 4
   return fit;
 }
 
@@ -488,68 +533,6 @@ AttitudeIdentification identify_attitude_model(const AttitudeLog& log,
   id.roll = fit_first_order_axis(id.roll_cmd_rad, id.roll_rad, ts, settings, "roll");
   id.pitch = fit_first_order_axis(id.pitch_cmd_rad, id.pitch_rad, ts, settings, "pitch");
   return id;
-}
-
-std::string attitude_model_yaml(const AttitudeIdentification& id) {
-  auto line = [](const char* key, double value, double ci, const AxisFit& f, bool first) {
-    char buf[256];
-    std::snprintf(buf, sizeof(buf), "  %s: %.6g", key, value);
-    std::string s = buf;
-    s.resize(std::max<std::size_t>(s.size() + 1, 32), ' ');
-    std::snprintf(buf, sizeof(buf), "# +- %.2g (95 %%)", ci);
-    s += buf;
-    if (first) {
-      std::snprintf(buf, sizeof(buf), ", fit %.1f %%, delay %.3g s", f.fit_percent, f.delay_s);
-      s += buf;
-    }
-    return s + "\n";
-  };
-  std::string source = id.source;
-  std::replace(source.begin(), source.end(), '\n', ' ');
-  std::string s = "# Identified by mavmpc sysid from " + source + "\n";
-  s += "attitude_model:               # first-order closed-loop response, eq. (5)\n";
-  s += line("roll_time_constant_s", id.roll.time_constant_s, id.roll.time_constant_ci95_s, id.roll,
-            true);
-  s += line("pitch_time_constant_s", id.pitch.time_constant_s, id.pitch.time_constant_ci95_s,
-            id.pitch, true);
-  s += line("roll_gain", id.roll.gain, id.roll.gain_ci95, id.roll, false);
-  s += line("pitch_gain", id.pitch.gain, id.pitch.gain_ci95, id.pitch, false);
-  // The vehicle-file delay key: the mean of the axes' fitted delays (0 when no delay was fitted),
-  // used by the simulator and by the state predictor that compensates it.
-  char buf[160];
-  std::snprintf(buf, sizeof(buf), "  delay_s: %.6g", id.attitude_model().delay_s);
-  std::string d = buf;
-  d.resize(std::max<std::size_t>(d.size() + 1, 32), ' ');
-  s += d + "# mean of the roll and pitch delays\n";
-  return s;
-}
-
-std::string sysid_json(const AttitudeIdentification& id) {
-  auto axis = [](const AxisFit& f) {
-    nlohmann::json w = nlohmann::json::array();
-    for (const SysidWarning& x : f.warnings) {
-      w.push_back({{"kind", to_string(x.kind)}, {"message", x.message}});
-    }
-    return nlohmann::json{{"gain", f.gain},
-                          {"time_constant_s", f.time_constant_s},
-                          {"delay_s", f.delay_s},
-                          {"gain_ci95", f.gain_ci95},
-                          {"time_constant_ci95_s", f.time_constant_ci95_s},
-                          {"delay_ci95_s", f.delay_ci95_s},
-                          {"fit_percent", f.fit_percent},
-                          {"rmse_rad", f.rmse_rad},
-                          {"arx_gain", f.arx_gain},
-                          {"arx_time_constant_s", f.arx_time_constant_s},
-                          {"initial_angle_rad", f.initial_angle_rad},
-                          {"condition_number", f.condition_number},
-                          {"signal_to_noise", f.signal_to_noise},
-                          {"iterations", f.iterations},
-                          {"warnings", w}};
-  };
-  nlohmann::json j{{"source", id.source},         {"sample_time_s", id.sample_time_s},
-                   {"samples", id.time_s.size()}, {"roll", axis(id.roll)},
-                   {"pitch", axis(id.pitch)},     {"has_warnings", id.has_warnings()}};
-  return j.dump(2);
 }
 
 }  // namespace mavmpc

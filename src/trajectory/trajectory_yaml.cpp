@@ -29,6 +29,11 @@ double read_duration(const detail::YamlMap& map) {
   return map.number_or("duration_s", kInf, Range::open_closed(0.0, 1e6));
 }
 
+// The `type:` words, the one list (build() has a branch for each).
+std::vector<std::string> trajectory_types() {
+  return {"hover", "step", "circle", "lemniscate", "csv", "polynomial"};
+}
+
 std::unique_ptr<Trajectory> build(const detail::YamlMap& map, const std::string& type,
                                   const std::string& base_dir) {
   if (type == "hover") {
@@ -90,7 +95,11 @@ std::unique_ptr<Trajectory> build(const detail::YamlMap& map, const std::string&
       map.fail("file", "= '" + file + "': " + e.what());
     }
   }
-  // polynomial
+  if (type != "polynomial") {  // a type without a branch is an error, never a polynomial
+    std::string allowed;
+    for (const std::string& t : trajectory_types()) allowed += (allowed.empty() ? "" : ", ") + t;
+    map.fail("type", "= '" + type + "': must be one of " + allowed);
+  }
   std::vector<Waypoint> waypoints;
   for (const detail::YamlMap& w : map.maps("waypoints")) {
     Waypoint wp;
@@ -113,8 +122,7 @@ std::unique_ptr<Trajectory> build(const detail::YamlMap& map, const std::string&
 
 std::unique_ptr<Trajectory> trajectory_from_yaml(const detail::YamlMap& map,
                                                  const std::string& base_dir) {
-  const std::string type =
-      map.choice("type", {"hover", "step", "circle", "lemniscate", "csv", "polynomial"});
+  const std::string type = map.choice("type", trajectory_types());
   return build(map, type, base_dir);  // each branch calls map.finish(): unknown keys are errors
 }
 

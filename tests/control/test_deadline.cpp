@@ -60,7 +60,7 @@ TEST(Deadline, LinearMpcWithAZeroBudgetReportsItAndStaysInLimits) {
   EXPECT_EQ(b.status, ControllerStatus::kDeadline);
   EXPECT_EQ(b.info.iterations, 0);
   EXPECT_TRUE(limited.qp().info().deadline_reached);
-  EXPECT_TRUE(lmpc_test::command_in_limits(b.command, v.limits));
+  EXPECT_TRUE(within_limits(b.command, v.limits));
 }
 
 TEST(Deadline, LinearMpcWithAGenerousBudgetIsUnchanged) {
@@ -91,13 +91,13 @@ TEST(Deadline, NonlinearMpcStopsAfterTheFirstSqpIteration) {
   EXPECT_NE(a.status, ControllerStatus::kDeadline);
   EXPECT_EQ(limited.last_sqp_iterations(), 1);
   EXPECT_EQ(b.status, ControllerStatus::kDeadline);
-  EXPECT_TRUE(lmpc_test::command_in_limits(b.command, v.limits));
+  EXPECT_TRUE(within_limits(b.command, v.limits));
   // The next tick starts from that iterate and is still inside the limits.
   ControllerInput next = step_input(&ref);
   next.state.time_s = 0.01;
   const ControllerOutput c = limited.update(next);
   EXPECT_EQ(c.status, ControllerStatus::kDeadline);
-  EXPECT_TRUE(lmpc_test::command_in_limits(c.command, v.limits));
+  EXPECT_TRUE(within_limits(c.command, v.limits));
 }
 
 TEST(Deadline, RealTimeIterationCutsItsQp) {
@@ -112,7 +112,7 @@ TEST(Deadline, RealTimeIterationCutsItsQp) {
   EXPECT_GT(a.info.iterations, 0);
   EXPECT_EQ(a.status, ControllerStatus::kOk);
   EXPECT_EQ(b.status, ControllerStatus::kDeadline);
-  EXPECT_TRUE(lmpc_test::command_in_limits(b.command, v.limits));
+  EXPECT_TRUE(within_limits(b.command, v.limits));
 }
 
 TEST(Deadline, SettingsRejectOutOfRangeBudgets) {

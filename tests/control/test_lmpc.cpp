@@ -9,13 +9,13 @@
 
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "support/qp_failure_injection.hpp"
 #include "test_lmpc_util.hpp"
 
 namespace mavmpc {
 namespace {
 
 using namespace hover_index;
-using lmpc_test::command_in_limits;
 using lmpc_test::constant_reference;
 using lmpc_test::state_from_hover;
 using lmpc_test::test_vehicle;
@@ -162,7 +162,7 @@ LoopResult run_linear_loop(const LinearMpcSettings& s, const Vec3& start, const 
     const Eigen::VectorXd& lb = c.input_lower_bounds();
     const Eigen::VectorXd& ub = c.input_upper_bounds();
     for (int j = 0; j < 3; ++j) r.inputs_in_box = r.inputs_in_box && u[j] >= lb[j] && u[j] <= ub[j];
-    r.commands_in_limits = r.commands_in_limits && command_in_limits(out.command, v.limits);
+    r.commands_in_limits = r.commands_in_limits && within_limits(out.command, v.limits);
     if (i == 0) r.saturated_at_start = out.saturated;
     x = plant.a * x + plant.b * u + plant.b_d * force;
     r.overshoot_m = std::max(r.overshoot_m, (x.segment<3>(0) - target).dot(dir));
@@ -254,35 +254,35 @@ TEST(LinearMpc, InvalidInputsGiveAFiniteCommandInsideTheLimits) {
   bad_state.position_m.x() = nan;
   ControllerOutput out = c.update(make_input(bad_state, ref, Vec3::Zero()));
   EXPECT_EQ(out.status, ControllerStatus::kInvalidInput);
-  EXPECT_TRUE(command_in_limits(out.command, v.limits));
+  EXPECT_TRUE(within_limits(out.command, v.limits));
 
   out = c.update(make_input(good, ref, Vec3(nan, 0, 0)));
   EXPECT_EQ(out.status, ControllerStatus::kInvalidInput);
-  EXPECT_TRUE(command_in_limits(out.command, v.limits));
+  EXPECT_TRUE(within_limits(out.command, v.limits));
   EXPECT_GT(out.command.pitch_rad, 0.0);  // still steers towards the reference (LQR law)
 
   ReferenceHorizon bad_ref = ref;
   bad_ref.points[7].acceleration_mps2.y() = std::numeric_limits<double>::infinity();
   out = c.update(make_input(good, bad_ref, Vec3::Zero()));
   EXPECT_EQ(out.status, ControllerStatus::kInvalidInput);
-  EXPECT_TRUE(command_in_limits(out.command, v.limits));
+  EXPECT_TRUE(within_limits(out.command, v.limits));
 
   bad_ref = ref;
   bad_ref.points[0].position_m.z() = nan;
   out = c.update(make_input(good, bad_ref, Vec3::Zero()));
   EXPECT_EQ(out.status, ControllerStatus::kInvalidInput);
-  EXPECT_TRUE(command_in_limits(out.command, v.limits));
+  EXPECT_TRUE(within_limits(out.command, v.limits));
 
   ControllerInput no_ref = make_input(good, ref, Vec3::Zero());
   no_ref.reference = nullptr;
   out = c.update(no_ref);
   EXPECT_EQ(out.status, ControllerStatus::kInvalidInput);
-  EXPECT_TRUE(command_in_limits(out.command, v.limits));
+  EXPECT_TRUE(within_limits(out.command, v.limits));
 
   const ReferenceHorizon short_ref = constant_reference(5, 0.1, Vec3::Zero());
   out = c.update(make_input(good, short_ref, Vec3::Zero()));
   EXPECT_EQ(out.status, ControllerStatus::kInvalidInput);
-  EXPECT_TRUE(command_in_limits(out.command, v.limits));
+  EXPECT_TRUE(within_limits(out.command, v.limits));
 
   // And it recovers on the next good tick.
   out = c.update(make_input(good, ref, Vec3::Zero()));
@@ -296,10 +296,10 @@ TEST(LinearMpc, QpFailureFallsBackToTheClampedLqrLaw) {
   const VehicleState s = state_from_hover(HoverStateVector::Zero(), 0.0, 0.0);
   const ControllerOutput mpc = c.update(make_input(s, ref, Vec3::Zero()));
   ASSERT_EQ(mpc.status, ControllerStatus::kOk);
-  c.force_qp_failure_for_testing(true);
+  mavmpc::QpFailureInjection::set(c, true);
   const ControllerOutput out = c.update(make_input(s, ref, Vec3::Zero()));
   EXPECT_EQ(out.status, ControllerStatus::kSolverFailed);
-  EXPECT_TRUE(command_in_limits(out.command, v.limits));
+  EXPECT_TRUE(within_limits(out.command, v.limits));
   const HoverInputVector expected =
       (c.input_reference().col(0) - c.lqr_gain() * (c.initial_state() - c.state_reference().col(0)))
           .cwiseMax(c.input_lower_bounds().head<3>())
@@ -310,8 +310,8 @@ TEST(LinearMpc, QpFailureFallsBackToTheClampedLqrLaw) {
   const ControllerOutput sat = c.update(make_input(s, far, Vec3::Zero()));
   EXPECT_EQ(sat.status, ControllerStatus::kSolverFailed);
   EXPECT_TRUE(sat.saturated);
-  EXPECT_TRUE(command_in_limits(sat.command, v.limits));
-  c.force_qp_failure_for_testing(false);
+  EXPECT_TRUE(within_limits(sat.command, v.limits));
+  mavmpc::QpFailureInjection::set(c, false);
   EXPECT_EQ(c.update(make_input(s, ref, Vec3::Zero())).status, ControllerStatus::kOk);
 }
 
@@ -325,7 +325,7 @@ TEST(LinearMpc, IterationCapGivesAFeasibleCommand) {
       c.update(make_input(state_from_hover(HoverStateVector::Zero(), 0.0, 0.0), ref, Vec3::Zero()));
   EXPECT_EQ(out.status, ControllerStatus::kIterationLimit);
   EXPECT_EQ(out.info.iterations, 1);
-  EXPECT_TRUE(command_in_limits(out.command, v.limits));
+  EXPECT_TRUE(within_limits(out.command, v.limits));
 }
 
 TEST(LinearMpc, SettingsValidationNamesFieldValueAndRange) {

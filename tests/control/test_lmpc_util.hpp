@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mavmpc/control/lmpc.hpp"
+#include "mavmpc/model/command_limits.hpp"
 
 namespace mavmpc::lmpc_test {
 
@@ -31,13 +32,6 @@ inline VehicleState state_from_hover(const HoverStateVector& x, double yaw, doub
   e.yaw_rad = yaw;
   s.attitude = quaternion_from_euler(e);
   return s;
-}
-
-inline bool command_in_limits(const AttitudeCommand& c, const CommandLimits& l) {
-  return is_finite(c) && std::abs(c.roll_rad) <= l.roll_max_rad &&
-         std::abs(c.pitch_rad) <= l.pitch_max_rad &&
-         std::abs(c.yaw_rate_radps) <= l.yaw_rate_max_radps && c.thrust_n >= l.thrust_min_n &&
-         c.thrust_n <= l.thrust_max_n;
 }
 
 /// The paper's NEO hexacopter (Table 2).

@@ -6,6 +6,7 @@
 
 #include "mavmpc/control/pid_controller.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/model/command_limits.hpp"
 
 namespace mavmpc {
 namespace {
@@ -27,12 +28,8 @@ struct Fixture {
 };
 
 void expect_within_limits(const AttitudeCommand& c, const VehicleParams& v) {
-  ASSERT_TRUE(is_finite(c));
-  EXPECT_LE(std::abs(c.roll_rad), v.limits.roll_max_rad + 1e-12);
-  EXPECT_LE(std::abs(c.pitch_rad), v.limits.pitch_max_rad + 1e-12);
-  EXPECT_LE(std::abs(c.yaw_rate_radps), v.limits.yaw_rate_max_radps + 1e-12);
-  EXPECT_GE(c.thrust_n, v.limits.thrust_min_n - 1e-12);
-  EXPECT_LE(c.thrust_n, v.limits.thrust_max_n + 1e-12);
+  EXPECT_TRUE(within_limits(c, v.limits))
+      << c.roll_rad << " " << c.pitch_rad << " " << c.yaw_rate_radps << " " << c.thrust_n;
 }
 
 TEST(PidController, AtTheReferenceItCommandsLevelHover) {
@@ -159,7 +156,7 @@ TEST(PidController, YawTakesTheShortWayAcrossPi) {
   s.attitude = quaternion_from_euler({0, 0, 179.0 * kPi / 180.0});
   const ControllerOutput out = f.tick(s, ref);
   EXPECT_GT(out.command.yaw_rate_radps, 0.0);
-  EXPECT_NEAR(out.command.yaw_rate_radps, PidSettings{}.yaw_p * 2.0 * kPi / 180.0, 1e-9);
+  EXPECT_NEAR(out.command.yaw_rate_radps, PidSettings{}.yaw_gain_per_s * 2.0 * kPi / 180.0, 1e-9);
 }
 
 TEST(PidController, NonFiniteInputGivesASafeHoverCommand) {

@@ -1,4 +1,4 @@
-// The real-time contract of DESIGN.md, checked the same way for every controller and for the
+// The real-time contract of docs/design.md, checked the same way for every controller and for the
 // observer: update() is noexcept, allocates nothing and does no I/O, with normal and with faulty
 // inputs (NaN state, NaN reference and force, a stale state behind the watchdog, a reference
 // jump of a kilometre), and every command is finite and inside the vehicle limits.
@@ -140,7 +140,7 @@ void expect_realtime_contract(Controller& c, const VehicleParams& v) {
   EXPECT_EQ(allocations, 0) << c.name();
   EXPECT_EQ(io, 0) << c.name();
   for (std::size_t k = 0; k < outputs.size(); ++k) {
-    EXPECT_TRUE(lmpc_test::command_in_limits(outputs[k].command, v.limits))
+    EXPECT_TRUE(within_limits(outputs[k].command, v.limits))
         << c.name() << " tick " << k << " status " << to_string(outputs[k].status);
   }
   EXPECT_EQ(outputs[5].status, ControllerStatus::kInvalidInput) << c.name();  // NaN state

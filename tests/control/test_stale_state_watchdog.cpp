@@ -67,7 +67,7 @@ TEST(StaleStateWatchdog, PassesFreshStatesThroughAndHoversOnStaleOnes) {
     EXPECT_EQ(out.command.pitch_rad, 0.0);
     EXPECT_EQ(out.command.yaw_rate_radps, 0.0);
     EXPECT_DOUBLE_EQ(out.command.thrust_n, v.mass_kg * kGravity);
-    EXPECT_TRUE(lmpc_test::command_in_limits(out.command, v.limits));
+    EXPECT_TRUE(within_limits(out.command, v.limits));
   }
   EXPECT_EQ(f->updates, 2);  // never called while stale
   EXPECT_EQ(f->resets, 0);

@@ -13,9 +13,9 @@ namespace {
 
 YawController make(double gain, double limit, bool ff = true) {
   YawControllerSettings s;
-  s.gain_per_s = gain;
+  s.yaw_gain_per_s = gain;
   s.rate_limit_radps = limit;
-  s.use_feed_forward = ff;
+  s.use_feedforward = ff;
   return YawController(s);
 }
 
@@ -56,7 +56,7 @@ TEST(YawController, SettingsAreValidated) {
   s.rate_limit_radps = 0.0;
   EXPECT_THROW(YawController{s}, ConfigError);
   s = YawControllerSettings{};
-  s.gain_per_s = -1.0;
+  s.yaw_gain_per_s = -1.0;
   EXPECT_THROW(s.validate(), ConfigError);
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "mavmpc/core/config_error.hpp"
 #include "mavmpc/experiment/closed_loop.hpp"
 #include "mavmpc/experiment/metrics.hpp"
 #include "mavmpc/experiment/results_io.hpp"
@@ -37,7 +38,7 @@ TEST(CommandSmoothness, RmsOfTickToTickChanges) {
   const CommandSmoothness none = command_smoothness({0.0}, {0.1}, {0.1}, {30.0}, 0.0, 1.0);
   EXPECT_EQ(none.pairs, 0);
   EXPECT_TRUE(std::isnan(none.roll_pitch_rad));
-  EXPECT_THROW(command_smoothness(t, roll, pitch, {1.0}, 0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(command_smoothness(t, roll, pitch, {1.0}, 0.0, 1.0), ConfigError);
 }
 
 TEST(CommandSmoothness, RunSummaryAndResultsJsonOfAHandMadeLog) {

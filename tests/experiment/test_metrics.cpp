@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mavmpc/core/config_error.hpp"
 #include "mavmpc/experiment/metrics.hpp"
 
 namespace mavmpc {
@@ -57,7 +58,7 @@ TEST(Rmse, WindowExcludesOutsideSamples) {
   EXPECT_EQ(none.samples, 0);
   EXPECT_TRUE(std::isnan(none.xyz));
   EXPECT_TRUE(std::isnan(max_error_norm(t, ex, zero, zero, 10.0, 20.0)));
-  EXPECT_THROW(rmse(t, {1.0}, zero, zero, 0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(rmse(t, {1.0}, zero, zero, 0.0, 1.0), ConfigError);
 }
 
 TEST(StepMetrics, FirstOrderResponse) {

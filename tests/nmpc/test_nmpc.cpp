@@ -11,8 +11,10 @@
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/control/nmpc.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/model/command_limits.hpp"
 #include "mavmpc/sim/attitude_loop_plant.hpp"
 #include "nmpc_test_util.hpp"
+#include "support/qp_failure_injection.hpp"
 
 namespace mavmpc {
 namespace {
@@ -25,12 +27,8 @@ using nmpc_test::test_vehicle;
 
 void expect_in_limits(const ControllerOutput& out, const VehicleParams& v) {
   const auto& c = out.command;
-  ASSERT_TRUE(is_finite(c));
-  EXPECT_LE(std::abs(c.roll_rad), v.limits.roll_max_rad + 1e-12);
-  EXPECT_LE(std::abs(c.pitch_rad), v.limits.pitch_max_rad + 1e-12);
-  EXPECT_LE(std::abs(c.yaw_rate_radps), v.limits.yaw_rate_max_radps + 1e-12);
-  EXPECT_GE(c.thrust_n, v.limits.thrust_min_n - 1e-9);
-  EXPECT_LE(c.thrust_n, v.limits.thrust_max_n + 1e-9);
+  EXPECT_TRUE(within_limits(c, v.limits))
+      << c.roll_rad << " " << c.pitch_rad << " " << c.yaw_rate_radps << " " << c.thrust_n;
 }
 
 TEST(NonlinearMpcSettings, DefaultsValidateAndErrorsNameTheField) {
@@ -382,7 +380,7 @@ TEST(NonlinearMpc, QpFailureFallsBackToThePlanThenHover) {
     ASSERT_EQ(c.update(in).status, ControllerStatus::kOk);
   }
   const NonlinearMpc::Input planned = c.planned_inputs().col(0);
-  c.force_qp_failure_for_testing(true);
+  mavmpc::QpFailureInjection::set(c, true);
   in.state.time_s = 0.03;
   ControllerOutput out = c.update(in);
   EXPECT_EQ(out.status, ControllerStatus::kSolverFailed);
@@ -397,7 +395,7 @@ TEST(NonlinearMpc, QpFailureFallsBackToThePlanThenHover) {
   EXPECT_EQ(out.command.roll_rad, 0.0);
   EXPECT_EQ(out.command.pitch_rad, 0.0);
   EXPECT_NEAR(out.command.thrust_n, v.mass_kg * kGravity, 1e-9);
-  c.force_qp_failure_for_testing(false);
+  mavmpc::QpFailureInjection::set(c, false);
   in.state.time_s = 0.05;
   out = c.update(in);
   EXPECT_EQ(out.status, ControllerStatus::kOk);
@@ -475,11 +473,7 @@ StepRun run_step(const NonlinearMpcSettings& s, double duration_s) {
     const ControllerOutput out = c.update(in);
     if (out.status != ControllerStatus::kOk) ++r.not_ok;
     const auto& cmd = out.command;
-    r.in_limits = r.in_limits && is_finite(cmd) &&
-                  std::abs(cmd.roll_rad) <= v.limits.roll_max_rad + 1e-12 &&
-                  std::abs(cmd.pitch_rad) <= v.limits.pitch_max_rad + 1e-12 &&
-                  cmd.thrust_n >= v.limits.thrust_min_n - 1e-9 &&
-                  cmd.thrust_n <= v.limits.thrust_max_n + 1e-9;
+    r.in_limits = r.in_limits && within_limits(cmd, v.limits);
     r.thrust_min = std::min(r.thrust_min, cmd.thrust_n);
     r.thrust_max = std::max(r.thrust_max, cmd.thrust_n);
     r.max_tilt = std::max(r.max_tilt, std::abs(cmd.pitch_rad));

@@ -17,6 +17,7 @@
 #include "mavmpc/trajectory/circle_trajectory.hpp"
 #include "nmpc_test_util.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/qp_failure_injection.hpp"
 
 namespace mavmpc {
 namespace {
@@ -82,9 +83,9 @@ void run_without_allocation(IntegratorType type, int sqp_iterations) {
     in.reference = &bad;
     statuses.push_back(c.update(in).status);  // invalid input
     in.reference = &ref;
-    c.force_qp_failure_for_testing(true);
+    mavmpc::QpFailureInjection::set(c, true);
     statuses.push_back(c.update(in).status);  // solver failure fallback
-    c.force_qp_failure_for_testing(false);
+    mavmpc::QpFailureInjection::set(c, false);
     statuses.push_back(c.update(in).status);
     count = scope.count();
   }

@@ -14,6 +14,7 @@
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/qp/box_qp.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/qp_failure_injection.hpp"
 
 namespace mavmpc {
 namespace {
@@ -106,9 +107,9 @@ TEST(NoAllocation, LinearMpcUpdate) {
     statuses.push_back(c.update(in).status);  // invalid state
     in.state.position_m.x() = 0.0;
     in.reference = &far;
-    c.force_qp_failure_for_testing(true);
+    mavmpc::QpFailureInjection::set(c, true);
     statuses.push_back(c.update(in).status);  // LQR fallback
-    c.force_qp_failure_for_testing(false);
+    mavmpc::QpFailureInjection::set(c, false);
     count = scope.count();
   }
   EXPECT_EQ(count, 0);

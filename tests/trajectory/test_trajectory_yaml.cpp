@@ -113,7 +113,10 @@ TEST(TrajectoryYaml, RejectsTyposAndBadValues) {
                        "  - {position_m: [0, 0, 1], yaw: 3}\n  - {position_m: [1, 1, 1]}\n"),
               HasSubstr("unknown key 'waypoints[0].yaw'"));
   EXPECT_THAT(error_of("type: csv\nfile: line.csv\nfiel: x.csv\n"), HasSubstr("'fiel'"));
-  EXPECT_THAT(error_of("type: spiral\n"), HasSubstr("must be one of hover"));
+  // An unknown type names the key, the value and every allowed type (never a polynomial).
+  EXPECT_THAT(error_of("type: spiral\n"),
+              HasSubstr("'type' = 'spiral': must be one of hover, step, circle, lemniscate, csv, "
+                        "polynomial"));
   EXPECT_THAT(error_of("type: circle\ncenter_m: [0, 0, 2]\nradius_m: -2\nspeed_mps: 1\n"),
               HasSubstr("radius_m"));
   EXPECT_THAT(error_of("type: circle\ncenter_m: [0, 0, 2]\nradius_m: 2\nspeed_mps: 1\n"

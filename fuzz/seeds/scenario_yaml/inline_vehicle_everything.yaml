@@ -77,7 +77,7 @@ controller:
     max_horizontal_speed_mps: 5
     max_vertical_speed_mps: 2
     tilt_max_deg: 30
-    yaw_p: 2
+    yaw_gain_per_s: 2
     use_feedforward: true
   lmpc:
     horizon_steps: 10

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "mavmpc/control/controller.hpp"
+#include "mavmpc/control/mpc_cost.hpp"
 #include "mavmpc/control/yaw_controller.hpp"
 #include "mavmpc/model/linear_model.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
@@ -25,7 +26,8 @@
 
 namespace mavmpc {
 
-/// Settings of the linear MPC. Flat, with units; validate() names the offending field.
+/// Settings of the linear MPC: the cost (MpcCostSettings, shared with the NMPC) and the QP
+/// options. Flat, with units; validate() names the offending field.
 ///
 /// Default weights follow the open-source release of the paper's controller (mav_control_rw
 /// linear MPC: positions 40/40/60, velocities 20/20/25, attitude 20/20, commands 35/35/2) with the
@@ -34,17 +36,7 @@ namespace mavmpc {
 /// overshoot, with pitch and thrust on their limits for the first second: the position weight
 /// is large enough that the limits, not the weights, shape large manoeuvres, while velocity and
 /// attitude weights keep the response damped (tests/control/test_lmpc.cpp checks < 5 % overshoot).
-struct LinearMpcSettings {
-  int horizon_steps = 20;  ///< N, prediction steps [-], in [1, 200]
-  double dt_s = 0.1;       ///< prediction step [s], in (0, 1]; the controller may run faster
-  Vec3 q_position = Vec3(40.0, 40.0, 60.0);                  ///< Q_x diagonal on p [1/m^2], >= 0
-  Vec3 q_velocity = Vec3(20.0, 20.0, 25.0);                  ///< Q_x diagonal on v [s^2/m^2], >= 0
-  Eigen::Vector2d q_attitude = Eigen::Vector2d(20.0, 20.0);  ///< Q_x on phi_I, theta_I [1/rad^2]
-  /// R_u diagonal on (phi_cmd, theta_cmd, T_cmd) [1/rad^2, 1/rad^2, s^4/m^2], > 0.
-  Vec3 r_command = Vec3(25.0, 25.0, 1.0);
-  /// Optional weight on u_k - u_k-1 (per prediction step, u_-1 = last applied input), >= 0.
-  Vec3 r_delta_command = Vec3(0.0, 0.0, 0.0);
-  double yaw_gain_per_s = 2.0;  ///< P gain of the yaw-rate law [1/s], in [0, 100]
+struct LinearMpcSettings : MpcCostSettings {
   int qp_max_iterations = 100;  ///< cap on active-set iterations per update [-], in [0, 10000]
   double qp_tolerance = 1e-10;  ///< relative multiplier-sign tolerance of the QP [-], in (0, 1e-3]
   /// QP path (YAML `qp_method: auto|condensed|riccati`): auto is condensed for N below
@@ -58,6 +50,8 @@ struct LinearMpcSettings {
   /// Throws ConfigError "<where>: '<field>' = <value>: must be <range>".
   void validate(const std::string& where = "lmpc") const;
 };
+
+struct QpFailureInjection;  // defined by the tests only
 
 /// Horizon from which qp_method = kAuto picks the Riccati path for the linear MPC.
 inline constexpr int kLmpcRiccatiFrom = 100;
@@ -119,18 +113,16 @@ class LinearMpc final : public Controller {
   }
   QpStatus last_qp_status() const { return last_qp_status_; }
 
-  /// Test hook: while set, every update treats the QP as failed (kNumericalFailure) so that the
-  /// LQR fallback path runs exactly as on a real failure.
-  void force_qp_failure_for_testing(bool on) noexcept { force_qp_failure_ = on; }
-
  private:
+  // Test-only injection of a QP failure (tests/support/qp_failure_injection.hpp).
+  friend struct QpFailureInjection;
+
   void fill_references(const ReferenceHorizon& ref, const Vec3& force_n) noexcept;
   void build_gradient(const Vec3& force_n, const HoverInputVector& u_prev) noexcept;
   HoverInputVector lqr_input() const noexcept;
   HoverInputVector clamp_input(const HoverInputVector& u, bool* clamped) const noexcept;
   void compose_command(const HoverInputVector& u, double roll, double pitch, double yaw,
                        const ReferencePoint& ref_now, ControllerOutput* out) const noexcept;
-  void safe_hover_command(ControllerOutput* out) const noexcept;
   void condense();
   void set_up_riccati();
   QpStatus solve_riccati(const Vec3& force_n, bool warm) noexcept;

@@ -26,6 +26,7 @@
 #include "mavmpc/control/controller.hpp"
 #include "mavmpc/control/integrators.hpp"
 #include "mavmpc/control/lmpc.hpp"
+#include "mavmpc/control/mpc_cost.hpp"
 #include "mavmpc/control/yaw_controller.hpp"
 #include "mavmpc/model/attitude_loop_model.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
@@ -35,21 +36,9 @@
 
 namespace mavmpc {
 
-/// Settings of the nonlinear MPC. The weight fields and their defaults are those of
-/// LinearMpcSettings (see nonlinear_mpc_settings_from()); validate() names the offending field.
-struct NonlinearMpcSettings {
-  int horizon_steps = 20;  ///< N, shooting intervals [-], in [1, 200]
-  double dt_s = 0.1;       ///< shooting interval [s], in (0, 1]; the controller may run faster
-  Vec3 q_position = Vec3(40.0, 40.0, 60.0);  ///< Q_x diagonal on p [1/m^2], >= 0
-  Vec3 q_velocity = Vec3(20.0, 20.0, 25.0);  ///< Q_x diagonal on v [s^2/m^2], >= 0
-  /// Q_x on the heading-free attitude (phi_I, theta_I) of eq. (6) [1/rad^2], >= 0; rotated into
-  /// the body roll/pitch at the predicted yaw. Yaw itself is not penalised (yaw controller).
-  Eigen::Vector2d q_attitude = Eigen::Vector2d(20.0, 20.0);
-  /// R_u diagonal on (phi_cmd, theta_cmd, T) [1/rad^2, 1/rad^2, s^4/m^2], > 0.
-  Vec3 r_command = Vec3(25.0, 25.0, 1.0);
-  /// Weight on u_k - u_k-1 (u_-1 = last applied input), >= 0.
-  Vec3 r_delta_command = Vec3(0.0, 0.0, 0.0);
-  double yaw_gain_per_s = 2.0;  ///< P gain of the yaw-rate law [1/s], in [0, 100]
+/// Settings of the nonlinear MPC: the cost (MpcCostSettings, the linear MPC's type; see
+/// nonlinear_mpc_settings_from()) and the method. validate() names the offending field.
+struct NonlinearMpcSettings : MpcCostSettings {
   IntegratorType integrator = IntegratorType::kRk4;  ///< scheme on each shooting interval
   int integrator_substeps = 1;  ///< integration steps per shooting interval [-], in [1, 100]
   /// SQP iterations per tick [-], in [1, 1000]; 1 is the real-time iteration.
@@ -173,11 +162,10 @@ class NonlinearMpc final : public Controller {
   /// Wall time of the last prepare() [us].
   double last_preparation_time_us() const { return last_prepare_us_; }
 
-  /// Test hook: while set, every QP counts as failed (kNumericalFailure) so that the fallback
-  /// path runs exactly as on a real failure.
-  void force_qp_failure_for_testing(bool on) noexcept { force_qp_failure_ = on; }
-
  private:
+  // Test-only injection of a QP failure (tests/support/qp_failure_injection.hpp).
+  friend struct QpFailureInjection;
+
   void fill_references(const ReferenceHorizon& ref, const Vec3& external_acceleration, double yaw0,
                        double yaw_rate) noexcept;
   void initialise_iterate(const State& x0) noexcept;

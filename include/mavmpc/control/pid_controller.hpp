@@ -20,7 +20,7 @@ struct PidSettings {
   double max_horizontal_speed_mps = 6.0;           ///< limit on the position loop's velocity demand
   double max_vertical_speed_mps = 3.0;             ///< same, vertical [m/s]
   double tilt_max_rad = kPi / 4;  ///< tilt limit [rad] (45 deg; vehicle limits also apply)
-  double yaw_p = 1.5;             ///< yaw-rate per rad of wrapped yaw error [1/s]
+  double yaw_gain_per_s = 1.5;    ///< yaw-rate per rad of wrapped yaw error [1/s]
   bool use_feedforward = true;    ///< add the reference velocity and acceleration
 
   /// Throws ConfigError naming the field, the value and the allowed range.
@@ -42,8 +42,6 @@ class PidController : public Controller {
   const Vec3& integral() const { return integral_; }
 
  private:
-  AttitudeCommand hover_command() const;
-
   VehicleParams vehicle_;
   PidSettings settings_;
   YawController yaw_;

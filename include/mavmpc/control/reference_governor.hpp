@@ -55,8 +55,6 @@ class ReferenceGovernor final : public Controller {
 
   /// True while an infeasible reference is replaced by the position hold.
   bool holding() const { return holding_; }
-  /// The horizon handed to the wrapped controller in the last update (when it was governed).
-  const ReferenceHorizon& governed_reference() const { return governed_; }
   const Controller& inner() const { return *inner_; }
   Controller& inner() { return *inner_; }
   const ReferenceGovernorSettings& settings() const { return settings_; }

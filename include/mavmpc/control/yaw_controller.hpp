@@ -9,9 +9,9 @@ namespace mavmpc {
 
 /// Gains and limits of the yaw-rate law.
 struct YawControllerSettings {
-  double gain_per_s = 2.0;         ///< yaw rate per rad of wrapped yaw error [1/s], >= 0
+  double yaw_gain_per_s = 2.0;     ///< yaw rate per rad of wrapped yaw error [1/s], >= 0
   double rate_limit_radps = 1.57;  ///< |psi_dot_cmd| limit [rad/s], > 0 (vehicle limit)
-  bool use_feed_forward = true;    ///< add the reference yaw rate
+  bool use_feedforward = true;     ///< add the reference yaw rate
 
   /// Throws ConfigError naming the field, its value and the allowed range.
   void validate(const std::string& where = "yaw_controller") const;

@@ -35,7 +35,7 @@ struct TickRecord {
   bool landed = false;  ///< the land detector had fired: the rotors idle, no controller update
 };
 
-/// The figures of one run (the results.json keys of DESIGN.md).
+/// The figures of one run (the results.json keys of docs/design.md).
 struct RunSummary {
   RmseResult rmse;                    ///< over [metrics_start_s, end] [m]
   double max_error_m = 0.0;           ///< over the same window [m]

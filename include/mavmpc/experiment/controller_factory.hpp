@@ -1,19 +1,25 @@
 #pragma once
-/// \file Builds the controller a scenario names (pid, lmpc, nmpc) with the scenario's settings.
+/// \file Builds the controller a scenario names (controller_names()) with the scenario's settings,
+/// inside the safety layers every run uses: stale-state watchdog -> reference governor ->
+/// controller (control/stale_state_watchdog.hpp, control/reference_governor.hpp).
 
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "mavmpc/control/controller.hpp"
+#include "mavmpc/control/reference_governor.hpp"
+#include "mavmpc/control/stale_state_watchdog.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 
 namespace mavmpc {
 
-/// The controller names make_controller accepts.
+/// The controller names make_controller accepts: the one list of controllers (the CLI's help and
+/// `compare`'s default set are built from it).
 std::vector<std::string> controller_names();
 
-/// The named controller behind the scenario's stale-state watchdog, built on the vehicle the
+/// The named controller behind the scenario's reference governor and stale-state watchdog
+/// (watchdog -> governor -> controller, all behind Controller), built on the vehicle the
 /// controllers believe in (model_vehicle: the vehicle file with the scenario's model faults).
 /// Throws ConfigError for an unknown name (listing the allowed ones) or invalid settings.
 std::unique_ptr<Controller> make_controller(const std::string& name, const Scenario& scenario);

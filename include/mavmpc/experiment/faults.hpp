@@ -118,7 +118,6 @@ class OdometryFaultInjector {
   /// Message delivered at now_s; returns false if it is lost, else may add an outlier offset.
   bool deliver(double now_s, VehicleState* message);
   int dropped() const { return dropped_; }
-  int outliers_injected() const { return outliers_injected_; }
 
  private:
   FaultSettings faults_;
@@ -126,7 +125,6 @@ class OdometryFaultInjector {
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   int dropped_ = 0;
-  int outliers_injected_ = 0;
 };
 
 }  // namespace mavmpc

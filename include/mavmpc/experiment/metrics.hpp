@@ -2,8 +2,9 @@
 /// \file Performance metrics of a closed-loop run: pure functions on sampled signals.
 ///
 /// Signals are std::vector<double> sampled at the times in a matching time vector (seconds,
-/// increasing). A size mismatch throws std::invalid_argument; everything else is reported in
-/// the result (NaN where a quantity is undefined), so metrics never abort a report.
+/// increasing). A size mismatch throws ConfigError (the library's one exception type); everything
+/// else is reported in the result (NaN where a quantity is undefined), so metrics never abort a
+/// report.
 
 #include <vector>
 

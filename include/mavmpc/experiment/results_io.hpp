@@ -1,5 +1,6 @@
 #pragma once
-/// \file Serialising runs: log.csv (one row per tick) and results.json (the keys of DESIGN.md).
+/// \file Serialising runs: log.csv (one row per tick) and results.json (the keys of
+/// docs/design.md).
 
 #include <ostream>
 #include <string>

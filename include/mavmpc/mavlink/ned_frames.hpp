@@ -1,7 +1,7 @@
 #pragma once
 /// \file The one place that knows about NED. MAVLink vehicles (PX4, ArduPilot) use a local
 /// North-East-Down world frame and a Front-Right-Down body frame; mavmpc uses East-North-Up and
-/// Front-Left-Up (DESIGN.md). Both changes are fixed axis permutations:
+/// Front-Left-Up (docs/design.md). Both changes are fixed axis permutations:
 ///   world: x_NED = y_ENU, y_NED = x_ENU, z_NED = -z_ENU;
 ///   body:  x_FRD = x_FLU, y_FRD = -y_FLU, z_FRD = -z_FLU;
 /// so R_NED_FRD = T_world R_ENU_FLU T_body with T_world, T_body those permutations, and a yaw

@@ -39,10 +39,6 @@ class AttitudeLoopPlant : public Plant {
   void reset(const VehicleState& initial) override;
   void set_external_force(const Vec3& force_n) override { external_force_n_ = force_n; }
 
-  /// The 9-state model vector (p, v, phi, theta, psi).
-  const Dynamics::State& model_state() const { return x_; }
-  /// The model input held over the next step (phi_cmd, theta_cmd, T [m/s^2]).
-  const Dynamics::Input& model_input() const { return u_; }
   const Dynamics& dynamics() const { return dynamics_; }
   Vec3 wind_velocity() const override { return wind_.velocity(); }
 

@@ -1,0 +1,147 @@
+#include "experiment/faults_yaml.hpp"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "mavmpc/experiment/faults.hpp"
+
+namespace mavmpc {
+
+// The `faults:` section (docs/faults.md). Sensor, wind and trajectory faults are folded into
+// the scenario's own settings here; the rest is applied by the runner.
+void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
+  FaultSettings& f = s->faults;
+  if (m.has("odometry")) {
+    const detail::YamlMap om = m.map("odometry");
+    f.drop_probability = om.number_or("drop_probability", 0.0, {0.0, 1.0, true, false});
+    if (om.has("gaps")) {
+      for (const detail::YamlMap& g : om.maps("gaps")) {
+        OdometryGap gap;
+        gap.start_s = g.number("start_s", Range::closed(0.0, 1e6));
+        gap.duration_s = g.number("duration_s", Range::open_closed(0.0, 1e4));
+        g.finish();
+        f.gaps.push_back(gap);
+      }
+    }
+    f.extra_latency_s = om.number_or("extra_latency_s", 0.0, Range::closed(0.0, 1.0));
+    f.latency_jitter_s = om.number_or("latency_jitter_s", 0.0, Range::closed(0.0, 1.0));
+    if (om.has("outliers")) {
+      for (const detail::YamlMap& o : om.maps("outliers")) {
+        OdometryOutlier out;
+        out.time_s = o.number("time_s", Range::closed(0.0, 1e6));
+        out.offset_m = o.vec3("offset_m", Range::closed(-1e3, 1e3));
+        o.finish();
+        f.outliers.push_back(out);
+      }
+    }
+    om.finish();
+    s->sensor.latency_s += f.extra_latency_s;
+    s->sensor.latency_jitter_s = f.latency_jitter_s;
+  }
+  if (m.has("model")) {
+    const detail::YamlMap mm = m.map("model");
+    f.model_mass_scale = mm.number_or("mass_scale", 1.0, Range::closed(0.5, 2.0));
+    f.model_time_constant_scale = mm.number_or("time_constant_scale", 1.0, Range::closed(0.5, 2.0));
+    f.model_gain_scale = mm.number_or("gain_scale", 1.0, Range::closed(0.5, 2.0));
+    mm.finish();
+  }
+  if (m.has("gusts")) {
+    for (const detail::YamlMap& g : m.maps("gusts")) {
+      Gust gust;
+      gust.start_s = g.number("start_s", Range::closed(0.0, 1e6));
+      gust.duration_s = g.number("duration_s", Range::open_closed(0.0, 1e6));
+      const double speed = g.number("speed_mps", Range::closed(0.0, 100.0));
+      const Vec3 dir = g.vec3("direction", Range::closed(-1e3, 1e3));
+      if (!(dir.norm() > 1e-6)) g.fail("direction", "must not be the zero vector");
+      gust.velocity_mps = speed * dir.normalized();
+      g.finish();
+      s->wind.gusts.push_back(gust);
+      f.last_gust_end_s = std::max(f.last_gust_end_s, gust.start_s + gust.duration_s);
+    }
+  }
+  if (m.has("rotor_failure")) {
+    const detail::YamlMap rm = m.map("rotor_failure");
+    RotorFailure r;
+    r.time_s = rm.number("time_s", Range::closed(0.0, 1e6));
+    r.rotor_index = rm.integer("rotor", 0, static_cast<int>(s->vehicle.rotors.size()) - 1);
+    r.detection_delay_s = rm.number_or("detection_delay_s", 0.0, Range::closed(0.0, 10.0));
+    rm.finish();
+    f.rotor_failure = r;
+  }
+  if (m.has("reference_jump")) {
+    const detail::YamlMap jm = m.map("reference_jump");
+    ReferenceJump j;
+    j.time_s = jm.number("time_s", Range::closed(0.0, 1e6));
+    j.offset_m = jm.vec3("offset_m", Range::closed(-1e3, 1e3));
+    jm.finish();
+    f.reference_jump = j;
+    s->trajectory = with_reference_fault(s->trajectory, f);
+  }
+  if (m.has("assessment")) {
+    const detail::YamlMap am = m.map("assessment");
+    FaultAssessment& a = f.assessment;
+    a.max_error_m = am.number_or("max_error_m", a.max_error_m, Range::open_closed(0.0, 1e4));
+    a.recovery_band_m =
+        am.number_or("recovery_band_m", a.recovery_band_m, Range::open_closed(0.0, 1e4));
+    if (am.has("recovery_from_s")) {
+      a.recovery_from_s = am.number("recovery_from_s", Range::closed(0.0, 1e6));
+    }
+    am.finish();
+  }
+  if (m.has("expect")) {
+    const detail::YamlMap em = m.map("expect");
+    if (em.has("outcomes")) {
+      f.expected_outcomes.clear();
+      const YAML::Node list = em.raw("outcomes");
+      if (!list.IsSequence() || list.size() == 0) {
+        em.fail("outcomes", "must be a non-empty list of survived, degraded, crashed");
+      }
+      for (const YAML::Node& n : list) {
+        const std::string o = n.IsScalar() ? n.Scalar() : "";
+        if (o == "survived") {
+          f.expected_outcomes.push_back(FaultOutcome::kSurvived);
+        } else if (o == "degraded") {
+          f.expected_outcomes.push_back(FaultOutcome::kDegraded);
+        } else if (o == "crashed") {
+          f.expected_outcomes.push_back(FaultOutcome::kCrashed);
+        } else {
+          em.fail("outcomes", "= '" + o + "': allowed: survived, degraded, crashed");
+        }
+      }
+    }
+    if (em.has("known_issues")) {
+      for (const detail::YamlMap& km : em.maps("known_issues")) {
+        KnownFaultIssue k;
+        k.controller = km.text("controller");
+        const std::string o = km.choice("outcome", {"survived", "degraded", "crashed"});
+        k.outcome = o == "survived"   ? FaultOutcome::kSurvived
+                    : o == "degraded" ? FaultOutcome::kDegraded
+                                      : FaultOutcome::kCrashed;
+        k.note = km.text("note");
+        km.finish();
+        f.known_issues.push_back(k);
+      }
+    }
+    if (em.has("events")) {
+      const YAML::Node list = em.raw("events");
+      const std::vector<std::string> allowed = {
+          "stale_state",     "deadline",         "invalid_input",    "solver_failed",
+          "iteration_limit", "odometry_outlier", "reference_limited"};
+      if (!list.IsSequence()) em.fail("events", "must be a list");
+      for (const YAML::Node& n : list) {
+        const std::string e = n.IsScalar() ? n.Scalar() : "";
+        if (std::find(allowed.begin(), allowed.end(), e) == allowed.end()) {
+          std::string a;
+          for (const std::string& x : allowed) a += (a.empty() ? "" : ", ") + x;
+          em.fail("events", "= '" + e + "': allowed: " + a);
+        }
+        f.expected_events.push_back(e);
+      }
+    }
+    em.finish();
+  }
+  m.finish();
+}
+
+}  // namespace mavmpc

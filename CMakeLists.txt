@@ -27,7 +27,7 @@ if(MAVMPC_WERROR)
   list(APPEND MAVMPC_WARNINGS -Werror)
 endif()
 
-# Library: every source under src/ (one folder per part, see DESIGN.md).
+# Library: every source under src/ (one folder per part, see docs/design.md).
 file(GLOB_RECURSE MAVMPC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(mavmpc ${MAVMPC_SOURCES})
 add_library(mavmpc::mavmpc ALIAS mavmpc)

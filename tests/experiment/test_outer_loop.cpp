@@ -9,6 +9,7 @@
 
 #include "mavmpc/experiment/outer_loop.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/model/command_limits.hpp"
 
 namespace mavmpc {
 namespace {
@@ -130,12 +131,12 @@ TEST(OuterLoop, CommandLimits) {
   const CommandLimits l =
       from_text("trajectory: {type: hover, position_m: [0, 0, 1]}\n").vehicle.limits;
   AttitudeCommand c{0.0, 0.0, 0.0, 0.5 * (l.thrust_min_n + l.thrust_max_n)};
-  EXPECT_TRUE(command_within_limits(c, l));
+  EXPECT_TRUE(within_limits(c, l));
   c.pitch_rad = l.pitch_max_rad + 1e-6;
-  EXPECT_FALSE(command_within_limits(c, l));
+  EXPECT_FALSE(within_limits(c, l));
   c.pitch_rad = 0.0;
   c.thrust_n = std::nan("");
-  EXPECT_FALSE(command_within_limits(c, l));
+  EXPECT_FALSE(within_limits(c, l));
 }
 
 }  // namespace

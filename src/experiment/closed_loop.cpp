@@ -13,6 +13,7 @@
 #include "mavmpc/estimation/force_engagement.hpp"
 #include "mavmpc/estimation/state_predictor.hpp"
 #include "mavmpc/experiment/outer_loop.hpp"
+#include "mavmpc/model/command_limits.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
 #include "mavmpc/trajectory/trajectory_stats.hpp"
@@ -101,8 +102,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
   VehicleState odometry = plant.state();
   sensor.update(plant.state(), &odometry);
   bool fresh = true;
-  const AttitudeCommand hover_command{0.0, 0.0, 0.0, scenario.vehicle.hover_thrust_n()};
-  loop.reset(on_ground ? AttitudeCommand{} : hover_command, odometry, on_ground);
+  loop.reset(on_ground ? AttitudeCommand{} : hover_command(scenario.vehicle), odometry, on_ground);
 
   const int steps_per_tick =
       static_cast<int>(std::lround(scenario.sim.rate_hz / scenario.control_rate_hz));
@@ -140,7 +140,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
     rec.landed = landed;
     result.ticks.push_back(rec);
 
-    if (!landed && !command_within_limits(out.command, scenario.vehicle.limits)) {
+    if (!landed && !within_limits(out.command, scenario.vehicle.limits)) {
       result.summary.crashed = true;
       result.summary.crash_reason = detail::format_text(
           "controller sent a non-finite or out-of-limit command at t = %.2f s", rec.time_s);

@@ -97,12 +97,4 @@ void OuterLoop::command_sent(double time_s, const AttitudeCommand& command) noex
   predictor_.record_command(time_s, command);
 }
 
-bool command_within_limits(const AttitudeCommand& c, const CommandLimits& l) {
-  const double eps = 1e-9;
-  return is_finite(c) && std::abs(c.roll_rad) <= l.roll_max_rad + eps &&
-         std::abs(c.pitch_rad) <= l.pitch_max_rad + eps &&
-         std::abs(c.yaw_rate_radps) <= l.yaw_rate_max_radps + eps &&
-         c.thrust_n >= l.thrust_min_n - eps && c.thrust_n <= l.thrust_max_n + eps;
-}
-
 }  // namespace mavmpc

@@ -65,7 +65,4 @@ class OuterLoop {
   VehicleState accepted_;
 };
 
-/// True when the command is finite and inside the vehicle's limits (with 1e-9 of slack).
-bool command_within_limits(const AttitudeCommand& command, const CommandLimits& limits);
-
 }  // namespace mavmpc

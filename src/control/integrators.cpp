@@ -11,6 +11,11 @@ namespace {
 constexpr int kNx = AttitudeLoopDynamics::kStateSize;
 constexpr int kNu = AttitudeLoopDynamics::kInputSize;
 using Sensitivity = Eigen::Matrix<double, kNx, kNx + kNu>;  // [dx/dx0, dx/du]
+// RK4 carries only the columns of [dx/dx0, dx/du] that can change: the model's right-hand side
+// does not depend on the position (eq. 3a-3b, 5), so dx/dp0 stays [I; 0] through any step, and
+// propagating it would be a quarter of the sensitivity work spent on constants.
+constexpr int kNp = 3;                                          // position columns, constant
+using MovingSensitivity = Eigen::Matrix<double, kNx, kNx - kNp + kNu>;  // [dx/d(v, angles)0, dx/du]
 
 // Gauss-Legendre 2-stage Butcher tableau (order 4): c = 1/2 -+ sqrt(3)/6, b = (1/2, 1/2).
 constexpr double kSqrt3Over6 = 0.28867513459481288225;
@@ -23,8 +28,8 @@ constexpr double kA22 = 0.25;
 // (AttitudeLoopDynamics::derivative): p_dot = v (identity block), v_dot depends on
 // (v, phi, theta, psi) only, the roll and pitch rows of eq. (5) are diagonal, psi_dot is held.
 // A quarter of the dense 9 x 9 product; the result is exact (the skipped entries are zeros).
-void jacobian_times(const AttitudeLoopDynamics::StateJacobian& j, const Sensitivity& s,
-                    Sensitivity* out) {
+void jacobian_times(const AttitudeLoopDynamics::StateJacobian& j, const MovingSensitivity& s,
+                    MovingSensitivity* out) {
   out->topRows<3>() = s.middleRows<3>(3);
   out->middleRows<3>(3).noalias() = j.block<3, 6>(3, 3) * s.bottomRows<6>();
   out->row(6) = j(6, 6) * s.row(6);
@@ -51,9 +56,10 @@ ShootingIntegrator::ShootingIntegrator(IntegratorType type, double interval_s, i
 }
 
 namespace {
-// One RK4 step; from_identity: *s is [I 0] on entry (the first step of an interval).
+// One RK4 step; from_identity: *s is the identity's moving columns on entry (the first step of an
+// interval).
 bool rk4(const AttitudeLoopDynamics& model, double h, const AttitudeLoopDynamics::Input& u,
-         AttitudeLoopDynamics::State* x, Sensitivity* s, bool from_identity) noexcept {
+         AttitudeLoopDynamics::State* x, MovingSensitivity* s, bool from_identity) noexcept {
   using State = AttitudeLoopDynamics::State;
   // Classic RK4; with s the stage sensitivities dk_i/d(x0, u) = J_x,i dX_i + [0, J_u,i] are
   // carried along (the derivative of the scheme itself, not an approximation of it).
@@ -68,11 +74,11 @@ bool rk4(const AttitudeLoopDynamics& model, double h, const AttitudeLoopDynamics
   }
   AttitudeLoopDynamics::StateJacobian jx;
   AttitudeLoopDynamics::InputJacobian ju;
-  Sensitivity dk, dsum, ds;
+  MovingSensitivity dk, dsum, ds;
   const State k1 = model.derivative(x0, u, &jx, &ju);
   if (from_identity) {
-    // S = [I 0] (the first step of the interval): J_x S + [0 J_u] is [J_x J_u] itself.
-    dk.leftCols<kNx>() = jx;
+    // S = identity (the first step of the interval): J_x S + [0 J_u] is [J_x J_u] itself.
+    dk.leftCols<kNx - kNp>() = jx.rightCols<kNx - kNp>();
     dk.rightCols<kNu>() = ju;
   } else {
     jacobian_times(jx, *s, &dk);
@@ -99,11 +105,6 @@ bool rk4(const AttitudeLoopDynamics& model, double h, const AttitudeLoopDynamics
   return x->allFinite() && s->allFinite();
 }
 }  // namespace
-
-bool ShootingIntegrator::rk4_step(const AttitudeLoopDynamics& model, double h, const Input& u,
-                                  State* x, Sensitivity* s) const noexcept {
-  return rk4(model, h, u, x, s, false);
-}
 
 bool ShootingIntegrator::gl4_step(const AttitudeLoopDynamics& model, double h, const Input& u,
                                   State* x, Sensitivity* s) const noexcept {
@@ -162,16 +163,31 @@ bool ShootingIntegrator::integrate(const AttitudeLoopDynamics& model, const Stat
   const double h = interval_s_ / substeps_;
   State xs = x;
   const bool want_sens = a != nullptr && b != nullptr;
+  if (type_ == IntegratorType::kRk4) {
+    MovingSensitivity s;
+    if (want_sens) {
+      s.setZero();
+      s.block<kNx - kNp, kNx - kNp>(kNp, 0).setIdentity();
+    }
+    for (int i = 0; i < substeps_; ++i) {
+      if (!rk4(model, h, u, &xs, want_sens ? &s : nullptr, i == 0)) return false;
+    }
+    *x_next = xs;
+    if (want_sens) {
+      a->leftCols<kNp>().setZero();
+      a->topLeftCorner<kNp, kNp>().setIdentity();
+      a->rightCols<kNx - kNp>() = s.leftCols<kNx - kNp>();
+      *b = s.rightCols<kNu>();
+    }
+    return true;
+  }
   Sensitivity s;
   if (want_sens) {
     s.leftCols<kNx>().setIdentity();
     s.rightCols<kNu>().setZero();
   }
-  Sensitivity* sp = want_sens ? &s : nullptr;
   for (int i = 0; i < substeps_; ++i) {
-    const bool ok = type_ == IntegratorType::kRk4 ? rk4(model, h, u, &xs, sp, i == 0)
-                                                  : gl4_step(model, h, u, &xs, sp);
-    if (!ok) return false;
+    if (!gl4_step(model, h, u, &xs, want_sens ? &s : nullptr)) return false;
   }
   *x_next = xs;
   if (want_sens) {

@@ -56,12 +56,15 @@ AttitudeLoopDynamics::State AttitudeLoopDynamics::derivative(const State& x, con
   r << cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf,  //
       sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf,   //
       -st, ct * sf, ct * cf;
-  const Vec3 kd(p.rotor_drag_coefficient, p.rotor_drag_coefficient, 0.0);
+  // Rotor drag R K R^T v_rel with K = diag(c, c, 0) (eq. 3b) is c (I - r2 r2^T) v_rel, r2 = R e_z,
+  // because the columns of R are orthonormal: only the thrust axis and its derivatives are needed.
+  const double c = p.rotor_drag_coefficient;
   const Vec3 v_rel = x.segment<3>(kVelocity) - p.wind_velocity_mps;
-  const Vec3 body_v = r.transpose() * v_rel;
+  const Vec3 r2 = r.col(2);
+  const double r2_v = r2.dot(v_rel);
   const Vec3 e_z = Vec3::UnitZ();
   // Specific force per unit T: R e_z - R K R^T v_rel (eq. 3b).
-  const Vec3 per_thrust = r.col(2) - r * kd.cwiseProduct(body_v);
+  const Vec3 per_thrust = r2 - c * (v_rel - r2_v * r2);
   State f;
   f.segment<3>(kPosition) = x.segment<3>(kVelocity);  // eq. (3a)
   f.segment<3>(kVelocity) =
@@ -74,21 +77,16 @@ AttitudeLoopDynamics::State AttitudeLoopDynamics::derivative(const State& x, con
     StateJacobian& a = *dfdx;
     a.setZero();
     a.block<3, 3>(kPosition, kVelocity).setIdentity();
-    // d/dv of -T R K R^T v.
-    a.block<3, 3>(kVelocity, kVelocity) = -thrust * r * kd.asDiagonal() * r.transpose();
-    // d/d(angle) of T (R e_z - R K R^T v_rel) for each Euler angle, with dR/dphi = R [e_x]x,
-    // dR/dtheta = R_z [e_y]x R_y R_x and dR/dpsi = [e_z]x R written out.
-    Mat3 dr[3];
-    dr[0] << 0.0, r(0, 2), -r(0, 1), 0.0, r(1, 2), -r(1, 1), 0.0, r(2, 2), -r(2, 1);
-    dr[1] << -cp * st, cp * ct * sf, cp * ct * cf,  //
-        -sp * st, sp * ct * sf, sp * ct * cf,       //
-        -ct, -st * sf, -st * cf;
-    dr[2] << -r(1, 0), -r(1, 1), -r(1, 2), r(0, 0), r(0, 1), r(0, 2), 0.0, 0.0, 0.0;
+    // d/dv of -T c (I - r2 r2^T) v.
+    a.block<3, 3>(kVelocity, kVelocity) = -thrust * c * (Mat3::Identity() - r2 * r2.transpose());
+    // d/d(angle) of T (r2 - c (v_rel - (r2 . v_rel) r2)) = T (dr2 + c ((dr2 . v_rel) r2 +
+    // (r2 . v_rel) dr2)), with dr2 the thrust axis' derivative for each Euler angle
+    // (dR/dphi = R [e_x]x, dR/dtheta = R_z [e_y]x R_y R_x, dR/dpsi = [e_z]x R, third columns).
+    const Vec3 dr2[3] = {-r.col(1), Vec3(cp * ct * cf, sp * ct * cf, -st * cf),
+                         Vec3(-r(1, 2), r(0, 2), 0.0)};
     const int cols[3] = {kRoll, kPitch, kYaw};
     for (int k = 0; k < 3; ++k) {
-      const Mat3& d = dr[k];
-      const Vec3 term =
-          d.col(2) - d * kd.cwiseProduct(body_v) - r * kd.cwiseProduct(d.transpose() * v_rel);
+      const Vec3 term = dr2[k] + c * (dr2[k].dot(v_rel) * r2 + r2_v * dr2[k]);
       a.block<3, 1>(kVelocity, cols[k]) = thrust * term;
     }
     a(kRoll, kRoll) = -1.0 / p.roll_time_constant_s;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -107,10 +108,13 @@ INSTANTIATE_TEST_SUITE_P(HorizonsAndRate, QpPaths,
 TEST(QpPaths, AutoPicksByHorizon) {
   const VehicleParams v = nmpc_test::test_vehicle();
   NonlinearMpcSettings s;
-  EXPECT_EQ(NonlinearMpc(v, s).qp_method(), QpMethod::kCondensed);
-  s.horizon_steps = kNmpcRiccatiFrom;
+  // The NMPC's Riccati path is the faster one at every measured N: auto takes it at N = 20 too.
+  EXPECT_EQ(NonlinearMpc(v, s).qp_method(), QpMethod::kRiccati);
+  s.horizon_steps = std::max(kNmpcRiccatiFrom, 5);  // a short horizon too (dt at most 1 s)
   s.dt_s = 2.0 / s.horizon_steps;
   EXPECT_EQ(NonlinearMpc(v, s).qp_method(), QpMethod::kRiccati);
+  s.qp_method = QpMethod::kCondensed;
+  EXPECT_EQ(NonlinearMpc(v, s).qp_method(), QpMethod::kCondensed);
   LinearMpcSettings l;
   EXPECT_EQ(LinearMpc(v, l).qp_method(), QpMethod::kCondensed);
   l.horizon_steps = kLmpcRiccatiFrom;

@@ -53,8 +53,6 @@ class ShootingIntegrator {
   static constexpr int kMaxNewtonIterations = 25;
 
  private:
-  bool rk4_step(const AttitudeLoopDynamics& model, double h, const Input& u, State* x,
-                Eigen::Matrix<double, 9, 12>* s) const noexcept;
   bool gl4_step(const AttitudeLoopDynamics& model, double h, const Input& u, State* x,
                 Eigen::Matrix<double, 9, 12>* s) const noexcept;
 

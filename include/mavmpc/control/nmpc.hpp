@@ -58,7 +58,7 @@ struct NonlinearMpcSettings : MpcCostSettings {
   /// the box ends every tick. Inactive at a converged solution, so it does not change it.
   double trust_region_angle_rad = 0.3;
   /// QP path (YAML `qp_method: auto|condensed|riccati`): auto is the condensed QP for N below
-  /// kNmpcRiccatiFrom and the stage-wise Riccati QP from there (measured crossover,
+  /// kNmpcRiccatiFrom (1: never) and the stage-wise Riccati QP from there (measured,
   /// docs/nmpc.md). Both solve the same QP to the same tolerance.
   QpMethod qp_method = QpMethod::kAuto;
   /// Optional time budget of the feedback phase [us], in [0, 1e6] (YAML `controller.deadline_us`,
@@ -78,11 +78,11 @@ struct NonlinearMpcSettings : MpcCostSettings {
 /// NMPC defaults for everything else), so both controllers minimise the same cost.
 NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc);
 
-/// Horizon from which qp_method = kAuto picks the Riccati path for the nonlinear MPC. The Riccati
-/// path is the faster one at every measured N (5 to 160, docs/nmpc.md); auto keeps the condensed
-/// QP below N = 30 until the closed-loop suites (the heavy NEO at the thrust limit above all) have
-/// been run with the Riccati path's tilt curvature at N = 20.
-inline constexpr int kNmpcRiccatiFrom = 30;
+/// Horizon from which qp_method = kAuto picks the Riccati path for the nonlinear MPC: every N.
+/// The Riccati path is the faster one at every measured N (10 to 160, docs/nmpc.md), and with its
+/// tilt curvature it flies the closed-loop suites (the heavy NEO at the thrust limit included) as
+/// the condensed path does; `qp_method: condensed` keeps the dense path.
+inline constexpr int kNmpcRiccatiFrom = 1;
 
 /// Nonlinear MPC for trajectory tracking (paper §5) with the real-time iteration.
 class NonlinearMpc final : public Controller {

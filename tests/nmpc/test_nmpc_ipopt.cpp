@@ -416,7 +416,7 @@ double projected_gradient_by_differences(const NonlinearMpc& c) {
 // Issue 19: 20 random problems far from a hover reference at the origin (positions within
 // +-3 m, velocities +-2 m/s, roll and pitch +-0.3 rad), the shipped weights and vehicle, at most
 // 100 SQP iterations, on both QP paths. Every one must converge (status ok, full step below
-// 1e-10): the Gauss-Newton Hessian alone stalled on 11 of them (steps about 1e-6, reported as
+// 1e-11): the Gauss-Newton Hessian alone stalled on 11 of them (steps about 1e-6, reported as
 // iteration_limit), the tilt curvature (issue #16) restores the contraction. The result must
 // be a KKT point by finite differences of the reduced cost, and its first inputs IPOPT's to
 // 2e-10 (IPOPT with the exact Hessian, solved once per problem). About 4 s.
@@ -437,6 +437,11 @@ TEST(NonlinearMpcVsIpopt, ConvergedSqpConvergesOnTwentyFarProblems) {
       NonlinearMpcSettings s;
       s.sqp_converge = true;
       s.sqp_iterations = 100;
+      // The iteration converges linearly (Gauss-Newton plus the tilt curvature), so an iterate
+      // whose step fell below the default 1e-10 can still be a few 1e-10 from the optimum
+      // (3.8e-10 measured in the clang sanitizer build): stop at 1e-11 for the 2e-10
+      // comparison. (1e-12 is not reached within 100 iterations on trial 10 in that build.)
+      s.sqp_step_tolerance = 1e-11;
       s.qp_method = method;
       NonlinearMpc c(v, s);
       const ReferenceHorizon ref =

@@ -15,15 +15,14 @@
 #include "mavmpc/experiment/results_io.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 #include "support/command_checks.hpp"
+#include "support/scenario_text.hpp"
 
 namespace mavmpc {
 namespace {
 
 const std::string kScenarios = std::string(MAVMPC_SOURCE_DIR) + "/config/scenarios/";
 
-Scenario from_text(const std::string& body) {
-  return parse_scenario_yaml("vehicle: ../vehicles/neo.yaml\n" + body, "test.yaml", kScenarios);
-}
+using test::neo_scenario;
 
 RunResult run_pid(const Scenario& s) {
   PidController pid(s.vehicle, s.pid);
@@ -75,7 +74,7 @@ TEST(ClosedLoopPid, StepInXRisesAndSettlesWithoutOffset) {
 }
 
 TEST(ClosedLoopPid, TracksACircle) {
-  const Scenario s = from_text(R"(duration_s: 20
+  const Scenario s = neo_scenario(R"(duration_s: 20
 trajectory: {type: circle, center_m: [0, 0, 1], radius_m: 2, speed_mps: 2, ramp_time_s: 2}
 metrics: {start_s: 5}
 )");
@@ -122,7 +121,7 @@ class NanController : public RunawayController {
 };
 
 TEST(ClosedLoop, LeavingTheSafetyBoxIsReportedAsACrash) {
-  const Scenario s = from_text(R"(duration_s: 60
+  const Scenario s = neo_scenario(R"(duration_s: 60
 trajectory: {type: hover, position_m: [0, 0, 1]}
 safety: {max_position_error_m: 5}
 )");
@@ -135,7 +134,7 @@ safety: {max_position_error_m: 5}
 }
 
 TEST(ClosedLoop, ANonFiniteCommandIsReportedAndNeverSent) {
-  const Scenario s = from_text("duration_s: 5\ntrajectory: {type: hover, position_m: [0, 0, 1]}\n");
+  const Scenario s = neo_scenario("duration_s: 5\ntrajectory: {type: hover, position_m: [0, 0, 1]}\n");
   NanController c;
   const RunResult r = run_closed_loop(s, c);
   EXPECT_TRUE(r.summary.crashed);

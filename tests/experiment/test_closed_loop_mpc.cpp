@@ -11,20 +11,16 @@
 #include "mavmpc/experiment/controller_factory.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 #include "support/command_checks.hpp"
+#include "support/scenario_text.hpp"
 
 namespace mavmpc {
 namespace {
 
 const std::string kScenarios = std::string(MAVMPC_SOURCE_DIR) + "/config/scenarios/";
 
-Scenario from_text(const std::string& body) {
-  return parse_scenario_yaml("vehicle: ../vehicles/neo.yaml\n" + body, "test.yaml", kScenarios);
-}
+using test::neo_scenario;
 
-RunResult fly(const std::string& controller, const Scenario& s) {
-  auto c = make_controller(controller, s);
-  return run_closed_loop(s, *c);
-}
+using test::fly;
 
 using test::expect_commands_within_limits;
 
@@ -80,7 +76,7 @@ TEST_P(ClosedLoopMpc, HoversAndTracksTheAggressiveTrajectoryInWind) {
 TEST_P(ClosedLoopMpc, HorizonAndStepAreRunTimeSettings) {
   for (const char* settings :
        {"{horizon_steps: 10, dt_s: 0.15}", "{horizon_steps: 40, dt_s: 0.05}"}) {
-    const Scenario s = from_text(std::string("duration_s: 8\nreference_preview: false\n") +
+    const Scenario s = neo_scenario(std::string("duration_s: 8\nreference_preview: false\n") +
                                  "trajectory: {type: step, position_m: [0, 0, 1], "
                                  "amplitude_m: [1, 0, 0], step_time_s: 1}\n" +
                                  "controller: {lmpc: " + settings + "}\n");
@@ -101,10 +97,10 @@ TEST_P(ClosedLoopMpc, ObserverMakesTrackingInConstantWindOffsetFree) {
 trajectory: {type: hover, position_m: [0, 0, 1]}
 wind: {mean_mps: [11, 0, 0]}
 )";
-  const RunResult on = fly(GetParam(), from_text(body));
+  const RunResult on = fly(GetParam(), neo_scenario(body));
   ASSERT_FALSE(on.summary.crashed);
   EXPECT_LT(steady_error(on, 3.0), 0.005);
-  const RunResult off = fly(GetParam(), from_text(body + "observer: {enabled: false}\n"));
+  const RunResult off = fly(GetParam(), neo_scenario(body + "observer: {enabled: false}\n"));
   ASSERT_FALSE(off.summary.crashed);
   EXPECT_GT(steady_error(off, 3.0), 0.05);
 }

@@ -15,20 +15,16 @@
 #include "mavmpc/sim/attitude_loop_plant.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
 #include "support/command_checks.hpp"
+#include "support/scenario_text.hpp"
 
 namespace mavmpc {
 namespace {
 
 const std::string kScenarios = std::string(MAVMPC_SOURCE_DIR) + "/config/scenarios/";
 
-Scenario from_text(const std::string& body) {
-  return parse_scenario_yaml("vehicle: ../vehicles/neo.yaml\n" + body, "test.yaml", kScenarios);
-}
+using test::neo_scenario;
 
-RunResult fly(const std::string& controller, const Scenario& s) {
-  auto c = make_controller(controller, s);
-  return run_closed_loop(s, *c);
-}
+using test::fly;
 
 class Mission : public ::testing::TestWithParam<const char*> {};
 
@@ -62,8 +58,8 @@ TEST(InitialState, DefaultIsTheOldStartBitForBit) {
   const std::string body = R"(duration_s: 3
 trajectory: {type: hover, position_m: [1, 2, 1.5], yaw_deg: 30}
 )";
-  const Scenario plain = from_text(body);
-  const Scenario explicit_start = from_text(
+  const Scenario plain = neo_scenario(body);
+  const Scenario explicit_start = neo_scenario(
       body + "initial_state: {position_m: [1, 2, 1.5], velocity_mps: [0, 0, 0], "
              "attitude_deg: [0, 0, 30]}\n");
   const RunResult a = fly("lmpc", plain), b = fly("lmpc", explicit_start);
@@ -75,7 +71,7 @@ trajectory: {type: hover, position_m: [1, 2, 1.5], yaw_deg: 30}
 }
 
 TEST(InitialState, StartsWhereItSays) {
-  const Scenario s = from_text(R"(duration_s: 0.5
+  const Scenario s = neo_scenario(R"(duration_s: 0.5
 trajectory: {type: hover, position_m: [0, 0, 2]}
 initial_state: {position_m: [0.3, 0, 2], velocity_mps: [1, 0, 0], attitude_deg: [5, 0, 10]}
 )");
@@ -86,7 +82,7 @@ initial_state: {position_m: [0.3, 0, 2], velocity_mps: [1, 0, 0], attitude_deg: 
   EXPECT_NEAR(euler_from_quaternion(t0.attitude).roll_rad, 5.0 * kPi / 180.0, 1e-12);
   EXPECT_NEAR(euler_from_quaternion(t0.attitude).yaw_rad, 10.0 * kPi / 180.0, 1e-12);
   // On the ground: at the ground height, level, rotors idle; the hover reference lifts it off.
-  const Scenario g = from_text(R"(duration_s: 8
+  const Scenario g = neo_scenario(R"(duration_s: 8
 trajectory: {type: hover, position_m: [0, 0, 1]}
 simulation: {ground: {height_m: 0.2}}
 initial_state: {on_ground: true}
@@ -101,7 +97,7 @@ TEST(InitialState, ContradictionsAreErrorsNamingTheKey) {
   using ::testing::HasSubstr;
   const auto error_of = [](const std::string& body) {
     try {
-      from_text("duration_s: 1\ntrajectory: {type: hover, position_m: [0, 0, 1]}\n" + body);
+      neo_scenario("duration_s: 1\ntrajectory: {type: hover, position_m: [0, 0, 1]}\n" + body);
     } catch (const ConfigError& e) {
       return std::string(e.what());
     }
@@ -122,7 +118,7 @@ TEST(InitialState, ContradictionsAreErrorsNamingTheKey) {
 
 TEST(GroundInTheRunner, AFallOntoTheGroundIsACrashNamingTheTouchdown) {
   // 0.3 m up and falling at 4 m/s: even full thrust (about 2 m/s^2 up on the NEO) cannot stop it.
-  const Scenario s = from_text(R"(duration_s: 2
+  const Scenario s = neo_scenario(R"(duration_s: 2
 trajectory: {type: hover, position_m: [0, 0, 1]}
 initial_state: {position_m: [0, 0, 0.3], velocity_mps: [0, 0, -4]}
 )");
@@ -167,7 +163,7 @@ TEST(Engagement, HoverStartsWithoutAKick) {
 TEST(Engagement, AConstantForceIsStillRejected) {
   // A 5 N push from t = 0: the ramp delays the observer's force by about its length, after which
   // the hover is offset free again.
-  const Scenario s = from_text(R"(duration_s: 8
+  const Scenario s = neo_scenario(R"(duration_s: 8
 trajectory: {type: hover, position_m: [0, 0, 1]}
 disturbance: {force_n: [5, 0, 0]}
 )");
@@ -199,7 +195,7 @@ TEST(Engagement, AWindPresentAtEngagementIsNotHeldBack) {
 
 // A plant the runner has never heard of: the reduced model behind the Plant interface.
 TEST(PlantInterface, TheRunnerFliesAnyPlant) {
-  const Scenario s = from_text(R"(duration_s: 6
+  const Scenario s = neo_scenario(R"(duration_s: 6
 trajectory: {type: circle, center_m: [0, 0, 1], radius_m: 1, speed_mps: 1, ramp_time_s: 1}
 )");
   AttitudeLoopPlant reduced(s.vehicle, s.sim, s.wind, s.seed);

@@ -18,6 +18,7 @@
 #include "mavmpc/experiment/results_io.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
+#include "support/scenario_text.hpp"
 
 namespace mavmpc {
 namespace {
@@ -26,7 +27,6 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-const std::string kScenarios = std::string(MAVMPC_SOURCE_DIR) + "/config/scenarios/";
 const std::string kVehicles = std::string(MAVMPC_SOURCE_DIR) + "/config/vehicles/";
 
 std::string file_text(const std::string& path) {
@@ -36,13 +36,11 @@ std::string file_text(const std::string& path) {
   return s.str();
 }
 
-Scenario from_text(const std::string& body) {
-  return parse_scenario_yaml("vehicle: ../vehicles/neo.yaml\n" + body, "test.yaml", kScenarios);
-}
+using test::neo_scenario;
 
 std::string scenario_error(const std::string& body) {
   try {
-    from_text(body);
+    neo_scenario(body);
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -152,7 +150,7 @@ TEST(ErrorTexts, InfeasibleModelMassNamesTheScenarioAndTheFaultKey) {
                        HasSubstr("must be in (0.5, 1.20")));
   EXPECT_THAT(e, Not(HasSubstr("lmpc vehicle")));
   EXPECT_NO_THROW(
-      from_text(std::string(kHover) + "duration_s: 3\nfaults:\n  model: {mass_scale: 1.19}\n"));
+      neo_scenario(std::string(kHover) + "duration_s: 3\nfaults:\n  model: {mass_scale: 1.19}\n"));
 }
 
 TEST(ErrorTexts, AllocationRankErrorNamesTheFile) {
@@ -219,7 +217,7 @@ RunResult run_pid(const Scenario& s, const std::atomic<bool>* stop = nullptr) {
 TEST(RunReport, SubMillimetreDipBelowTheGroundPrintsTheValueThatCrossed) {
   // Hover on the ground line: sensor noise makes the vehicle dip a fraction of a millimetre. No
   // ground plane (it would hold the vehicle up): the safety floor alone judges the dip.
-  const Scenario s = from_text(
+  const Scenario s = neo_scenario(
       "trajectory: {type: hover, position_m: [0, 0, 0]}\nduration_s: 5\n"
       "safety: {min_altitude_m: 0}\nsimulation: {ground: {enabled: false}}\n");
   const RunResult r = run_pid(s);
@@ -236,7 +234,7 @@ TEST(RunReport, SubMillimetreDipBelowTheGroundPrintsTheValueThatCrossed) {
 TEST(RunReport, SinkingBeyondTheAltitudeLossBoundIsAFailureWithItsReason) {
   // A downward force beyond what the thrust margin can hold: the vehicle sinks (through where a
   // ground would be: without one, the altitude-loss bound is what stops the run).
-  const Scenario s = from_text(std::string(kHover) +
+  const Scenario s = neo_scenario(std::string(kHover) +
                                "duration_s: 10\ndisturbance: {force_n: [0, 0, -15]}\n"
                                "safety: {max_altitude_loss_m: 1.0}\n"
                                "simulation: {ground: {enabled: false}}\n");
@@ -250,7 +248,7 @@ TEST(RunReport, SinkingBeyondTheAltitudeLossBoundIsAFailureWithItsReason) {
 }
 
 TEST(RunReport, AStopRequestEndsTheRunIncompleteWithItsReason) {
-  const Scenario s = from_text(std::string(kHover) + "duration_s: 3\n");
+  const Scenario s = neo_scenario(std::string(kHover) + "duration_s: 3\n");
   const std::atomic<bool> stop{true};
   const RunResult r = run_pid(s, &stop);
   EXPECT_FALSE(r.summary.complete);
@@ -272,7 +270,7 @@ TEST(RunReport, ReferenceLimitingIsInTheSummaryAndMeansCouldNotFollow) {
   EXPECT_THAT(summary_table({&r}),
               HasSubstr("events: reference limited on " +
                         std::to_string(r.summary.reference_limited_ticks) + " ticks"));
-  const RunResult hover = run_pid(from_text(std::string(kHover) + "duration_s: 3\n"));
+  const RunResult hover = run_pid(neo_scenario(std::string(kHover) + "duration_s: 3\n"));
   EXPECT_FALSE(could_not_follow(hover.summary));
   EXPECT_EQ(run_events_text(hover.summary), "");
   EXPECT_THAT(summary_table({&hover}), Not(HasSubstr("events:")));

@@ -88,7 +88,11 @@ install(TARGETS mavmpc EXPORT mavmpcTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/mavmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavmpc/config)
-install(FILES scripts/plot_compare.py scripts/plot_sysid.py DESTINATION ${CMAKE_INSTALL_DATADIR}/mavmpc/scripts)
+# Every plot script the CLI runs by default (compare: report, sweeps, latency; sysid), so an
+# installed mavmpc draws the same plots as the source tree (tests/consumer checks the list).
+install(FILES scripts/plot_compare.py scripts/plot_sweeps.py scripts/plot_latency.py
+              scripts/plot_sysid.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/mavmpc/scripts)
 install(EXPORT mavmpcTargets NAMESPACE mavmpc::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mavmpc)
 # The installed data directory (config/vehicles, config/scenarios, config/faults, scripts/):

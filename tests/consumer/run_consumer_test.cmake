@@ -22,6 +22,13 @@ endforeach()
 if(NOT exported)
   message(FATAL_ERROR "no package config installed under ${prefix}/lib*/cmake/mavmpc")
 endif()
+# The plot scripts `mavmpc compare` and `mavmpc sysid` look for in the data directory
+# (apps/mavmpc/cmd_compare.cpp, cmd_sysid.cpp): without them an installed CLI skips plots.
+foreach(script plot_compare.py plot_sweeps.py plot_latency.py plot_sysid.py)
+  if(NOT EXISTS ${prefix}/share/mavmpc/scripts/${script})
+    message(FATAL_ERROR "${script} is not installed under ${prefix}/share/mavmpc/scripts")
+  endif()
+endforeach()
 # Same compiler and flags as the library (a sanitizer build's library needs the sanitizer runtime).
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${build} -G ${GENERATOR}
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=${CXX_COMPILER}

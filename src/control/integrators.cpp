@@ -14,7 +14,7 @@ using Sensitivity = Eigen::Matrix<double, kNx, kNx + kNu>;  // [dx/dx0, dx/du]
 // RK4 carries only the columns of [dx/dx0, dx/du] that can change: the model's right-hand side
 // does not depend on the position (eq. 3a-3b, 5), so dx/dp0 stays [I; 0] through any step, and
 // propagating it would be a quarter of the sensitivity work spent on constants.
-constexpr int kNp = 3;                                          // position columns, constant
+constexpr int kNp = 3;  // position columns, constant
 using MovingSensitivity = Eigen::Matrix<double, kNx, kNx - kNp + kNu>;  // [dx/d(v, angles)0, dx/du]
 
 // Gauss-Legendre 2-stage Butcher tableau (order 4): c = 1/2 -+ sqrt(3)/6, b = (1/2, 1/2).

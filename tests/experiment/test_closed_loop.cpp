@@ -134,7 +134,8 @@ safety: {max_position_error_m: 5}
 }
 
 TEST(ClosedLoop, ANonFiniteCommandIsReportedAndNeverSent) {
-  const Scenario s = neo_scenario("duration_s: 5\ntrajectory: {type: hover, position_m: [0, 0, 1]}\n");
+  const Scenario s =
+      neo_scenario("duration_s: 5\ntrajectory: {type: hover, position_m: [0, 0, 1]}\n");
   NanController c;
   const RunResult r = run_closed_loop(s, c);
   EXPECT_TRUE(r.summary.crashed);

@@ -77,9 +77,9 @@ TEST_P(ClosedLoopMpc, HorizonAndStepAreRunTimeSettings) {
   for (const char* settings :
        {"{horizon_steps: 10, dt_s: 0.15}", "{horizon_steps: 40, dt_s: 0.05}"}) {
     const Scenario s = neo_scenario(std::string("duration_s: 8\nreference_preview: false\n") +
-                                 "trajectory: {type: step, position_m: [0, 0, 1], "
-                                 "amplitude_m: [1, 0, 0], step_time_s: 1}\n" +
-                                 "controller: {lmpc: " + settings + "}\n");
+                                    "trajectory: {type: step, position_m: [0, 0, 1], "
+                                    "amplitude_m: [1, 0, 0], step_time_s: 1}\n" +
+                                    "controller: {lmpc: " + settings + "}\n");
     auto c = make_controller(GetParam(), s);
     EXPECT_EQ(c->horizon_steps(), s.lmpc.horizon_steps);  // the NMPC takes the LMPC's horizon
     EXPECT_EQ(c->horizon_dt_s(), s.lmpc.dt_s);

@@ -59,9 +59,10 @@ TEST(InitialState, DefaultIsTheOldStartBitForBit) {
 trajectory: {type: hover, position_m: [1, 2, 1.5], yaw_deg: 30}
 )";
   const Scenario plain = neo_scenario(body);
-  const Scenario explicit_start = neo_scenario(
-      body + "initial_state: {position_m: [1, 2, 1.5], velocity_mps: [0, 0, 0], "
-             "attitude_deg: [0, 0, 30]}\n");
+  const Scenario explicit_start =
+      neo_scenario(body +
+                   "initial_state: {position_m: [1, 2, 1.5], velocity_mps: [0, 0, 0], "
+                   "attitude_deg: [0, 0, 30]}\n");
   const RunResult a = fly("lmpc", plain), b = fly("lmpc", explicit_start);
   ASSERT_EQ(a.ticks.size(), b.ticks.size());
   for (std::size_t i = 0; i < a.ticks.size(); ++i) {

@@ -235,9 +235,9 @@ TEST(RunReport, SinkingBeyondTheAltitudeLossBoundIsAFailureWithItsReason) {
   // A downward force beyond what the thrust margin can hold: the vehicle sinks (through where a
   // ground would be: without one, the altitude-loss bound is what stops the run).
   const Scenario s = neo_scenario(std::string(kHover) +
-                               "duration_s: 10\ndisturbance: {force_n: [0, 0, -15]}\n"
-                               "safety: {max_altitude_loss_m: 1.0}\n"
-                               "simulation: {ground: {enabled: false}}\n");
+                                  "duration_s: 10\ndisturbance: {force_n: [0, 0, -15]}\n"
+                                  "safety: {max_altitude_loss_m: 1.0}\n"
+                                  "simulation: {ground: {enabled: false}}\n");
   const RunResult r = run_pid(s);
   ASSERT_TRUE(r.summary.crashed);
   EXPECT_THAT(r.summary.crash_reason,

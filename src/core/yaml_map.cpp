@@ -108,17 +108,54 @@ void YamlMap::fail(const std::string& key, const std::string& message) const {
   throw ConfigError(where(key) + " " + message);
 }
 
+namespace {
+
+// The node a field path of validate() names ("limits.roll_max_deg", "gusts[1].start_s",
+// "position_p[x]"), as deep as the file holds it; `found` counts the path's parts found.
+YAML::Node deepest_node(const YAML::Node& node, const std::string& path, int* found) {
+  const std::size_t dot = path.find('.');
+  const std::string part = path.substr(0, dot);
+  const std::size_t bracket = part.find('[');
+  if (!node.IsMap()) return node;
+  const YAML::Node child = node[part.substr(0, bracket)];
+  if (!child.IsDefined() || child.IsNull()) return node;
+  ++*found;
+  if (bracket != std::string::npos && child.IsSequence()) {
+    const std::string index = part.substr(bracket + 1, part.find(']') - bracket - 1);
+    const bool numeric =
+        !index.empty() && index.find_first_not_of("0123456789") == std::string::npos;
+    if (numeric && std::stoul(index) < child.size()) {
+      const YAML::Node element = child[std::stoul(index)];
+      if (dot == std::string::npos) return element;
+      return deepest_node(element, path.substr(dot + 1), found);
+    }
+    return child;
+  }
+  if (dot == std::string::npos) return child;
+  return deepest_node(child, path.substr(dot + 1), found);
+}
+
+}  // namespace
+
 void YamlMap::rethrow_at_field(const ConfigError& error, const std::string& where) const {
   const std::string message = error.what();
-  const std::string prefix = where + ": '";
-  const std::size_t close = message.find('\'', prefix.size());
-  if (message.compare(0, prefix.size(), prefix) != 0 || close == std::string::npos) {
+  const std::string head = where + ": ";
+  if (message.compare(0, head.size(), head) != 0) {
+    if (path_.empty()) throw error;
     throw ConfigError(source_ + line_of(node_) + ": '" + path_ + "': " + message);
   }
-  const std::string field = message.substr(prefix.size(), close - prefix.size());
-  const YAML::Node n = node_[field.substr(0, field.find('['))];
-  throw ConfigError(source_ + (n ? line_of(n) : line_of(node_)) + ": '" + full_key(field) + "'" +
-                    message.substr(close + 1));
+  const std::string rest = message.substr(head.size());
+  const std::size_t close = rest.find('\'', 1);
+  if (rest.empty() || rest[0] != '\'' || close == std::string::npos) {
+    // A rule over several fields, or none: the mapping's line and path.
+    if (path_.empty()) throw error;
+    throw ConfigError(source_ + line_of(node_) + ": '" + path_ + "': " + rest);
+  }
+  const std::string field = rest.substr(1, close - 1);
+  int found = 0;
+  const YAML::Node n = deepest_node(node_, field, &found);
+  if (found == 0 && path_.empty()) throw error;
+  throw ConfigError(source_ + line_of(n) + ": '" + full_key(field) + "'" + rest.substr(close + 1));
 }
 
 bool YamlMap::has(const std::string& key) const {

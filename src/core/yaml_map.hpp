@@ -66,10 +66,29 @@ class YamlMap {
   /// ConfigError with "<file>:<line>: '<key>' ..." prefix.
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
   /// Rethrows the ConfigError of a settings' validate(where), "<where>: '<field>' <rest>", at the
-  /// line of the field in this mapping: "<file>:<line>: '<path>.<field>' <rest>". A field with an
-  /// index ("q_position[1]") is found by its name; one this mapping does not hold gets the
-  /// mapping's line. So each range is stated once, in validate(), and a file still names its line.
+  /// line of the field in this mapping: "<file>:<line>: '<path>.<field>' <rest>". The field may
+  /// be a path into nested mappings and lists ("limits.roll_max_deg", "gusts[1].start_s",
+  /// "q_position[1]"): the line is that of the deepest part the file holds. A field this mapping
+  /// does not hold at all, and a message naming no field, get the mapping's line and path (in the
+  /// top-level document the message is kept as it is: it is about no one key of this file). So each range is stated once, in validate(), and a file still
+  /// names its line.
   [[noreturn]] void rethrow_at_field(const ConfigError& error, const std::string& where) const;
+  /// Runs check(), which throws ConfigError "<where>: ..." on a bad value, and rethrows its error
+  /// at the field's line (rethrow_at_field). For a validate() that takes more than `where`.
+  template <class Check>
+  void check_at(const std::string& where, const Check& check) const {
+    try {
+      check();
+    } catch (const ConfigError& e) {
+      rethrow_at_field(e, where);
+    }
+  }
+  /// settings.validate(where), its error rethrown at the field's line: the reader reads values
+  /// only, and every range lives in validate().
+  template <class Settings>
+  void validate_at(const Settings& settings, const std::string& where) const {
+    check_at(where, [&] { settings.validate(where); });
+  }
 
  private:
   YAML::Node get(const std::string& key) const;  // required: throws if missing

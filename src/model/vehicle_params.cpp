@@ -47,7 +47,8 @@ void VehicleParams::validate(const std::string& where) const {
   require_in_range(where, "mass_kg", mass_kg, Range::open_closed(0.0, 1000.0));
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      require_in_range(where, "inertia_kgm2", inertia_kgm2(i, j), Range::closed(-1000.0, 1000.0));
+      require_in_range(where, "inertia_kgm2[" + std::to_string(i) + "][" + std::to_string(j) + "]",
+                       inertia_kgm2(i, j), Range::closed(-1000.0, 1000.0));
     }
   }
   if ((inertia_kgm2 - inertia_kgm2.transpose()).cwiseAbs().maxCoeff() > 1e-12) {
@@ -101,6 +102,7 @@ void VehicleParams::validate(const std::string& where) const {
   require_in_range(where, "limits.yaw_rate_max_deg_s", l.yaw_rate_max_radps * 180.0 / kPi,
                    Range::open_closed(0.0, 3600.0));
   require_in_range(where, "limits.thrust_min_n", l.thrust_min_n, Range::closed(0.0, 1e5));
+  require_in_range(where, "limits.thrust_max_n", l.thrust_max_n, Range::open_closed(0.0, 1e5));
   if (!(l.thrust_max_n > l.thrust_min_n)) {
     throw ConfigError(
         where + ": 'limits.thrust_max_n' = " + format_number(l.thrust_max_n) +
@@ -178,7 +180,7 @@ FrameLayout parse_layout(const detail::YamlMap& m) {
 
 Mat3 parse_inertia(const detail::YamlMap& m) {
   // Either 3 principal moments (diagonal) or a full row-major 3x3 matrix.
-  const std::vector<double> v = m.numbers("inertia_kgm2", 3, 9, Range::closed(-1000.0, 1000.0));
+  const std::vector<double> v = m.numbers("inertia_kgm2", 3, 9, Range::any());
   Mat3 j = Mat3::Zero();
   if (v.size() == 3) {
     j.diagonal() << v[0], v[1], v[2];
@@ -193,66 +195,66 @@ Mat3 parse_inertia(const detail::YamlMap& m) {
 
 }  // namespace
 
+// Values only: every range and cross-field rule is VehicleParams::validate()'s, rethrown at the
+// line of the field.
 VehicleParams vehicle_from_map(const detail::YamlMap& m) {
+  const Range any = Range::any();
   VehicleParams p;
   p.name = m.text("name");
-  p.mass_kg = m.number("mass_kg", Range::open_closed(0.0, 1000.0));
+  p.mass_kg = m.number("mass_kg", any);
   p.inertia_kgm2 = parse_inertia(m);
   p.layout = parse_layout(m);
-  p.arm_length_m = m.number("arm_length_m", Range::open_closed(0.0, 10.0));
+  p.arm_length_m = m.number("arm_length_m", any);
   p.rotors = rotors_for_layout(p.layout, p.arm_length_m);
-  p.thrust_constant = m.number("thrust_constant", Range::open_closed(0.0, 1.0));
-  p.moment_constant_m = m.number("moment_constant_m", Range::open_closed(0.0, 1.0));
-  p.motor_time_constant_s = m.number("motor_time_constant_s", Range::open_closed(0.0, 10.0));
-  p.rotor_speed_min_radps = m.number("rotor_speed_min_radps", Range::closed(0.0, 1e5));
-  p.rotor_speed_max_radps = m.number("rotor_speed_max_radps", Range::open_closed(0.0, 1e5));
-  p.rotor_drag_coefficient = m.number("rotor_drag_coefficient", Range::closed(0.0, 10.0));
-  p.body_drag_coefficient = m.number_or("body_drag_coefficient", 0.0, Range::closed(0.0, 100.0));
+  p.thrust_constant = m.number("thrust_constant", any);
+  p.moment_constant_m = m.number("moment_constant_m", any);
+  p.motor_time_constant_s = m.number("motor_time_constant_s", any);
+  p.rotor_speed_min_radps = m.number("rotor_speed_min_radps", any);
+  p.rotor_speed_max_radps = m.number("rotor_speed_max_radps", any);
+  p.rotor_drag_coefficient = m.number("rotor_drag_coefficient", any);
+  p.body_drag_coefficient = m.number_or("body_drag_coefficient", 0.0, any);
 
   const detail::YamlMap a = m.map("attitude_model");
-  p.attitude_model.roll_time_constant_s =
-      a.number("roll_time_constant_s", Range::open_closed(0.0, 10.0));
-  p.attitude_model.pitch_time_constant_s =
-      a.number("pitch_time_constant_s", Range::open_closed(0.0, 10.0));
-  p.attitude_model.roll_gain = a.number("roll_gain", Range::open_closed(0.0, 2.0));
-  p.attitude_model.pitch_gain = a.number("pitch_gain", Range::open_closed(0.0, 2.0));
-  p.attitude_model.delay_s = a.number_or("delay_s", 0.0, Range::closed(0.0, 0.5));
+  AttitudeLoopModel& am = p.attitude_model;
+  am.roll_time_constant_s = a.number("roll_time_constant_s", any);
+  am.pitch_time_constant_s = a.number("pitch_time_constant_s", any);
+  am.roll_gain = a.number("roll_gain", any);
+  am.pitch_gain = a.number("pitch_gain", any);
+  am.delay_s = a.number_or("delay_s", 0.0, any);
   a.finish();
 
   const detail::YamlMap l = m.map("limits");
-  const Range tilt_deg{0.0, 90.0, false, false};
-  p.limits.roll_max_rad = l.angle_deg("roll_max_deg", tilt_deg);
-  p.limits.pitch_max_rad = l.angle_deg("pitch_max_deg", tilt_deg);
-  p.limits.yaw_rate_max_radps = l.angle_deg("yaw_rate_max_deg_s", Range::open_closed(0.0, 3600.0));
-  p.limits.thrust_min_n = l.number("thrust_min_n", Range::closed(0.0, 1e5));
-  p.limits.thrust_max_n = l.number("thrust_max_n", Range::open_closed(0.0, 1e5));
+  p.limits.roll_max_rad = l.angle_deg("roll_max_deg", any);
+  p.limits.pitch_max_rad = l.angle_deg("pitch_max_deg", any);
+  p.limits.yaw_rate_max_radps = l.angle_deg("yaw_rate_max_deg_s", any);
+  p.limits.thrust_min_n = l.number("thrust_min_n", any);
+  p.limits.thrust_max_n = l.number("thrust_max_n", any);
   l.finish();
 
   const detail::YamlMap g = m.map("attitude_controller");
-  p.attitude_controller.rate_hz = g.number("rate_hz", Range::closed(10.0, 10000.0));
-  p.attitude_controller.roll_p = g.number("roll_p", Range::open_closed(0.0, 1e4));
-  p.attitude_controller.pitch_p = g.number("pitch_p", Range::open_closed(0.0, 1e4));
-  p.attitude_controller.roll_command_scale =
-      g.number("roll_command_scale", Range::open_closed(0.0, 2.0));
-  p.attitude_controller.pitch_command_scale =
-      g.number("pitch_command_scale", Range::open_closed(0.0, 2.0));
-  p.attitude_controller.rate_p_roll = g.number("rate_p_roll", Range::open_closed(0.0, 1e4));
-  p.attitude_controller.rate_p_pitch = g.number("rate_p_pitch", Range::open_closed(0.0, 1e4));
-  p.attitude_controller.rate_p_yaw = g.number("rate_p_yaw", Range::open_closed(0.0, 1e4));
-  p.attitude_controller.rate_d = g.number_or("rate_d", 0.0, Range::closed(0.0, 1e3));
+  AttitudeControllerGains& ac = p.attitude_controller;
+  ac.rate_hz = g.number("rate_hz", any);
+  ac.roll_p = g.number("roll_p", any);
+  ac.pitch_p = g.number("pitch_p", any);
+  ac.roll_command_scale = g.number("roll_command_scale", any);
+  ac.pitch_command_scale = g.number("pitch_command_scale", any);
+  ac.rate_p_roll = g.number("rate_p_roll", any);
+  ac.rate_p_pitch = g.number("rate_p_pitch", any);
+  ac.rate_p_yaw = g.number("rate_p_yaw", any);
+  ac.rate_d = g.number_or("rate_d", 0.0, any);
   g.finish();
 
   if (m.has("mavlink")) {
     const detail::YamlMap k = m.map("mavlink");
     ThrottleMapSettings t;
-    t.hover_throttle = k.number("hover_throttle", {0.05, 0.95, false, false});
-    t.thrust_model_factor = k.number_or("thrust_model_factor", 0.0, Range::closed(0.0, 1.0));
+    t.hover_throttle = k.number("hover_throttle", any);
+    t.thrust_model_factor = k.number_or("thrust_model_factor", 0.0, any);
     k.finish();
     p.mavlink = t;
   }
 
   m.finish();
-  p.validate(m.source());
+  m.validate_at(p, m.source());
   return p;
 }
 

@@ -6,23 +6,26 @@
 
 namespace mavmpc {
 
+void Gust::validate(const std::string& where, const std::string& key) const {
+  require_in_range(where, key + "start_s", start_s, Range::closed(0.0, 1e6));
+  require_in_range(where, key + "duration_s", duration_s, Range::open_closed(0.0, 1e6));
+  for (int i = 0; i < 3; ++i) {
+    require_in_range(where, key + "velocity_mps[" + std::to_string(i) + "]", velocity_mps(i),
+                     Range::closed(-100.0, 100.0));
+  }
+}
+
 void WindSettings::validate(const std::string& where) const {
   for (int i = 0; i < 3; ++i) {
-    require_in_range(where, "mean_mps", mean_mps(i), Range::closed(-100.0, 100.0));
+    require_in_range(where, "mean_mps[" + std::to_string(i) + "]", mean_mps(i),
+                     Range::closed(-100.0, 100.0));
   }
   require_in_range(where, "turbulence_intensity_mps", turbulence_intensity_mps,
                    Range::closed(0.0, 50.0));
   require_in_range(where, "turbulence_correlation_time_s", turbulence_correlation_time_s,
                    Range::open_closed(0.0, 1e4));
   for (std::size_t g = 0; g < gusts.size(); ++g) {
-    const std::string prefix = "gusts[" + std::to_string(g) + "].";
-    require_in_range(where, prefix + "start_s", gusts[g].start_s, Range::closed(0.0, 1e6));
-    require_in_range(where, prefix + "duration_s", gusts[g].duration_s,
-                     Range::open_closed(0.0, 1e6));
-    for (int i = 0; i < 3; ++i) {
-      require_in_range(where, prefix + "velocity_mps", gusts[g].velocity_mps(i),
-                       Range::closed(-100.0, 100.0));
-    }
+    gusts[g].validate(where, "gusts[" + std::to_string(g) + "].");
   }
 }
 

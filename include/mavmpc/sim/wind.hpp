@@ -18,6 +18,10 @@ struct Gust {
   double start_s = 0.0;              ///< onset time [s], >= 0
   double duration_s = 1.0;           ///< length [s], > 0
   Vec3 velocity_mps = Vec3::Zero();  ///< peak gust velocity, world frame [m/s]
+
+  /// Throws ConfigError "<where>: '<key>start_s' ..." on a bad value; key is the gust's path
+  /// ("gusts[2].") in the settings that hold it.
+  void validate(const std::string& where, const std::string& key = "") const;
 };
 
 /// Wind settings (defaults: calm air).

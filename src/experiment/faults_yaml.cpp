@@ -1,36 +1,51 @@
 #include "experiment/faults_yaml.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "mavmpc/experiment/faults.hpp"
 
 namespace mavmpc {
+namespace {
+
+constexpr int kAnyInt = std::numeric_limits<int>::max();
+
+// FaultSettings::validate(), its error ("<source>: faults: '<field>' ...") rethrown at the line
+// of the field in the `faults:` mapping m.
+void validate_faults_at(const detail::YamlMap& m, const Scenario& s) {
+  const int rotors = static_cast<int>(s.vehicle.rotors.size());
+  m.check_at(s.source + ": faults", [&] { s.faults.validate(s.source, rotors); });
+}
+
+}  // namespace
 
 // The `faults:` section (docs/faults.md). Sensor, wind and trajectory faults are folded into
-// the scenario's own settings here; the rest is applied by the runner.
+// the scenario's own settings here; the rest is applied by the runner. Values only: the ranges
+// are FaultSettings::validate()'s (and Gust::validate()'s), rethrown at the field's line.
 void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
+  const Range any = Range::any();
   FaultSettings& f = s->faults;
   if (m.has("odometry")) {
     const detail::YamlMap om = m.map("odometry");
-    f.drop_probability = om.number_or("drop_probability", 0.0, {0.0, 1.0, true, false});
+    f.drop_probability = om.number_or("drop_probability", 0.0, any);
     if (om.has("gaps")) {
       for (const detail::YamlMap& g : om.maps("gaps")) {
         OdometryGap gap;
-        gap.start_s = g.number("start_s", Range::closed(0.0, 1e6));
-        gap.duration_s = g.number("duration_s", Range::open_closed(0.0, 1e4));
+        gap.start_s = g.number("start_s", any);
+        gap.duration_s = g.number("duration_s", any);
         g.finish();
         f.gaps.push_back(gap);
       }
     }
-    f.extra_latency_s = om.number_or("extra_latency_s", 0.0, Range::closed(0.0, 1.0));
-    f.latency_jitter_s = om.number_or("latency_jitter_s", 0.0, Range::closed(0.0, 1.0));
+    f.extra_latency_s = om.number_or("extra_latency_s", 0.0, any);
+    f.latency_jitter_s = om.number_or("latency_jitter_s", 0.0, any);
     if (om.has("outliers")) {
       for (const detail::YamlMap& o : om.maps("outliers")) {
         OdometryOutlier out;
-        out.time_s = o.number("time_s", Range::closed(0.0, 1e6));
-        out.offset_m = o.vec3("offset_m", Range::closed(-1e3, 1e3));
+        out.time_s = o.number("time_s", any);
+        out.offset_m = o.vec3("offset_m", any);
         o.finish();
         f.outliers.push_back(out);
       }
@@ -41,21 +56,24 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   }
   if (m.has("model")) {
     const detail::YamlMap mm = m.map("model");
-    f.model_mass_scale = mm.number_or("mass_scale", 1.0, Range::closed(0.5, 2.0));
-    f.model_time_constant_scale = mm.number_or("time_constant_scale", 1.0, Range::closed(0.5, 2.0));
-    f.model_gain_scale = mm.number_or("gain_scale", 1.0, Range::closed(0.5, 2.0));
+    f.model_mass_scale = mm.number_or("mass_scale", 1.0, any);
+    f.model_time_constant_scale = mm.number_or("time_constant_scale", 1.0, any);
+    f.model_gain_scale = mm.number_or("gain_scale", 1.0, any);
     mm.finish();
   }
   if (m.has("gusts")) {
     for (const detail::YamlMap& g : m.maps("gusts")) {
       Gust gust;
-      gust.start_s = g.number("start_s", Range::closed(0.0, 1e6));
-      gust.duration_s = g.number("duration_s", Range::open_closed(0.0, 1e6));
+      gust.start_s = g.number("start_s", any);
+      gust.duration_s = g.number("duration_s", any);
+      // Speed and direction are the file's way to give Gust::velocity_mps: their rules are the
+      // reader's own.
       const double speed = g.number("speed_mps", Range::closed(0.0, 100.0));
       const Vec3 dir = g.vec3("direction", Range::closed(-1e3, 1e3));
       if (!(dir.norm() > 1e-6)) g.fail("direction", "must not be the zero vector");
       gust.velocity_mps = speed * dir.normalized();
       g.finish();
+      g.check_at(s->source, [&] { gust.validate(s->source); });
       s->wind.gusts.push_back(gust);
       f.last_gust_end_s = std::max(f.last_gust_end_s, gust.start_s + gust.duration_s);
     }
@@ -63,17 +81,17 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   if (m.has("rotor_failure")) {
     const detail::YamlMap rm = m.map("rotor_failure");
     RotorFailure r;
-    r.time_s = rm.number("time_s", Range::closed(0.0, 1e6));
-    r.rotor_index = rm.integer("rotor", 0, static_cast<int>(s->vehicle.rotors.size()) - 1);
-    r.detection_delay_s = rm.number_or("detection_delay_s", 0.0, Range::closed(0.0, 10.0));
+    r.time_s = rm.number("time_s", any);
+    r.rotor_index = rm.integer("rotor", -kAnyInt, kAnyInt);
+    r.detection_delay_s = rm.number_or("detection_delay_s", 0.0, any);
     rm.finish();
     f.rotor_failure = r;
   }
   if (m.has("reference_jump")) {
     const detail::YamlMap jm = m.map("reference_jump");
     ReferenceJump j;
-    j.time_s = jm.number("time_s", Range::closed(0.0, 1e6));
-    j.offset_m = jm.vec3("offset_m", Range::closed(-1e3, 1e3));
+    j.time_s = jm.number("time_s", any);
+    j.offset_m = jm.vec3("offset_m", any);
     jm.finish();
     f.reference_jump = j;
     s->trajectory = with_reference_fault(s->trajectory, f);
@@ -81,12 +99,9 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   if (m.has("assessment")) {
     const detail::YamlMap am = m.map("assessment");
     FaultAssessment& a = f.assessment;
-    a.max_error_m = am.number_or("max_error_m", a.max_error_m, Range::open_closed(0.0, 1e4));
-    a.recovery_band_m =
-        am.number_or("recovery_band_m", a.recovery_band_m, Range::open_closed(0.0, 1e4));
-    if (am.has("recovery_from_s")) {
-      a.recovery_from_s = am.number("recovery_from_s", Range::closed(0.0, 1e6));
-    }
+    a.max_error_m = am.number_or("max_error_m", a.max_error_m, any);
+    a.recovery_band_m = am.number_or("recovery_band_m", a.recovery_band_m, any);
+    if (am.has("recovery_from_s")) a.recovery_from_s = am.number("recovery_from_s", any);
     am.finish();
   }
   if (m.has("expect")) {
@@ -142,6 +157,7 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
     em.finish();
   }
   m.finish();
+  validate_faults_at(m, *s);
 }
 
 }  // namespace mavmpc

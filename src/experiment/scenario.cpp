@@ -23,6 +23,39 @@ void SafetyLimits::validate(const std::string& where) const {
                    Range::open_closed(0.0, 180.0));
   require_in_range(where, "safety.max_altitude_loss_m", max_altitude_loss_m,
                    Range::open_closed(0.0, 1e4));
+  if (min_altitude_m) {
+    require_in_range(where, "safety.min_altitude_m", *min_altitude_m, Range::closed(-1e4, 1e4));
+  }
+}
+
+void InitialState::validate(const std::string& where) const {
+  for (int i = 0; i < 3; ++i) {
+    const std::string a = "[" + std::to_string(i) + "]";
+    if (position_m) {
+      require_in_range(where, "position_m" + a, (*position_m)(i), Range::closed(-1e5, 1e5));
+    }
+    if (velocity_mps) {
+      require_in_range(where, "velocity_mps" + a, (*velocity_mps)(i), Range::closed(-100, 100));
+    }
+  }
+  if (attitude) {
+    require_in_range(where, "attitude_deg[0]", attitude->roll_rad * 180.0 / kPi,
+                     Range::closed(-180.0, 180.0));
+    const double pitch_deg = attitude->pitch_rad * 180.0 / kPi;
+    if (!(std::abs(pitch_deg) < 90.0)) {
+      throw ConfigError(where + ": 'attitude_deg' pitch = " + format_number(pitch_deg) +
+                        " deg: must be in (-90, 90)");
+    }
+    require_in_range(where, "attitude_deg[2]", attitude->yaw_rad * 180.0 / kPi,
+                     Range::closed(-180.0, 180.0));
+  }
+  if (on_ground && velocity_mps && velocity_mps->norm() > 0.0) {
+    throw ConfigError(where + ": 'velocity_mps' must be zero (or left out) with on_ground: true");
+  }
+  if (on_ground && attitude && (attitude->roll_rad != 0.0 || attitude->pitch_rad != 0.0)) {
+    throw ConfigError(where + ": 'attitude_deg' roll and pitch must be 0 with on_ground: true "
+                      "(only the yaw is free)");
+  }
 }
 
 namespace {
@@ -68,6 +101,8 @@ void Scenario::validate() const {
   faults.validate(source, static_cast<int>(vehicle.rotors.size()));
   validate_model_mass(*this);
   require_in_range(source, "duration_s", duration_s, scenario_duration_range());
+  require_in_range(source, "seed", static_cast<double>(seed),
+                   Range::closed(0.0, static_cast<double>(kMaxScenarioSeed)));
   require_in_range(source, "control_rate_hz", control_rate_hz, Range::closed(1.0, sim.rate_hz));
   if (duration_s * control_rate_hz < 1.0) {
     throw ConfigError(source + ": 'duration_s' = " + format_number(duration_s) +
@@ -90,9 +125,14 @@ void Scenario::validate() const {
                       " (every tick is logged)");
   }
   require_in_range(source, "metrics.start_s", metrics_start_s, {0.0, duration_s, true, false});
+  for (int i = 0; i < 3; ++i) {
+    require_in_range(source, "disturbance.force_n[" + std::to_string(i) + "]", external_force_n(i),
+                     Range::closed(-1e5, 1e5));
+  }
   if (!trajectory) throw ConfigError(source + ": no trajectory");
   if (initial_state) {
     const InitialState& is = *initial_state;
+    is.validate(source + ": initial_state");
     const double ground = sim.ground.height_m;
     if (is.on_ground && !sim.ground.enabled) {
       throw ConfigError(source + ": 'initial_state.on_ground' = true needs a ground "
@@ -114,24 +154,28 @@ void Scenario::validate() const {
 
 namespace {
 
-TakeoffSettings takeoff_from_yaml(const detail::YamlMap& m) {
+// `trajectory: takeoff:` and `land:`, read from the trajectory mapping `tm`; their validate()
+// names the fields "takeoff.speed_mps", so it is rethrown from tm.
+TakeoffSettings takeoff_from_yaml(const detail::YamlMap& tm) {
+  const detail::YamlMap m = tm.map("takeoff");
   TakeoffSettings t;
-  t.speed_mps = m.number_or("speed_mps", t.speed_mps, Range::open_closed(0.0, 5.0));
-  t.acceleration_mps2 =
-      m.number_or("acceleration_mps2", t.acceleration_mps2, Range::open_closed(0.0, 5.0));
-  t.hold_s = m.number_or("hold_s", t.hold_s, Range::closed(0.0, 60.0));
+  t.speed_mps = m.number_or("speed_mps", t.speed_mps, Range::any());
+  t.acceleration_mps2 = m.number_or("acceleration_mps2", t.acceleration_mps2, Range::any());
+  t.hold_s = m.number_or("hold_s", t.hold_s, Range::any());
   m.finish();
+  tm.validate_at(t, "trajectory");
   return t;
 }
 
-LandingSettings landing_from_yaml(const detail::YamlMap& m) {
+LandingSettings landing_from_yaml(const detail::YamlMap& tm) {
+  const detail::YamlMap m = tm.map("land");
   LandingSettings l;
-  l.speed_mps = m.number_or("speed_mps", l.speed_mps, Range::open_closed(0.0, 2.0));
-  l.acceleration_mps2 =
-      m.number_or("acceleration_mps2", l.acceleration_mps2, Range::open_closed(0.0, 5.0));
-  l.hold_s = m.number_or("hold_s", l.hold_s, Range::closed(0.0, 60.0));
-  l.below_ground_m = m.number_or("below_ground_m", l.below_ground_m, Range::open_closed(0.0, 1.0));
+  l.speed_mps = m.number_or("speed_mps", l.speed_mps, Range::any());
+  l.acceleration_mps2 = m.number_or("acceleration_mps2", l.acceleration_mps2, Range::any());
+  l.hold_s = m.number_or("hold_s", l.hold_s, Range::any());
+  l.below_ground_m = m.number_or("below_ground_m", l.below_ground_m, Range::any());
   m.finish();
+  tm.validate_at(l, "trajectory");
   return l;
 }
 
@@ -159,16 +203,6 @@ void cost_weights_from_yaml(const detail::YamlMap& m, MpcCostSettings* c) {
 
 constexpr int kAnyInt = std::numeric_limits<int>::max();
 
-// Reads values only; validate() holds every range and is rethrown at the field's line.
-template <class Settings>
-void validate_at(const detail::YamlMap& m, const Settings& s, const std::string& where) {
-  try {
-    s.validate(where);
-  } catch (const ConfigError& e) {
-    m.rethrow_at_field(e, where);
-  }
-}
-
 PidSettings pid_from_yaml(const detail::YamlMap& m) {
   PidSettings p;
   const Range any = Range::any();
@@ -184,7 +218,7 @@ PidSettings pid_from_yaml(const detail::YamlMap& m) {
   p.yaw_gain_per_s = m.number_or("yaw_gain_per_s", p.yaw_gain_per_s, any);
   p.use_feedforward = m.boolean_or("use_feedforward", p.use_feedforward);
   m.finish();
-  validate_at(m, p, "pid");
+  m.validate_at(p, "pid");
   return p;
 }
 
@@ -198,7 +232,7 @@ LinearMpcSettings lmpc_from_yaml(const detail::YamlMap& m) {
   l.qp_tolerance = m.number_or("qp_tolerance", l.qp_tolerance, Range::any());
   l.qp_method = qp_method_from_yaml(m, l.qp_method);
   m.finish();
-  validate_at(m, l, "lmpc");
+  m.validate_at(l, "lmpc");
   return l;
 }
 
@@ -220,7 +254,7 @@ void nmpc_from_yaml(const detail::YamlMap& m, NonlinearMpcSettings* n) {
       m.number_or("trust_region_angle_rad", n->trust_region_angle_rad, Range::any());
   n->qp_method = qp_method_from_yaml(m, n->qp_method);
   m.finish();
-  validate_at(m, *n, "nmpc");
+  m.validate_at(*n, "nmpc");
 }
 
 void observer_from_yaml(const detail::YamlMap& m, Scenario* s) {
@@ -242,10 +276,8 @@ void observer_from_yaml(const detail::YamlMap& m, Scenario* s) {
       m.integer_or("outlier_max_consecutive", o.outlier_max_consecutive, -kAnyInt, kAnyInt);
   o.calibration_duration_s = m.number_or("calibration_duration_s", o.calibration_duration_s, any);
   o.force_offset_n = m.vec3_or("force_offset_n", o.force_offset_n, any);
-  s->engagement.ramp_s =
-      m.number_or("engagement_ramp_s", s->engagement.ramp_s, Range::closed(0.0, 10.0));
-  s->engagement.pass_sigma =
-      m.number_or("engagement_pass_sigma", s->engagement.pass_sigma, Range::closed(0.0, 100.0));
+  s->engagement.ramp_s = m.number_or("engagement_ramp_s", s->engagement.ramp_s, any);
+  s->engagement.pass_sigma = m.number_or("engagement_pass_sigma", s->engagement.pass_sigma, any);
   if (m.has("integral")) {
     const detail::YamlMap im = m.map("integral");
     IntegralActionSettings& i = s->integral_action;
@@ -254,31 +286,26 @@ void observer_from_yaml(const detail::YamlMap& m, Scenario* s) {
     i.ball_radius_m = im.number_or("ball_radius_m", i.ball_radius_m, any);
     i.limit_n = im.number_or("limit_n", i.limit_n, any);
     im.finish();
-    validate_at(im, i, "observer.integral");
+    im.validate_at(i, "observer.integral");
   }
   m.finish();
-  validate_at(m, o, "observer");
+  m.validate_at(o, "observer");
+  m.validate_at(s->engagement, "observer");
 }
 
-// `initial_state:`. On the ground the vehicle rests level: a velocity or a tilt is contradictory.
+// `initial_state:`: values only (InitialState::validate() holds the rules).
 InitialState initial_state_from_yaml(const detail::YamlMap& m) {
+  const Range any = Range::any();
   InitialState is;
-  if (m.has("position_m")) is.position_m = m.vec3("position_m", Range::closed(-1e5, 1e5));
-  if (m.has("velocity_mps")) is.velocity_mps = m.vec3("velocity_mps", Range::closed(-100, 100));
+  if (m.has("position_m")) is.position_m = m.vec3("position_m", any);
+  if (m.has("velocity_mps")) is.velocity_mps = m.vec3("velocity_mps", any);
   if (m.has("attitude_deg")) {
-    const std::vector<double> a = m.numbers("attitude_deg", 3, 3, Range::closed(-180.0, 180.0));
-    if (std::abs(a[1]) >= 90.0) m.fail("attitude_deg", "pitch = " + format_number(a[1]) +
-                                                           " deg: must be in (-90, 90)");
+    const Vec3 a = m.vec3("attitude_deg", any);
     is.attitude = EulerAngles{a[0] * kPi / 180.0, a[1] * kPi / 180.0, a[2] * kPi / 180.0};
   }
   is.on_ground = m.boolean_or("on_ground", false);
-  if (is.on_ground && is.velocity_mps && is.velocity_mps->norm() > 0.0) {
-    m.fail("velocity_mps", "must be zero (or left out) with on_ground: true");
-  }
-  if (is.on_ground && is.attitude && (is.attitude->roll_rad != 0.0 || is.attitude->pitch_rad != 0.0)) {
-    m.fail("attitude_deg", "roll and pitch must be 0 with on_ground: true (only the yaw is free)");
-  }
   m.finish();
+  m.validate_at(is, "initial_state");
   return is;
 }
 
@@ -312,8 +339,8 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
   const detail::YamlMap tm = m.map("trajectory");
   std::optional<TakeoffSettings> takeoff;
   std::optional<LandingSettings> land;
-  if (tm.has("takeoff")) takeoff = takeoff_from_yaml(tm.map("takeoff"));
-  if (tm.has("land")) land = landing_from_yaml(tm.map("land"));
+  if (tm.has("takeoff")) takeoff = takeoff_from_yaml(tm);
+  if (tm.has("land")) land = landing_from_yaml(tm);
   s.trajectory = trajectory_from_yaml(tm, base_dir);
   if (const auto* step = dynamic_cast<const StepTrajectory*>(s.trajectory.get())) {
     int axis = 0;
@@ -322,11 +349,11 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
                       step->start_m()(axis) + step->amplitude_m()(axis)};
   }
 
-  s.duration_s = m.number("duration_s", scenario_duration_range());
-  s.seed =
-      static_cast<std::uint64_t>(m.integer_or("seed", 1, 0, static_cast<int>(kMaxScenarioSeed)));
-  s.control_rate_hz =
-      m.number_or("control_rate_hz", s.control_rate_hz, Range::open_closed(0.0, 1e5));
+  // Values only: validate() below holds the ranges (rethrown at the field's line). A seed is
+  // read as what its type holds, a non-negative whole number.
+  s.duration_s = m.number("duration_s", Range::any());
+  s.seed = static_cast<std::uint64_t>(m.integer_or("seed", 1, 0, kAnyInt));
+  s.control_rate_hz = m.number_or("control_rate_hz", s.control_rate_hz, Range::any());
   s.reference_preview = m.boolean_or("reference_preview", true);
   if (m.has("simulation")) s.sim = sim_from_yaml(m.map("simulation"), s.sim);
   if (takeoff || land) {
@@ -345,44 +372,46 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
   if (m.has("predictor")) {
     const detail::YamlMap pm = m.map("predictor");
     s.predictor.enabled = pm.boolean_or("enabled", s.predictor.enabled);
-    s.predictor.max_prediction_s = pm.number_or("max_prediction_s", s.predictor.max_prediction_s,
-                                                Range::open_closed(0.0, 1.0));
+    s.predictor.max_prediction_s =
+        pm.number_or("max_prediction_s", s.predictor.max_prediction_s, Range::any());
     pm.finish();
+    pm.validate_at(s.predictor, "predictor");
   }
   if (m.has("landing_detector")) {
     const detail::YamlMap lm = m.map("landing_detector");
     LandDetectorSettings& l = s.land_detector;
     l.max_vertical_speed_mps =
-        lm.number_or("max_vertical_speed_mps", l.max_vertical_speed_mps, Range::positive());
+        lm.number_or("max_vertical_speed_mps", l.max_vertical_speed_mps, Range::any());
     l.min_reference_below_m =
-        lm.number_or("min_reference_below_m", l.min_reference_below_m, Range::positive());
-    l.hold_s = lm.number_or("hold_s", l.hold_s, Range::open_closed(0.0, 10.0));
+        lm.number_or("min_reference_below_m", l.min_reference_below_m, Range::any());
+    l.hold_s = lm.number_or("hold_s", l.hold_s, Range::any());
     lm.finish();
+    lm.validate_at(l, "landing_detector");
   }
   if (m.has("wind")) s.wind = wind_from_yaml(m.map("wind"));
   if (m.has("sensor")) s.sensor = sensor_from_yaml(m.map("sensor"));
   if (m.has("metrics")) {
     const detail::YamlMap mm = m.map("metrics");
-    s.metrics_start_s = mm.number_or("start_s", 0.0, Range::closed(0.0, 1e6));
+    s.metrics_start_s = mm.number_or("start_s", 0.0, Range::any());  // < duration_s: validate()
     mm.finish();
   }
   if (m.has("safety")) {
     const detail::YamlMap sm = m.map("safety");
-    s.safety.max_position_error_m = sm.number_or(
-        "max_position_error_m", s.safety.max_position_error_m, Range::open_closed(0.0, 1e4));
-    s.safety.max_tilt_rad =
-        sm.angle_deg_or("max_tilt_deg", s.safety.max_tilt_rad, Range::open_closed(0.0, 180.0));
-    s.safety.max_altitude_loss_m = sm.number_or("max_altitude_loss_m", s.safety.max_altitude_loss_m,
-                                                Range::open_closed(0.0, 1e4));
-    if (sm.has("min_altitude_m")) {
-      s.safety.min_altitude_m = sm.number("min_altitude_m", Range::closed(-1e4, 1e4));
-    }
+    SafetyLimits& safety = s.safety;
+    const Range any = Range::any();
+    safety.max_position_error_m =
+        sm.number_or("max_position_error_m", safety.max_position_error_m, any);
+    safety.max_tilt_rad = sm.angle_deg_or("max_tilt_deg", safety.max_tilt_rad, any);
+    safety.max_altitude_loss_m =
+        sm.number_or("max_altitude_loss_m", safety.max_altitude_loss_m, any);
+    if (sm.has("min_altitude_m")) safety.min_altitude_m = sm.number("min_altitude_m", any);
     sm.finish();
+    m.validate_at(safety, s.source);  // its fields are named "safety.max_tilt_deg"
   }
   if (m.has("observer")) observer_from_yaml(m.map("observer"), &s);
   if (m.has("disturbance")) {
     const detail::YamlMap dm = m.map("disturbance");
-    s.external_force_n = dm.vec3_or("force_n", Vec3::Zero(), Range::closed(-1e5, 1e5));
+    s.external_force_n = dm.vec3_or("force_n", Vec3::Zero(), Range::any());
     dm.finish();
   }
   if (m.has("faults")) faults_from_yaml(m.map("faults"), &s);
@@ -395,11 +424,11 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
     if (cm.has("deadline_us")) {
       s.lmpc.deadline_us = cm.number("deadline_us", Range::any());
       s.nmpc.deadline_us = s.lmpc.deadline_us;
-      validate_at(cm, s.lmpc, "lmpc");
+      cm.validate_at(s.lmpc, "lmpc");
     }
     s.watchdog.timeout_s =
         cm.number_or("stale_state_timeout_s", s.watchdog.timeout_s, Range::any());
-    validate_at(cm, s.watchdog, "watchdog");
+    cm.validate_at(s.watchdog, "watchdog");
     if (cm.has("reference_governor")) {
       const detail::YamlMap gm = cm.map("reference_governor");
       ReferenceGovernorSettings& g = s.reference_governor;
@@ -409,12 +438,12 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
       g.infeasible_thrust_ratio =
           gm.number_or("infeasible_thrust_ratio", g.infeasible_thrust_ratio, Range::any());
       gm.finish();
-      validate_at(gm, g, "reference_governor");
+      gm.validate_at(g, "reference_governor");
     }
     cm.finish();
   }
   m.finish();
-  s.validate();
+  m.check_at(s.source, [&] { s.validate(); });
   return s;
 }
 

@@ -145,7 +145,7 @@ TEST(ErrorTexts, InfeasibleModelMassNamesTheScenarioAndTheFaultKey) {
   // NEO: hover 33.55 N, T_max 40.3 N: a model 30 % heavier cannot hover.
   const std::string e =
       scenario_error(std::string(kHover) + "duration_s: 3\nfaults:\n  model: {mass_scale: 1.3}\n");
-  EXPECT_THAT(e, AllOf(HasSubstr("test.yaml: 'faults.model.mass_scale' = 1.3"),
+  EXPECT_THAT(e, AllOf(HasSubstr("test.yaml:5: 'faults.model.mass_scale' = 1.3"),
                        HasSubstr("outside its thrust range (13.5, 40.3) N"),
                        HasSubstr("must be in (0.5, 1.20")));
   EXPECT_THAT(e, Not(HasSubstr("lmpc vehicle")));

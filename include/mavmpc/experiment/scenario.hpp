@@ -60,6 +60,11 @@ struct InitialState {
   /// At rest on the ground below position_m, rotors idle (`on_ground`); then velocity and a
   /// tilted attitude are errors.
   bool on_ground = false;
+
+  /// Throws ConfigError "<where>: '<field>' ..." on a position beyond 1e5 m, a speed beyond
+  /// 100 m/s, a roll or yaw beyond 180 deg, a pitch of 90 deg or more, or, on the ground, a
+  /// velocity or a tilt. (Whether the ground is there is Scenario::validate()'s.)
+  void validate(const std::string& where = "initial_state") const;
 };
 
 /// Most control ticks (duration_s x control_rate_hz) a scenario may have: each is logged, so a run

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "mavmpc/core/types.hpp"
+
 namespace mavmpc {
 
 bool Range::contains(double v) const {
@@ -41,6 +43,11 @@ void require_in_range(const std::string& where, const std::string& field, double
   if (range.contains(value)) return;
   throw ConfigError(where + ": '" + field + "' = " + format_number(value) + ": must be " +
                     range.describe());
+}
+
+void require_angle_in_range_deg(const std::string& where, const std::string& field_deg,
+                                double angle_rad, const Range& range_deg) {
+  require_in_range(where, field_deg, angle_rad * 180.0 / kPi, range_deg);
 }
 
 }  // namespace mavmpc

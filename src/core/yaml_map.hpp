@@ -70,8 +70,8 @@ class YamlMap {
   /// be a path into nested mappings and lists ("limits.roll_max_deg", "gusts[1].start_s",
   /// "q_position[1]"): the line is that of the deepest part the file holds. A field this mapping
   /// does not hold at all, and a message naming no field, get the mapping's line and path (in the
-  /// top-level document the message is kept as it is: it is about no one key of this file). So each range is stated once, in validate(), and a file still
-  /// names its line.
+  /// top-level document the message is kept as it is: it is about no one key of this file). So each
+  /// range is stated once, in validate(), and a file still names its line.
   [[noreturn]] void rethrow_at_field(const ConfigError& error, const std::string& where) const;
   /// Runs check(), which throws ConfigError "<where>: ..." on a bad value, and rethrows its error
   /// at the field's line (rethrow_at_field). For a validate() that takes more than `where`.

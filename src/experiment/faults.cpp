@@ -71,10 +71,7 @@ void FaultSettings::validate(const std::string& where, int rotor_count) const {
   for (std::size_t i = 0; i < outliers.size(); ++i) {
     const std::string k = "odometry.outliers[" + std::to_string(i) + "].";
     require_in_range(w, k + "time_s", outliers[i].time_s, Range::closed(0.0, 1e6));
-    for (int a = 0; a < 3; ++a) {
-      require_in_range(w, k + "offset_m[" + std::to_string(a) + "]", outliers[i].offset_m(a),
-                       Range::closed(-1e3, 1e3));
-    }
+    require_each_in_range(w, k + "offset_m", outliers[i].offset_m, Range::closed(-1e3, 1e3));
   }
   require_in_range(w, "model.mass_scale", model_mass_scale, Range::closed(0.5, 2.0));
   require_in_range(w, "model.time_constant_scale", model_time_constant_scale,
@@ -89,10 +86,8 @@ void FaultSettings::validate(const std::string& where, int rotor_count) const {
   }
   if (reference_jump) {
     require_in_range(w, "reference_jump.time_s", reference_jump->time_s, Range::closed(0.0, 1e6));
-    for (int a = 0; a < 3; ++a) {
-      require_in_range(w, "reference_jump.offset_m[" + std::to_string(a) + "]",
-                       reference_jump->offset_m(a), Range::closed(-1e3, 1e3));
-    }
+    require_each_in_range(w, "reference_jump.offset_m", reference_jump->offset_m,
+                          Range::closed(-1e3, 1e3));
   }
   require_in_range(w, "assessment.max_error_m", assessment.max_error_m,
                    Range::open_closed(0.0, 1e4));

@@ -97,10 +97,10 @@ void VehicleParams::validate(const std::string& where) const {
 
   const CommandLimits& l = limits;
   const Range tilt_deg{0.0, 90.0, false, false};
-  require_in_range(where, "limits.roll_max_deg", l.roll_max_rad * 180.0 / kPi, tilt_deg);
-  require_in_range(where, "limits.pitch_max_deg", l.pitch_max_rad * 180.0 / kPi, tilt_deg);
-  require_in_range(where, "limits.yaw_rate_max_deg_s", l.yaw_rate_max_radps * 180.0 / kPi,
-                   Range::open_closed(0.0, 3600.0));
+  require_angle_in_range_deg(where, "limits.roll_max_deg", l.roll_max_rad, tilt_deg);
+  require_angle_in_range_deg(where, "limits.pitch_max_deg", l.pitch_max_rad, tilt_deg);
+  require_angle_in_range_deg(where, "limits.yaw_rate_max_deg_s", l.yaw_rate_max_radps,
+                             Range::open_closed(0.0, 3600.0));
   require_in_range(where, "limits.thrust_min_n", l.thrust_min_n, Range::closed(0.0, 1e5));
   require_in_range(where, "limits.thrust_max_n", l.thrust_max_n, Range::open_closed(0.0, 1e5));
   if (!(l.thrust_max_n > l.thrust_min_n)) {

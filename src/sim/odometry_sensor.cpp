@@ -15,16 +15,11 @@ void OdometrySettings::validate(const std::string& where) const {
   require_in_range(where, "velocity_noise_mps", velocity_noise_mps, Range::closed(0.0, 10.0));
   require_in_range(where, "attitude_noise_rad", attitude_noise_rad, Range::closed(0.0, 1.0));
   require_in_range(where, "body_rate_noise_radps", body_rate_noise_radps, Range::closed(0.0, 10.0));
-  for (int i = 0; i < 3; ++i) {
-    const std::string a = "[" + std::to_string(i) + "]";
-    require_in_range(where, "position_bias_m" + a, position_bias_m(i), Range::closed(-100.0, 100.0));
-    require_in_range(where, "velocity_bias_mps" + a, velocity_bias_mps(i),
-                     Range::closed(-10.0, 10.0));
-    require_in_range(where, "attitude_bias_rad" + a, attitude_bias_rad(i),
-                     Range::closed(-kPi, kPi));
-    require_in_range(where, "body_rate_bias_radps" + a, body_rate_bias_radps(i),
-                     Range::closed(-10.0, 10.0));
-  }
+  require_each_in_range(where, "position_bias_m", position_bias_m, Range::closed(-100.0, 100.0));
+  require_each_in_range(where, "velocity_bias_mps", velocity_bias_mps, Range::closed(-10.0, 10.0));
+  require_each_in_range(where, "attitude_bias_rad", attitude_bias_rad, Range::closed(-kPi, kPi));
+  require_each_in_range(where, "body_rate_bias_radps", body_rate_bias_radps,
+                        Range::closed(-10.0, 10.0));
 }
 
 OdometrySensor::OdometrySensor(const OdometrySettings& settings, double plant_step_s,

@@ -10,8 +10,8 @@ void GroundSettings::validate(const std::string& where) const {
   require_in_range(where, "ground.friction", friction, Range::closed(0.0, 10.0));
   require_in_range(where, "ground.max_touchdown_speed_mps", max_touchdown_speed_mps,
                    Range::positive());
-  require_in_range(where, "ground.max_touchdown_tilt_deg", max_touchdown_tilt_rad * 180.0 / kPi,
-                   Range::open_closed(0.0, 90.0));
+  require_angle_in_range_deg(where, "ground.max_touchdown_tilt_deg", max_touchdown_tilt_rad,
+                             Range::open_closed(0.0, 90.0));
 }
 
 void SimSettings::validate(const std::string& where) const {

@@ -9,17 +9,11 @@ namespace mavmpc {
 void Gust::validate(const std::string& where, const std::string& key) const {
   require_in_range(where, key + "start_s", start_s, Range::closed(0.0, 1e6));
   require_in_range(where, key + "duration_s", duration_s, Range::open_closed(0.0, 1e6));
-  for (int i = 0; i < 3; ++i) {
-    require_in_range(where, key + "velocity_mps[" + std::to_string(i) + "]", velocity_mps(i),
-                     Range::closed(-100.0, 100.0));
-  }
+  require_each_in_range(where, key + "velocity_mps", velocity_mps, Range::closed(-100.0, 100.0));
 }
 
 void WindSettings::validate(const std::string& where) const {
-  for (int i = 0; i < 3; ++i) {
-    require_in_range(where, "mean_mps[" + std::to_string(i) + "]", mean_mps(i),
-                     Range::closed(-100.0, 100.0));
-  }
+  require_each_in_range(where, "mean_mps", mean_mps, Range::closed(-100.0, 100.0));
   require_in_range(where, "turbulence_intensity_mps", turbulence_intensity_mps,
                    Range::closed(0.0, 50.0));
   require_in_range(where, "turbulence_correlation_time_s", turbulence_correlation_time_s,

@@ -36,6 +36,21 @@ struct Range {
 void require_in_range(const std::string& where, const std::string& field, double value,
                       const Range& range);
 
+/// require_in_range for each entry of a vector (Vec3, Eigen::Vector2d, ...), naming it
+/// "<field>[i]".
+template <class Vector>
+void require_each_in_range(const std::string& where, const std::string& field, const Vector& values,
+                           const Range& range) {
+  for (int i = 0; i < static_cast<int>(values.size()); ++i) {
+    require_in_range(where, field + "[" + std::to_string(i) + "]", values(i), range);
+  }
+}
+
+/// require_in_range for an angle held in radians and given in degrees (field "<name>_deg"):
+/// the message and the range are in degrees.
+void require_angle_in_range_deg(const std::string& where, const std::string& field_deg,
+                                double angle_rad, const Range& range_deg);
+
 /// Formats a double compactly and exactly enough to be recognised in a message.
 std::string format_number(double v);
 

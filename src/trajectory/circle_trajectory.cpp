@@ -4,21 +4,16 @@
 
 #include "mavmpc/core/config_error.hpp"
 #include "trajectory/curve_motion.hpp"
+#include "trajectory/trajectory_ranges.hpp"
 
 namespace mavmpc {
 
-void CircleSettings::validate() const {
-  const std::string where = "circle trajectory";
-  if (!center_m.allFinite()) throw ConfigError(where + ": 'center_m' must be finite");
-  require_in_range(where, "radius_m", radius_m, Range::positive());
-  require_in_range(where, "speed_mps", speed_mps, Range::positive());
-  require_in_range(where, "ramp_time_s", ramp_time_s, Range::non_negative());
-  require_in_range(where, "start_angle_rad", start_angle_rad, Range::any());
-  require_in_range(where, "yaw_rad", yaw_rad, Range::any());
-  if (!(duration_s >= 2.0 * ramp_time_s)) {  // infinity passes; NaN fails
-    throw ConfigError(where + ": 'duration_s' = " + format_number(duration_s) +
-                      ": must be >= 2 * ramp_time_s = " + format_number(2.0 * ramp_time_s));
-  }
+void CircleSettings::validate(const std::string& where) const {
+  require_each_in_range(where, "center_m", center_m, detail::trajectory_position_range());
+  detail::validate_curve_motion(where, "radius_m", radius_m, speed_mps, ramp_time_s, duration_s);
+  require_angle_in_range_deg(where, "start_angle_deg", start_angle_rad,
+                             detail::trajectory_angle_range_deg());
+  require_angle_in_range_deg(where, "yaw_deg", yaw_rad, detail::trajectory_angle_range_deg());
 }
 
 CircleTrajectory::CircleTrajectory(const CircleSettings& settings) : settings_(settings) {

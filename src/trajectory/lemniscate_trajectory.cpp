@@ -4,6 +4,7 @@
 
 #include "mavmpc/core/config_error.hpp"
 #include "trajectory/curve_motion.hpp"
+#include "trajectory/trajectory_ranges.hpp"
 
 namespace mavmpc {
 namespace {
@@ -32,19 +33,12 @@ void unit_curve(LemniscateShape shape, const Jet& theta, Jet& x, Jet& y) {
 
 }  // namespace
 
-void LemniscateSettings::validate() const {
-  const std::string where = "lemniscate trajectory";
-  if (!center_m.allFinite()) throw ConfigError(where + ": 'center_m' must be finite");
-  require_in_range(where, "size_m", size_m, Range::positive());
-  require_in_range(where, "speed_mps", speed_mps, Range::positive());
-  require_in_range(where, "ramp_time_s", ramp_time_s, Range::non_negative());
-  require_in_range(where, "yaw_rad", yaw_rad, Range::any());
+void LemniscateSettings::validate(const std::string& where) const {
+  require_each_in_range(where, "center_m", center_m, detail::trajectory_position_range());
+  detail::validate_curve_motion(where, "size_m", size_m, speed_mps, ramp_time_s, duration_s);
+  require_angle_in_range_deg(where, "yaw_deg", yaw_rad, detail::trajectory_angle_range_deg());
   if (yaw_mode == YawMode::kCenter) {
     throw ConfigError(where + ": 'yaw_mode' = center: must be fixed or tangent");
-  }
-  if (!(duration_s >= 2.0 * ramp_time_s)) {
-    throw ConfigError(where + ": 'duration_s' = " + format_number(duration_s) +
-                      ": must be >= 2 * ramp_time_s = " + format_number(2.0 * ramp_time_s));
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include "mavmpc/core/config_error.hpp"
 #include "trajectory/poly_eval.hpp"
+#include "trajectory/trajectory_ranges.hpp"
 
 namespace mavmpc {
 namespace {
@@ -129,14 +130,15 @@ PolynomialTrajectory::PolynomialTrajectory(const std::vector<Waypoint>& waypoint
   }
   for (std::size_t i = 0; i < segment_times_s.size(); ++i) {
     require_in_range(where, "segment_times_s[" + std::to_string(i) + "]", segment_times_s[i],
-                     Range::positive());
+                     Range::open_closed(0.0, 1e6));
   }
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
-    if (!waypoints[i].position_m.allFinite()) {
-      throw ConfigError(where + ": waypoint " + std::to_string(i) + " position is not finite");
-    }
-    if (waypoints[i].yaw_rad && !std::isfinite(*waypoints[i].yaw_rad)) {
-      throw ConfigError(where + ": waypoint " + std::to_string(i) + " yaw is not finite");
+    const std::string key = "waypoints[" + std::to_string(i) + "].";
+    require_each_in_range(where, key + "position_m", waypoints[i].position_m,
+                          detail::trajectory_position_range());
+    if (waypoints[i].yaw_rad) {
+      require_angle_in_range_deg(where, key + "yaw_deg", *waypoints[i].yaw_rad,
+                                 detail::trajectory_angle_range_deg());
     }
   }
   segment_times_s_ = segment_times_s;

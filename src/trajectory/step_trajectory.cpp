@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mavmpc/core/config_error.hpp"
+#include "trajectory/trajectory_ranges.hpp"
 
 namespace mavmpc {
 
@@ -13,11 +14,14 @@ StepTrajectory::StepTrajectory(const Vec3& start_m, double start_yaw_rad, const 
       amplitude_m_(amplitude_m),
       step_time_s_(step_time_s),
       yaw_step_rad_(yaw_step_rad) {
-  if (!start_m.allFinite() || !amplitude_m.allFinite() || !std::isfinite(start_yaw_rad) ||
-      !std::isfinite(yaw_step_rad)) {
-    throw ConfigError("step trajectory: start, amplitude and yaw values must be finite");
-  }
-  require_in_range("step trajectory", "step_time_s", step_time_s, Range::non_negative());
+  // Named by the keys of the trajectory file (`type: step`).
+  const std::string where = "step trajectory";
+  require_each_in_range(where, "position_m", start_m, detail::trajectory_position_range());
+  require_angle_in_range_deg(where, "yaw_deg", start_yaw_rad, detail::trajectory_angle_range_deg());
+  require_each_in_range(where, "amplitude_m", amplitude_m, detail::trajectory_position_range());
+  require_in_range(where, "step_time_s", step_time_s, detail::trajectory_time_range());
+  require_angle_in_range_deg(where, "yaw_step_deg", yaw_step_rad,
+                             detail::trajectory_angle_range_deg());
 }
 
 ReferencePoint StepTrajectory::sample(double t) const {

@@ -299,10 +299,11 @@ TEST(PolynomialTrajectory, RejectsBadInput) {
   auto bad = w;
   bad[3].position_m.y() = INFINITY;
   EXPECT_THAT(message([&] { PolynomialTrajectory(bad, kTimes); }),
-              HasSubstr("waypoint 3 position"));
+              HasSubstr("'waypoints[3].position_m[1]' = inf: must be in [-1000000, 1000000]"));
   bad = w;
   bad[1].yaw_rad = NAN;
-  EXPECT_THAT(message([&] { PolynomialTrajectory(bad, kTimes); }), HasSubstr("waypoint 1 yaw"));
+  EXPECT_THAT(message([&] { PolynomialTrajectory(bad, kTimes); }),
+              HasSubstr("'waypoints[1].yaw_deg' = nan: must be in [-3600, 3600]"));
 }
 
 TEST(PolynomialTrajectory, ShortSegmentsStayAccurate) {

@@ -32,8 +32,10 @@ struct CircleSettings {
   YawMode yaw_mode = YawMode::kFixed;
   double yaw_rad = 0.0;  ///< the yaw for YawMode::kFixed [rad]
 
-  /// Throws ConfigError naming the field, its value and the allowed range.
-  void validate() const;
+  /// Throws ConfigError naming the field (by its trajectory-file key: radius_m, yaw_deg, ...), its
+  /// value and the allowed range: centre within 1e6 m, radius in (0, 1e4] m, speed in (0, 100]
+  /// m/s, ramp in [0, 1e4] s, duration infinite or in (0, 1e6] s, angles within 3600 deg.
+  void validate(const std::string& where = "circle trajectory") const;
 };
 
 /// p(t) = c + r [cos phi(t), sin phi(t), 0] with phi = start_angle +/- theta(t), where the

@@ -8,7 +8,8 @@ namespace mavmpc {
 /// Holds one position and yaw forever (zero velocity, acceleration and yaw rate).
 class HoverTrajectory : public Trajectory {
  public:
-  /// Throws ConfigError if a value is not finite.
+  /// Throws ConfigError for a position beyond 1e6 m or a yaw beyond 3600 deg either way (NaN and
+  /// infinity included).
   HoverTrajectory(const Vec3& position_m, double yaw_rad);
   ReferencePoint sample(double t) const override;
   /// The set point never moves: 0.

@@ -29,8 +29,9 @@ struct LemniscateSettings {
   YawMode yaw_mode = YawMode::kFixed;  ///< kFixed or kTangent
   double yaw_rad = 0.0;                ///< the yaw for YawMode::kFixed [rad]
 
-  /// Throws ConfigError naming the field, its value and the allowed range.
-  void validate() const;
+  /// Throws ConfigError naming the field (by its trajectory-file key), its value and the allowed
+  /// range: as CircleSettings::validate() with size_m for the radius.
+  void validate(const std::string& where = "lemniscate trajectory") const;
 };
 
 /// The figure-eight starts at its crossing point (the centre) heading into the +x, +y lobe.

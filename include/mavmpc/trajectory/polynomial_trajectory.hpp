@@ -36,7 +36,8 @@ enum class PolynomialOrder {
 class PolynomialTrajectory : public Trajectory {
  public:
   /// Throws ConfigError for fewer than 2 waypoints, segment_times_s.size() !=
-  /// waypoints.size() - 1, a segment time that is not > 0, or a value that is not finite.
+  /// waypoints.size() - 1, a segment time not in (0, 1e6] s, a position beyond 1e6 m or a yaw
+  /// beyond 3600 deg either way (NaN and infinity included).
   PolynomialTrajectory(const std::vector<Waypoint>& waypoints,
                        const std::vector<double>& segment_times_s,
                        PolynomialOrder order = PolynomialOrder::kMinimumSnap);

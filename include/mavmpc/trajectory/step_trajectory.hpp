@@ -11,7 +11,8 @@ namespace mavmpc {
 /// carry), so a controller sees only the position error.
 class StepTrajectory : public Trajectory {
  public:
-  /// Throws ConfigError if a value is not finite or step_time_s < 0.
+  /// Throws ConfigError for a position or amplitude beyond 1e6 m, a yaw or yaw step beyond
+  /// 3600 deg either way, or step_time_s outside [0, 1e6] s (NaN and infinity included).
   StepTrajectory(const Vec3& start_m, double start_yaw_rad, const Vec3& amplitude_m,
                  double step_time_s, double yaw_step_rad = 0.0);
   /// The start values for t < step_time_s, the stepped values from step_time_s on.

@@ -100,6 +100,46 @@ controller:
   EXPECT_NEAR(s.pid.tilt_max_rad, 30.0 * kPi / 180.0, 1e-12);
 }
 
+// An inline vehicle's errors name the scenario file, the line and the key under `vehicle:`; the
+// vehicle file's ranges are VehicleParams::validate()'s, like a vehicle built in code.
+TEST(Scenario, InlineVehicleErrorsNameTheLineUnderVehicle) {
+  const std::string head =
+      "duration_s: 5\ntrajectory: {type: hover, position_m: [0, 0, 1]}\nvehicle:\n"
+      "  name: v\n  mass_kg: 3.42\n  inertia_kgm2: [0.0609, 0.0688, 0.129]\n  layout: hexa_x\n"
+      "  arm_length_m: 0.2895\n  thrust_constant: 1.269e-5\n  moment_constant_m: 0.016754\n"
+      "  motor_time_constant_s: 0.0182\n  rotor_speed_min_radps: 100.0\n"
+      "  rotor_speed_max_radps: 1047.2\n  rotor_drag_coefficient: 0.01\n"
+      "  attitude_model: {roll_time_constant_s: 0.19, pitch_time_constant_s: 0.17, "
+      "roll_gain: 0.91, pitch_gain: 0.96}\n"
+      "  attitude_controller: {rate_hz: 1000, roll_p: 5, pitch_p: 6, roll_command_scale: 0.91, "
+      "pitch_command_scale: 0.96, rate_p_roll: 30, rate_p_pitch: 30, rate_p_yaw: 10}\n"
+      "  limits:\n    roll_max_deg: 45\n    pitch_max_deg: 45\n    yaw_rate_max_deg_s: 90\n";
+  EXPECT_NO_THROW(parse_scenario_yaml(head + "    thrust_min_n: 13.5\n    thrust_max_n: 40.3\n",
+                                      "test.yaml", kConfigDir));
+  EXPECT_THAT(
+      error_of(head + "    thrust_min_n: -1\n    thrust_max_n: 40.3\n"),
+      HasSubstr("test.yaml:21: 'vehicle.limits.thrust_min_n' = -1: must be in [0, 100000]"));
+  // A rule over the whole vehicle: the line and path of the `vehicle:` mapping.
+  EXPECT_THAT(error_of(head + "    thrust_min_n: 35\n    thrust_max_n: 40.3\n"),
+              HasSubstr("test.yaml:4: 'vehicle': hover thrust m g = 33.5502 N is outside the "
+                        "thrust range [35, 40.3] N"));
+}
+
+// A scenario's parts built in code get the checks a file gets.
+TEST(Scenario, SettingsBuiltInCodeGetTheFilesChecks) {
+  InitialState is;
+  is.attitude = EulerAngles{0.0, 95.0 * kPi / 180.0, 0.0};
+  EXPECT_THROW(is.validate(), ConfigError);
+  is.attitude = EulerAngles{0.0, 0.1, 0.0};
+  is.on_ground = true;
+  EXPECT_THROW(is.validate(), ConfigError);
+  is.on_ground = false;
+  EXPECT_NO_THROW(is.validate());
+  SafetyLimits safety;
+  safety.min_altitude_m = -2e4;
+  EXPECT_THROW(safety.validate("code"), ConfigError);
+}
+
 TEST(Scenario, TyposAndBadValuesAreRejectedNamingTheKey) {
   const std::string base = kMinimal;
   struct Case {
@@ -133,6 +173,42 @@ TEST(Scenario, TyposAndBadValuesAreRejectedNamingTheKey) {
        {"test.yaml:7: 'controller.stale_state_timeout_s' = 11: must be in (0, 10]"}},
       {base + "observer:\n  integral:\n    limit_n: -1\n",
        {"test.yaml:8: 'observer.integral.limit_n' = -1: must be in [0, 100000]"}},
+      {base + "observer:\n  engagement_ramp_s: 20\n",
+       {"test.yaml:7: 'observer.engagement_ramp_s' = 20: must be in [0, 10]"}},
+      {base + "safety:\n  max_position_error_m: 5\n  min_altitude_m: 1e5\n",
+       {"test.yaml:8: 'safety.min_altitude_m' = 100000: must be in [-10000, 10000]"}},
+      {base + "metrics:\n  start_s: 9\n",
+       {"test.yaml:7: 'metrics.start_s' = 9: must be in [0, 5)"}},
+      {base + "control_rate_hz: 0.5\n",
+       {"test.yaml:6: 'control_rate_hz' = 0.5: must be in [1, 1000]"}},
+      {base + "disturbance:\n  force_n: [0, 0, 2e5]\n",
+       {"test.yaml:7: 'disturbance.force_n[2]' = 200000: must be in [-100000, 100000]"}},
+      {base + "initial_state:\n  position_m: [0, 0, 1]\n  attitude_deg: [0, 95, 0]\n",
+       {"test.yaml:8: 'initial_state.attitude_deg' pitch = 95 deg: must be in (-90, 90)"}},
+      {base + "predictor:\n  max_prediction_s: 2\n",
+       {"test.yaml:7: 'predictor.max_prediction_s' = 2: must be in (0, 1]"}},
+      {base + "landing_detector:\n  hold_s: 20\n",
+       {"test.yaml:7: 'landing_detector.hold_s' = 20: must be in (0, 10]"}},
+      {base + "sensor:\n  latency_s: 0.5\n  latency_jitter_s: 0.7\n",
+       {"test.yaml:8: 'sensor.latency_jitter_s' = 0.7: must be in [0, 0.5]"}},
+      {base + "wind:\n  gusts:\n    - start_s: 2\n      duration_s: -1\n"
+              "      velocity_mps: [0, 0, 0]\n",
+       {"test.yaml:9: 'wind.gusts[0].duration_s' = -1: must be in (0, 1000000]"}},
+      {base + "faults:\n  odometry:\n    gaps:\n      - {start_s: 1, duration_s: 0}\n",
+       {"test.yaml:9: 'faults.odometry.gaps[0].duration_s' = 0: must be in (0, 10000]"}},
+      {base + "faults:\n  reference_jump:\n    time_s: 1\n    offset_m: [0, 5000, 0]\n",
+       {"test.yaml:9: 'faults.reference_jump.offset_m[1]' = 5000: must be in [-1000, 1000]"}},
+      {base + "faults:\n  rotor_failure:\n    time_s: 1\n    rotor: 7\n",
+       {"test.yaml:9: 'faults.rotor_failure.rotor' = 7: must be in [0, 5]"}},
+      {base + "faults:\n  gusts:\n    - start_s: 1\n      duration_s: 2e6\n"
+              "      speed_mps: 3\n      direction: [1, 0, 0]\n",
+       {"test.yaml:9: 'faults.gusts[0].duration_s' = 2000000: must be in (0, 1000000]"}},
+      {"vehicle: ../vehicles/neo.yaml\nduration_s: 30\nsimulation:\n  ground: {enabled: true}\n"
+       "trajectory:\n  type: hover\n  position_m: [0, 0, 1]\n  takeoff:\n    speed_mps: 9\n",
+       {"test.yaml:9: 'trajectory.takeoff.speed_mps' = 9: must be in (0, 5]"}},
+      {"vehicle: ../vehicles/neo.yaml\nduration_s: 5\ntrajectory:\n  type: circle\n"
+       "  center_m: [0, 0, 1]\n  radius_m: 2e4\n  speed_mps: 1\n",
+       {"test.yaml:6: 'trajectory.radius_m' = 20000: must be in (0, 10000]"}},
       {"duration_s: 5\ntrajectory: {type: hover, position_m: [0, 0, 1]}\n", {"vehicle"}},
       {"vehicle: ../vehicles/neo.yaml\ntrajectory: {type: hover, position_m: [0, 0, 1]}\n",
        {"duration_s", "missing"}},

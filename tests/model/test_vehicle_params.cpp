@@ -206,6 +206,39 @@ TEST(VehicleParams, ErrorsNameTheLine) {
   EXPECT_THAT(msg, HasSubstr("bad.yaml:" + std::to_string(number) + ":"));
 }
 
+// The ranges live in VehicleParams::validate() only: the reader rethrows its error at the line of
+// the field, also inside a nested mapping, and for a rule over two fields (idle below maximum).
+TEST(VehicleParams, ValidateErrorsNameTheFieldsLineAndPath) {
+  const std::string neo = neo_text();
+  const auto line_of = [&](const std::string& key) {
+    std::istringstream lines(neo);
+    std::string line;
+    for (int number = 1; std::getline(lines, line); ++number) {
+      if (line.find(key + ":") != std::string::npos) return std::to_string(number);
+    }
+    ADD_FAILURE() << key;
+    return std::string();
+  };
+  EXPECT_THAT(error_of(with_value(neo, "roll_gain", "3")),
+              HasSubstr("bad.yaml:" + line_of("roll_gain") +
+                        ": 'attitude_model.roll_gain' = 3: must be in (0, 2]"));
+  EXPECT_THAT(error_of(with_value(neo, "thrust_max_n", "2e5")),
+              HasSubstr("bad.yaml:" + line_of("thrust_max_n") +
+                        ": 'limits.thrust_max_n' = 200000: must be in (0, 100000]"));
+  EXPECT_THAT(error_of(with_value(neo, "rotor_speed_min_radps", "2000")),
+              HasSubstr("bad.yaml:" + line_of("rotor_speed_min_radps") +
+                        ": 'rotor_speed_min_radps' = 2000: must be in [0, 1047.2)"));
+  EXPECT_THAT(error_of(with_value(neo, "inertia_kgm2", "[0.06, 2000, 0.1]")),
+              HasSubstr("bad.yaml:" + line_of("inertia_kgm2") +
+                        ": 'inertia_kgm2[1][1]' = 2000: must be in [-1000, 1000]"));
+  EXPECT_THAT(error_of(with_value(neo, "hover_throttle", "0.99")),
+              HasSubstr("bad.yaml:" + line_of("hover_throttle") +
+                        ": 'mavlink.hover_throttle' = 0.99: must be in (0.05, 0.95)"));
+  // A rule over the whole vehicle names the file (no one line holds it).
+  EXPECT_THAT(error_of(with_value(neo, "mass_kg", "4.5")),
+              HasSubstr("bad.yaml: hover thrust m g = "));
+}
+
 TEST(VehicleParams, MissingFileIsNamed) {
   try {
     load_vehicle_file("/nonexistent/vehicle.yaml");
@@ -222,6 +255,17 @@ TEST(VehicleParams, ValidateRejectsProgrammaticBadValues) {
   v = neo_hexacopter();
   v.rotors.resize(3);
   EXPECT_THROW(v.validate(), ConfigError);
+  // The file's range of limits.thrust_max_n holds for a vehicle built in code too.
+  v = neo_hexacopter();
+  v.rotor_speed_max_radps = 1e5;
+  v.limits.thrust_max_n = 2e5;
+  try {
+    v.validate("code");
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(),
+                HasSubstr("code: 'limits.thrust_max_n' = 200000: must be in (0, 100000]"));
+  }
 }
 
 }  // namespace

@@ -88,5 +88,24 @@ TEST(SimYaml, ErrorsNameTheKey) {
   expect_error([] { sim_from_yaml(parse("step_s: 0.001\n")); }, {"step_s"});
 }
 
+// The ranges live in the settings' validate() only; the reader rethrows the error at the line of
+// the field, into a list of gusts and a nested mapping, and for a rule over two fields.
+TEST(SimYaml, ValidateErrorsNameTheFieldsLine) {
+  expect_error(
+      [] {
+        wind_from_yaml(
+            parse("gusts:\n  - {start_s: 1, duration_s: 1, velocity_mps: [0, 0, 0]}\n"
+                  "  - start_s: 2\n    duration_s: 1\n    velocity_mps: [0, 200, 0]\n"));
+      },
+      {"test.yaml:5: 'gusts[1].velocity_mps[1]' = 200: must be in [-100, 100]"});
+  expect_error([] { sensor_from_yaml(parse("latency_s: 0.5\nlatency_jitter_s: 0.7\n")); },
+               {"test.yaml:2: 'latency_jitter_s' = 0.7: must be in [0, 0.5]"});
+  expect_error([] { sensor_from_yaml(parse("rate_hz: 50\nposition_bias_m: [0, 0, -101]\n")); },
+               {"test.yaml:2: 'position_bias_m[2]' = -101: must be in [-100, 100]"});
+  expect_error(
+      [] { sim_from_yaml(parse("rate_hz: 1000\nground:\n  enabled: true\n  friction: 20\n")); },
+      {"test.yaml:4: 'ground.friction' = 20: must be in [0, 10]"});
+}
+
 }  // namespace
 }  // namespace mavmpc

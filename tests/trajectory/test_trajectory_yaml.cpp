@@ -103,6 +103,40 @@ TEST(TrajectoryYaml, Polynomial) {
             PolynomialOrder::kMinimumSnap);
 }
 
+// Each trajectory type holds its ranges (settings validate() or constructor, so C++ users get
+// them too); the loader reads values only and rethrows the error at the field's line.
+TEST(TrajectoryYaml, RangeErrorsNameTheFieldsLine) {
+  EXPECT_THAT(error_of("type: circle\ncenter_m: [0, 0, 2]\nradius_m: 2e4\nspeed_mps: 1\n"),
+              HasSubstr("scenario.yaml:3: 'radius_m' = 20000: must be in (0, 10000]"));
+  EXPECT_THAT(error_of("type: circle\ncenter_m: [0, 0, 2]\nradius_m: 2\nspeed_mps: 1\n"
+                       "ramp_time_s: 5\nduration_s: 6\n"),
+              HasSubstr("scenario.yaml:6: 'duration_s' = 6: must be >= 2 * ramp_time_s = 10"));
+  EXPECT_THAT(error_of("type: lemniscate\ncenter_m: [0, 0, 2]\nsize_m: 2\nspeed_mps: 200\n"),
+              HasSubstr("scenario.yaml:4: 'speed_mps' = 200: must be in (0, 100]"));
+  EXPECT_THAT(error_of("type: hover\nposition_m: [0, 0, 2e6]\n"),
+              HasSubstr("scenario.yaml:2: 'position_m[2]' = 2000000: must be in [-1000000, "
+                        "1000000]"));
+  EXPECT_THAT(error_of("type: step\nposition_m: [0, 0, 1]\namplitude_m: [1, 0, 0]\n"
+                       "step_time_s: -1\n"),
+              HasSubstr("scenario.yaml:4: 'step_time_s' = -1: must be in [0, 1000000]"));
+  EXPECT_THAT(
+      error_of("type: polynomial\nsegment_times_s: [2]\nwaypoints:\n"
+               "  - {position_m: [0, 0, 1]}\n  - position_m: [1, 1, 1]\n"
+               "    yaw_deg: 5000\n"),
+      HasSubstr("scenario.yaml:6: 'waypoints[1].yaw_deg' = 5000: must be in [-3600, 3600]"));
+
+  CircleSettings circle;  // the same ranges for a circle built in code
+  circle.radius_m = 2e4;
+  try {
+    CircleTrajectory{circle};
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(),
+                HasSubstr("circle trajectory: 'radius_m' = 20000: must be in (0, 10000]"));
+  }
+  EXPECT_THROW(HoverTrajectory(Vec3(0, 0, 1), deg(4000)), ConfigError);
+}
+
 TEST(TrajectoryYaml, RejectsTyposAndBadValues) {
   EXPECT_THAT(error_of("type: hover\nposition_m: [0, 0, 1]\nyaw_dge: 3\n"),
               HasSubstr("unknown key 'yaw_dge'"));

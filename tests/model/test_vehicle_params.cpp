@@ -219,21 +219,21 @@ TEST(VehicleParams, ValidateErrorsNameTheFieldsLineAndPath) {
     ADD_FAILURE() << key;
     return std::string();
   };
-  EXPECT_THAT(error_of(with_value(neo, "roll_gain", "3")),
-              HasSubstr("bad.yaml:" + line_of("roll_gain") +
-                        ": 'attitude_model.roll_gain' = 3: must be in (0, 2]"));
-  EXPECT_THAT(error_of(with_value(neo, "thrust_max_n", "2e5")),
-              HasSubstr("bad.yaml:" + line_of("thrust_max_n") +
-                        ": 'limits.thrust_max_n' = 200000: must be in (0, 100000]"));
-  EXPECT_THAT(error_of(with_value(neo, "rotor_speed_min_radps", "2000")),
-              HasSubstr("bad.yaml:" + line_of("rotor_speed_min_radps") +
-                        ": 'rotor_speed_min_radps' = 2000: must be in [0, 1047.2)"));
-  EXPECT_THAT(error_of(with_value(neo, "inertia_kgm2", "[0.06, 2000, 0.1]")),
-              HasSubstr("bad.yaml:" + line_of("inertia_kgm2") +
-                        ": 'inertia_kgm2[1][1]' = 2000: must be in [-1000, 1000]"));
-  EXPECT_THAT(error_of(with_value(neo, "hover_throttle", "0.99")),
-              HasSubstr("bad.yaml:" + line_of("hover_throttle") +
-                        ": 'mavlink.hover_throttle' = 0.99: must be in (0.05, 0.95)"));
+  struct Case {
+    std::string key, value, message;  // message: what follows "bad.yaml:<line of key>: "
+  };
+  for (const Case& c : std::vector<Case>{
+           {"roll_gain", "3", "'attitude_model.roll_gain' = 3: must be in (0, 2]"},
+           {"thrust_max_n", "2e5", "'limits.thrust_max_n' = 200000: must be in (0, 100000]"},
+           {"rotor_speed_min_radps", "2000",
+            "'rotor_speed_min_radps' = 2000: must be in [0, 1047.2)"},
+           {"inertia_kgm2", "[0.06, 2000, 0.1]",
+            "'inertia_kgm2[1][1]' = 2000: must be in [-1000, 1000]"},
+           {"hover_throttle", "0.99", "'mavlink.hover_throttle' = 0.99: must be in (0.05, 0.95)"},
+       }) {
+    EXPECT_THAT(error_of(with_value(neo, c.key, c.value)),
+                HasSubstr("bad.yaml:" + line_of(c.key) + ": " + c.message));
+  }
   // A rule over the whole vehicle names the file (no one line holds it).
   EXPECT_THAT(error_of(with_value(neo, "mass_kg", "4.5")),
               HasSubstr("bad.yaml: hover thrust m g = "));

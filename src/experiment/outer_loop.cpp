@@ -66,8 +66,11 @@ ControllerOutput OuterLoop::tick(double time_s, const VehicleState* odometry, bo
               : engagement_.apply(observer_.external_force_n(), tick_s_);
   }
   if (scenario_.integral_action.enabled) {
-    rec->external_force_est_n +=
-        integral_.update(accepted_.position_m - rec->reference.position_m, tick_s_);
+    // The error at the instant the message describes: against the tick's reference, a message
+    // L old would read as v L of error along the path (4 cm at 2 m/s and 20 ms) and wind up.
+    const Vec3 error =
+        accepted_.position_m - scenario_.trajectory->sample(accepted_.time_s).position_m;
+    rec->external_force_est_n += integral_.update(error, tick_s_);
   }
   // What the controller sees: the accepted message brought forward to t + delay.
   rec->estimate = predictor_.predict(accepted_, time_s + lead_s_, rec->external_force_est_n);

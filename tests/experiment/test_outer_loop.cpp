@@ -112,6 +112,41 @@ TEST(OuterLoop, AnOutlierIsNotAcceptedAndTheLastGoodMessageIsUsed) {
   EXPECT_TRUE(c.last.state.position_m.allFinite());
 }
 
+// The integral action compares a message with the reference at the instant the message
+// describes: a vehicle exactly on a 2 m/s circle, seen through 20 ms of latency, has no error to
+// integrate (against the tick's reference it would read 4 cm behind and wind up 0.07 N per s).
+TEST(OuterLoop, TheIntegralActionSeesNoErrorInALateMessageOfAVehicleOnItsReference) {
+  const Scenario s = from_text(
+      "trajectory: {type: circle, center_m: [0, 0, 1], radius_m: 2, speed_mps: 2, "
+      "ramp_time_s: 0}\nobserver: {enabled: false, integral: {enabled: true}}\n");
+  RecordingController c;
+  OuterLoop loop(s, s.vehicle, c, 0.01);
+  const double latency_s = 0.02;
+  auto message_at = [&](double t) {
+    const ReferencePoint r = s.trajectory->sample(t - latency_s);
+    VehicleState m = hover_at(t - latency_s, r.position_m);
+    m.velocity_mps = r.velocity_mps;
+    return m;
+  };
+  VehicleState m = message_at(0.0);
+  loop.reset(AttitudeCommand{0.0, 0.0, 0.0, s.vehicle.hover_thrust_n()}, m, false);
+  TickRecord rec;
+  for (int k = 0; k < 100; ++k) {
+    m = message_at(0.01 * k);
+    loop.tick(0.01 * k, &m, true, &rec);
+    loop.command_sent(0.01 * k, AttitudeCommand{0.0, 0.05, 0.0, 33.0});
+  }
+  EXPECT_LT(rec.external_force_est_n.norm(), 1e-9) << rec.external_force_est_n.transpose();
+  // A real offset is still integrated: 5 cm beside the path for 1 s at k_i 0.5 /s^2, 3.42 kg.
+  for (int k = 100; k < 200; ++k) {
+    m = message_at(0.01 * k);
+    m.position_m.z() += 0.05;
+    loop.tick(0.01 * k, &m, true, &rec);
+    loop.command_sent(0.01 * k, AttitudeCommand{0.0, 0.05, 0.0, 33.0});
+  }
+  EXPECT_NEAR(rec.external_force_est_n.z(), 0.5 * s.vehicle.mass_kg * 0.05 * 1.0, 2e-3);
+}
+
 TEST(OuterLoop, WithoutTheControllerTheCommandIsIdleAndTheHistoryStillAdvances) {
   const Scenario s = from_text("trajectory: {type: hover, position_m: [0, 0, 1]}\n");
   RecordingController c;

@@ -3,8 +3,8 @@
 // state predictor keeps each MPC's RMSE within 1.5x of its RMSE without latency (uncompensated
 // it is about 3x); with a 40 ms command delay in the plant and the matching vehicle-file key,
 // within 1.5x of no delay; with odometry at 50 Hz the 100 Hz loop is as good as with 100 Hz
-// odometry (MPCs) and no worse than a 50 Hz loop (PID; the MPCs miss that by their model's bias,
-// below). About 15 s of CPU in all (14 runs of 15 simulated s; the NMPC's are most of it).
+// odometry (MPCs) and no worse than a 50 Hz loop (PID; the MPCs miss that by their formulation's
+// lag, below). 18 runs of 15 simulated s: 1.3 s in the ci build, the NMPC's most of it.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -52,17 +52,13 @@ TEST_P(LatencyTargets, FortyMillisecondCommandDelayWithTheMatchingKey) {
 
 // Odometry at 50 Hz under a 100 Hz loop: the predictor advances the state between messages, so
 // the loop loses nothing against 100 Hz odometry, and does better than reusing the stale message.
-// (The issue's literal target, "no worse than the loop at 50 Hz", is not met, and the cause is
-// not the predictor: split the error into its mean in the circle's rotating frame (a bias) and the
-// rest, and the rest is the same for the two (LMPC 0.43 vs 0.42 cm, NMPC 0.36 vs 0.35 cm with
-// the model below); the gap is all bias. Both MPCs fly the circle about 1 cm inside it because
-// their first-order attitude model, fitted to step responses (Table 2: tau 0.19 s), attenuates
-// the tilt at the circle's 1 rad/s by 0.7 % more than the simulated third-order attitude loop
-// does (attitude P 5.45 /s, rate loop, motors): the vehicle gets more centripetal acceleration
-// than planned. The 50 Hz loop's extra 5 ms of command hold cancels part of that. With the model
-// matched at 1 rad/s (tau 0.147 / 0.129 s) the LMPC's RMSE falls from 1.24 to 0.48 cm and its
-// bias from 1.15 to 0.44 cm (the rest: its small-angle tilt, g theta against the g tan theta that
-// eq. 9's thrust compensation delivers). See the report of issue 15b.)
+// (The issue's literal target, "no worse than the loop at 50 Hz", is not met by the MPCs, and
+// the cause is not the predictor: without noise a 50 Hz loop beats a 100 Hz loop for them even
+// with 100 Hz odometry, and even on the reduced plant, which is their own model exactly. Each
+// planned input is held 0.1 s in their model while the loop re-plans every 10 ms, their input
+// reference is eq. 5's static steady state, and the LMPC plans g theta for eq. 9's g tan theta; a
+// longer command hold partly cancels that lag. See docs/simulator.md, "Latency and the state
+// predictor", for the measurements.)
 TEST_P(LatencyTargets, FiftyHertzOdometryUnderAHundredHertzLoop) {
   const Scenario fast = load_scenario_file(kScenarios + "circle_latency.yaml");
   Scenario slow = fast;
@@ -75,6 +71,21 @@ TEST_P(LatencyTargets, FiftyHertzOdometryUnderAHundredHertzLoop) {
   if (std::string(GetParam()) == "lmpc") {
     EXPECT_LT(predicted, rmse(GetParam(), stale));  // 1.23 vs 1.34 cm
   }
+}
+
+// Most of the MPCs' circle error is their 0.1 s input hold (README, "A finer prediction grid"):
+// the same 2 s horizon in 20 ms steps flies the circle at less than half the error (measured
+// 0.53 vs 1.24 cm LMPC, 0.35 vs 1.13 cm NMPC).
+TEST_P(LatencyTargets, AFinerGridOverTheSameHorizonHalvesTheCircleError) {
+  const Scenario paper = load_scenario_file(kScenarios + "circle_latency.yaml");
+  Scenario fine = paper;
+  fine.lmpc.horizon_steps = 100;
+  fine.lmpc.dt_s = 0.02;
+  fine.nmpc.horizon_steps = 100;
+  fine.nmpc.dt_s = 0.02;
+  const double coarse_error = rmse(GetParam(), paper);
+  const double fine_error = rmse(GetParam(), fine);
+  EXPECT_LT(fine_error, 0.5 * coarse_error) << coarse_error << " -> " << fine_error;
 }
 
 // The issue's literal target holds for the PID (no model, so no model-driven bias that a longer

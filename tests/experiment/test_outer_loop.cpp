@@ -114,7 +114,7 @@ TEST(OuterLoop, AnOutlierIsNotAcceptedAndTheLastGoodMessageIsUsed) {
 
 // The integral action compares a message with the reference at the instant the message
 // describes: a vehicle exactly on a 2 m/s circle, seen through 20 ms of latency, has no error to
-// integrate (against the tick's reference it would read 4 cm behind and wind up 0.07 N per s).
+// integrate (against the tick's reference it reads 4 cm behind and winds up 0.065 N in 1 s).
 TEST(OuterLoop, TheIntegralActionSeesNoErrorInALateMessageOfAVehicleOnItsReference) {
   const Scenario s = from_text(
       "trajectory: {type: circle, center_m: [0, 0, 1], radius_m: 2, speed_mps: 2, "

@@ -150,8 +150,9 @@ void LinearMpc::reset() noexcept {
 
 void LinearMpc::fill_references(const ReferenceHorizon& ref, const Vec3& force_n) noexcept {
   // eq. (10) in the heading-free frame (the model's frame) plus the drag and disturbance terms of
-  // eq. (8), so (x_ref, u_ref) is an equilibrium of the prediction model and tracking is offset
-  // free for a correct F_ext estimate.
+  // eq. (8), so (x_ref, u_ref) is an equilibrium of the prediction model at each node and
+  // tracking is offset free for a correct F_ext estimate (with input_reference kTrajectory the
+  // attitude commands instead carry eq. 5 from node to node).
   const double g = kGravity;
   const double drag = vehicle_.rotor_drag_coefficient * g;
   const Vec3 d = force_n / vehicle_.mass_kg;
@@ -167,13 +168,10 @@ void LinearMpc::fill_references(const ReferenceHorizon& ref, const Vec3& force_n
     x.segment<3>(kVx) = pt.velocity_mps;
     x(kRoll) = phi_i;
     x(kPitch) = theta_i;
-    if (k < n_) {
-      // Attitude-loop steady state of eq. (5): phi = k_phi phi_cmd.
-      u_ref_(kRollCmd, k) = phi_i / att.roll_gain;
-      u_ref_(kPitchCmd, k) = theta_i / att.pitch_gain;
-      u_ref_(kThrust, k) = acc.z();
-    }
+    if (k < n_) u_ref_(kThrust, k) = acc.z();
   }
+  mpc_detail::fill_attitude_input_reference(settings_.input_reference, att, settings_.dt_s, n_,
+                                            x_ref_, kRoll, kPitch, &u_ref_, kRollCmd, kPitchCmd);
 }
 
 void LinearMpc::build_gradient(const Vec3& force_n, const HoverInputVector& u_prev) noexcept {

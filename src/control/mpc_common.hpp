@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "mavmpc/control/mpc_cost.hpp"
 #include "mavmpc/control/yaw_controller.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/model/linear_model.hpp"
@@ -70,6 +71,33 @@ inline bool finite_point(const ReferencePoint& p) {
   return p.position_m.allFinite() && p.velocity_mps.allFinite() &&
          p.acceleration_mps2.allFinite() && std::isfinite(p.yaw_rad) &&
          std::isfinite(p.yaw_rate_radps);
+}
+
+/// The roll and pitch rows of u_ref,k (k < n) from the reference tilts x_ref(roll_row / pitch_row,
+/// k = 0..n) for the chosen InputReference (mpc_cost.hpp). kSteadyState: eq. (5)'s steady state
+/// per node. kTrajectory: the zero-order-hold command that takes eq. (5) from the tilt of node k
+/// to that of node k + 1 in one step dt (exact for the linear MPC's ZOH model; the NMPC's RK4 of
+/// eq. 5 differs by its local error, 3e-4 of a step at dt / tau = 0.53).
+template <class StateTrajectory, class InputTrajectory>
+void fill_attitude_input_reference(InputReference kind, const AttitudeLoopModel& att, double dt_s,
+                                   int n, const StateTrajectory& x_ref, int roll_row,
+                                   int pitch_row, InputTrajectory* u_ref, int roll_cmd_row,
+                                   int pitch_cmd_row) noexcept {
+  if (kind == InputReference::kSteadyState) {
+    for (int k = 0; k < n; ++k) {
+      (*u_ref)(roll_cmd_row, k) = x_ref(roll_row, k) / att.roll_gain;
+      (*u_ref)(pitch_cmd_row, k) = x_ref(pitch_row, k) / att.pitch_gain;
+    }
+    return;
+  }
+  const double a_roll = std::exp(-dt_s / att.roll_time_constant_s);
+  const double a_pitch = std::exp(-dt_s / att.pitch_time_constant_s);
+  for (int k = 0; k < n; ++k) {
+    (*u_ref)(roll_cmd_row, k) = (x_ref(roll_row, k + 1) - a_roll * x_ref(roll_row, k)) /
+                                ((1.0 - a_roll) * att.roll_gain);
+    (*u_ref)(pitch_cmd_row, k) = (x_ref(pitch_row, k + 1) - a_pitch * x_ref(pitch_row, k)) /
+                                 ((1.0 - a_pitch) * att.pitch_gain);
+  }
 }
 
 /// The terminal weight of both MPCs: the stabilising DARE solution of the hover model for Q and

@@ -218,7 +218,8 @@ void NonlinearMpc::fill_references(const ReferenceHorizon& ref, const Vec3& exte
   // T (R e_z - R K R' v) = a_ref + g e_z - F_ext/m =: f0, at the heading the model predicts,
   // psi_k = psi_0 + k dt psi_dot_cmd (eq. 5c with the held yaw-rate command: exact, and equal to
   // the reference yaw once the heading has converged). The linear MPC likewise rotates with the
-  // vehicle's own yaw (eq. 6). (x_ref, u_ref) is then an equilibrium of eq. (5).
+  // vehicle's own yaw (eq. 6). (x_ref, u_ref) is then an equilibrium of eq. (5) at each node
+  // (kSteadyState) or carries eq. (5) from node to node (kTrajectory).
   // With K = diag(kd, kd, 0), R K R' = kd (I - z z') for the body axis z = R e_z, so the balance
   // reads T (1 + kd z.v) z = f0 + T kd v =: w(T): z = w / |w|, and T solves the scalar equation
   // g(T) = T (1 + kd w.v / |w|) - |w| = 0, whose slope g' = 1 + T kd^2 (|v|^2 - (w.v)^2/|w|^2)
@@ -255,12 +256,11 @@ void NonlinearMpc::fill_references(const ReferenceHorizon& ref, const Vec3& exte
     x(Dyn::kRoll) = phi;
     x(Dyn::kPitch) = theta;
     x(Dyn::kYaw) = yaw;  // not penalised
-    if (k < n_) {
-      u_ref_(Dyn::kRollCommand, k) = phi / att.roll_gain;  // eq. (5) steady state
-      u_ref_(Dyn::kPitchCommand, k) = theta / att.pitch_gain;
-      u_ref_(Dyn::kThrust, k) = thrust;
-    }
+    if (k < n_) u_ref_(Dyn::kThrust, k) = thrust;
   }
+  mpc_detail::fill_attitude_input_reference(settings_.input_reference, att, settings_.dt_s, n_,
+                                            x_ref_, Dyn::kRoll, Dyn::kPitch, &u_ref_,
+                                            Dyn::kRollCommand, Dyn::kPitchCommand);
 }
 
 void NonlinearMpc::initialise_iterate(const State& x0) noexcept {

@@ -9,6 +9,7 @@
 
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/trajectory/circle_trajectory.hpp"
 #include "support/qp_failure_injection.hpp"
 #include "test_lmpc_util.hpp"
 
@@ -46,6 +47,48 @@ ControllerInput make_input(const VehicleState& s, const ReferenceHorizon& r, con
   in.reference = &r;
   in.external_force_n = f;
   return in;
+}
+
+// input_reference: on a 2 m/s circle of radius 2 m the reference tilt turns at 1 rad/s. The
+// paper's steady-state u_ref (eq. 5 per node) is not a trajectory of the model's attitude rows:
+// one ZOH step from phi_ref,k under it falls short of phi_ref,k+1 by about tau * phi_dot. With
+// kTrajectory it is exact for the model's own ZOH matrices (linear_model.hpp, an independent
+// matrix exponential), while the thrust row and x_ref are unchanged.
+TEST(LinearMpc, TrajectoryInputReferenceCarriesTheAttitudeModelFromNodeToNode) {
+  CircleSettings cs;
+  cs.center_m = Vec3(0.0, 0.0, 1.0);
+  cs.radius_m = 2.0;
+  cs.speed_mps = 2.0;
+  const CircleTrajectory circle(cs);
+  ReferenceHorizon ref(20, 0.1);
+  circle.sample_horizon(0.0, ref);
+  const VehicleState start = state_from_hover(HoverStateVector::Zero(), 0.0, 0.0);
+  const auto run = [&](InputReference kind) {
+    LinearMpcSettings s;
+    s.input_reference = kind;
+    auto c = std::make_unique<LinearMpc>(test_vehicle(), s);
+    c->update(make_input(start, ref, Vec3::Zero()));
+    return c;
+  };
+  const auto paper = run(InputReference::kSteadyState);
+  const auto consistent = run(InputReference::kTrajectory);
+  const HoverModel& m = consistent->model();
+  double paper_miss = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    for (const int row : {kRoll, kPitch}) {
+      const auto step = [&](const LinearMpc& c) {
+        const HoverStateVector next =
+            m.a * c.state_reference().col(k) + m.b * c.input_reference().col(k);
+        return next(row) - c.state_reference()(row, k + 1);
+      };
+      EXPECT_NEAR(step(*consistent), 0.0, 1e-12) << "k " << k << " row " << row;
+      paper_miss = std::max(paper_miss, std::abs(step(*paper)));
+    }
+    EXPECT_EQ(consistent->input_reference()(kThrust, k), paper->input_reference()(kThrust, k));
+  }
+  EXPECT_EQ(consistent->state_reference(), paper->state_reference());
+  // The 0.2 rad tilt of 2 m/s^2 turns at 1 rad/s: 0.020 rad short per step (measured).
+  EXPECT_GT(paper_miss, 5e-3) << paper_miss;
 }
 
 TEST(LinearMpc, CondensedQpEqualsTheExplicitCost) {

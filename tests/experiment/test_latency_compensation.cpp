@@ -13,6 +13,8 @@
 #include "mavmpc/experiment/controller_factory.hpp"
 #include "mavmpc/experiment/latency_experiment.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/sysid/attitude_sysid.hpp"
+#include "mavmpc/sysid/excitation.hpp"
 
 namespace mavmpc {
 namespace {
@@ -71,6 +73,41 @@ TEST_P(LatencyTargets, FiftyHertzOdometryUnderAHundredHertzLoop) {
   if (std::string(GetParam()) == "lmpc") {
     EXPECT_LT(predicted, rmse(GetParam(), stale));  // 1.23 vs 1.34 cm
   }
+}
+
+// The literal target, with the MPCs' formulation made consistent (docs/simulator.md):
+// a grid of the loop period (N = 200 x 0.01 s: a planned input is held as long as the 100 Hz
+// loop holds it), an input reference that carries eq. 5 from node to node, and the attitude
+// model `mavmpc sysid --simulate neo.yaml --signal chirp --delay` identifies on this plant (its
+// delay goes to the predictor). Then, with common random numbers over seeds 1-5, the 100 Hz loop
+// on 50 Hz odometry is no worse than the same controller's 50 Hz loop (measured: LMPC 0.586 vs
+// 0.592 cm, NMPC 0.342 vs 0.354 cm). With the paper's formulation it is 7-9 % worse (above).
+TEST_P(LatencyTargets, FiftyHertzOdometryUnderAHundredHertzLoopWithAConsistentFormulation) {
+  Scenario fast = load_scenario_file(kScenarios + "circle_latency.yaml");
+  ExcitationSettings chirp;
+  chirp.signal = ExcitationSignal::kChirp;
+  chirp.use_odometry = false;  // the true attitude (--true-state): no sensor latency in the fit
+  SysidSettings fit;
+  fit.fit_delay = true;
+  fast.vehicle.attitude_model =
+      identify_attitude_model(simulate_attitude_log(fast.vehicle, chirp, 1), fit).attitude_model();
+  EXPECT_GT(fast.vehicle.attitude_model.delay_s, 0.02);  // the plant's lag, seen as a delay
+  for (MpcCostSettings* c : {static_cast<MpcCostSettings*>(&fast.lmpc),
+                             static_cast<MpcCostSettings*>(&fast.nmpc)}) {
+    c->horizon_steps = 200;
+    c->dt_s = 0.01;
+    c->input_reference = InputReference::kTrajectory;
+  }
+  fast.sensor.rate_hz = 50.0;
+  Scenario slow_loop = fast;
+  slow_loop.control_rate_hz = 50.0;
+  double at_100 = 0.0, at_50 = 0.0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    fast.seed = slow_loop.seed = seed;
+    at_100 += rmse(GetParam(), fast) / 5.0;
+    at_50 += rmse(GetParam(), slow_loop) / 5.0;
+  }
+  EXPECT_LE(at_100, at_50) << "mean RMSE: 50 Hz loop " << at_50 << ", 100 Hz loop " << at_100;
 }
 
 // Most of the MPCs' circle error is their 0.1 s input hold (README, "A finer prediction grid"):

@@ -92,5 +92,28 @@ TEST(NmpcCostOverride, ValidatedLikeEveryKey) {
   EXPECT_THAT(error_of("    horizon_steps: 10\n"), HasSubstr("horizon_steps"));
 }
 
+// `input_reference` is part of the cost both MPCs share: given under lmpc it reaches the NMPC
+// too; under nmpc it is the NMPC's alone. The paper's steady state is the default.
+TEST(NmpcCostOverride, InputReferenceIsSharedAndMayBeOverridden) {
+  EXPECT_EQ(parse(kBase).lmpc.input_reference, InputReference::kSteadyState);
+  EXPECT_EQ(parse(kBase).nmpc.input_reference, InputReference::kSteadyState);
+  const Scenario both = parse(kBase + "controller:\n  lmpc: {input_reference: trajectory}\n");
+  EXPECT_EQ(both.lmpc.input_reference, InputReference::kTrajectory);
+  EXPECT_EQ(both.nmpc.input_reference, InputReference::kTrajectory);
+  const Scenario nmpc_only =
+      parse(kBase + "controller:\n  nmpc: {input_reference: trajectory}\n");
+  EXPECT_EQ(nmpc_only.lmpc.input_reference, InputReference::kSteadyState);
+  EXPECT_EQ(nmpc_only.nmpc.input_reference, InputReference::kTrajectory);
+  try {
+    parse(kBase + "controller:\n  lmpc: {input_reference: dynamic}\n");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("test.yaml:5"));
+    EXPECT_THAT(e.what(), HasSubstr("controller.lmpc.input_reference"));
+    EXPECT_THAT(e.what(), HasSubstr("dynamic"));
+    EXPECT_THAT(e.what(), HasSubstr("trajectory"));
+  }
+}
+
 }  // namespace
 }  // namespace mavmpc

@@ -14,6 +14,7 @@
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/model/command_limits.hpp"
 #include "mavmpc/sim/attitude_loop_plant.hpp"
+#include "mavmpc/trajectory/circle_trajectory.hpp"
 #include "nmpc_test_util.hpp"
 #include "support/qp_failure_injection.hpp"
 
@@ -320,6 +321,48 @@ TEST(NonlinearMpc, ReferenceFeedForwardIsAnEquilibriumOfTheModel) {
   EXPECT_LT((f.segment<3>(3) - ref.points[3].acceleration_mps2).norm(), 1e-11);
   EXPECT_NEAR(f(6), 0.0, 1e-12);
   EXPECT_NEAR(f(7), 0.0, 1e-12);
+}
+
+// input_reference kTrajectory for the NMPC: integrated with the NMPC's own RK4 over one shooting
+// interval from x_ref,k, u_ref,k lands on the reference tilt of node k + 1 to RK4's local error;
+// the paper's steady-state u_ref falls short by about tau * phi_dot. Thrust and x_ref unchanged.
+TEST(NonlinearMpc, TrajectoryInputReferenceCarriesTheAttitudeModelFromNodeToNode) {
+  CircleSettings cs;
+  cs.radius_m = 2.0;
+  cs.speed_mps = 2.0;
+  const CircleTrajectory circle(cs);
+  ReferenceHorizon ref(20, 0.1);
+  circle.sample_horizon(0.0, ref);
+  ControllerInput in;
+  in.reference = &ref;
+  in.state.position_m = ref.points[0].position_m;
+  in.state.velocity_mps = ref.points[0].velocity_mps;
+  const auto run = [&](InputReference kind) {
+    NonlinearMpcSettings s;
+    s.input_reference = kind;
+    auto c = std::make_unique<NonlinearMpc>(test_vehicle(), s);
+    c->feedback(in);
+    return c;
+  };
+  const auto paper = run(InputReference::kSteadyState);
+  const auto consistent = run(InputReference::kTrajectory);
+  double paper_miss = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const auto miss = [&](const NonlinearMpc& c) {
+      NonlinearMpc::State next;
+      EXPECT_TRUE(c.integrator().integrate(c.model(), c.state_reference().col(k),
+                                           c.input_reference().col(k), &next));
+      return Eigen::Vector2d(next(6) - c.state_reference()(6, k + 1),
+                             next(7) - c.state_reference()(7, k + 1))
+          .cwiseAbs()
+          .maxCoeff();
+    };
+    EXPECT_LT(miss(*consistent), 1e-4) << k;  // measured at most 2.4e-5
+    paper_miss = std::max(paper_miss, miss(*paper));
+    EXPECT_EQ(consistent->input_reference()(2, k), paper->input_reference()(2, k));
+  }
+  EXPECT_EQ(consistent->state_reference(), paper->state_reference());
+  EXPECT_GT(paper_miss, 5e-3) << paper_miss;
 }
 
 NonlinearMpcSettings converged_settings() {

@@ -12,6 +12,18 @@
 
 namespace mavmpc {
 
+/// The input reference u_ref,k that R_u pulls the plan toward (eq. 7, 13).
+enum class InputReference {
+  /// The paper's: eq. (5)'s steady state phi_cmd = phi_ref / k_phi at each node, as if the
+  /// attitude loop had no lag. On a turning tilt it asks for a command that lags the one the
+  /// plan needs, and the R_u pull toward it biases the tracking (docs/lmpc.md).
+  kSteadyState,
+  /// The command sequence along which the discretised eq. (5) passes exactly through the
+  /// reference tilts: phi_cmd,k = (phi_ref,k+1 - a phi_ref,k) / ((1 - a) k_phi), a = e^(-dt/tau),
+  /// so (x_ref, u_ref) is a trajectory of the attitude model, not only an equilibrium per node.
+  kTrajectory,
+};
+
 /// Horizon, weights and yaw gain of an MPC. Flat, with units; validate() names the offending
 /// field. Defaults follow the open-source release of the paper's controller (mav_control_rw
 /// linear MPC: positions 40/40/60, velocities 20/20/25, attitude 20/20, commands 35/35/2) with
@@ -30,6 +42,7 @@ struct MpcCostSettings {
   /// Optional weight on u_k - u_k-1 (per prediction step, u_-1 = last applied input), >= 0.
   Vec3 r_delta_command = Vec3(0.0, 0.0, 0.0);
   double yaw_gain_per_s = 2.0;  ///< P gain of the yaw-rate law [1/s], in [0, 100]
+  InputReference input_reference = InputReference::kSteadyState;  ///< the paper's by default
 
   /// Throws ConfigError "<where>: '<field>' = <value>: must be <range>".
   void validate(const std::string& where) const;

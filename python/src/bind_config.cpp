@@ -156,8 +156,9 @@ SettingsClass<Settings>& cost_fields(SettingsClass<Settings>& c) {
              "R_u on (phi_cmd, theta_cmd, T) [1/rad^2, 1/rad^2, s^4/m^2], > 0")
       .field("r_delta_command", &MpcCostSettings::r_delta_command, "weight on u_k - u_k-1")
       .field("yaw_gain_per_s", &MpcCostSettings::yaw_gain_per_s, "yaw-rate P gain [1/s]")
-      .field("input_reference", &MpcCostSettings::input_reference,
-             "u_ref: steady_state (the paper's, eq. 5 per node) or trajectory (eq. 5 node to node)");
+      .field(
+          "input_reference", &MpcCostSettings::input_reference,
+          "u_ref: steady_state (the paper's, eq. 5 per node) or trajectory (eq. 5 node to node)");
 }
 
 void bind_controller_settings(py::module_& m) {

@@ -80,8 +80,8 @@ inline bool finite_point(const ReferencePoint& p) {
 /// eq. 5 differs by its local error, 3e-4 of a step at dt / tau = 0.53).
 template <class StateTrajectory, class InputTrajectory>
 void fill_attitude_input_reference(InputReference kind, const AttitudeLoopModel& att, double dt_s,
-                                   int n, const StateTrajectory& x_ref, int roll_row,
-                                   int pitch_row, InputTrajectory* u_ref, int roll_cmd_row,
+                                   int n, const StateTrajectory& x_ref, int roll_row, int pitch_row,
+                                   InputTrajectory* u_ref, int roll_cmd_row,
                                    int pitch_cmd_row) noexcept {
   if (kind == InputReference::kSteadyState) {
     for (int k = 0; k < n; ++k) {
@@ -93,8 +93,8 @@ void fill_attitude_input_reference(InputReference kind, const AttitudeLoopModel&
   const double a_roll = std::exp(-dt_s / att.roll_time_constant_s);
   const double a_pitch = std::exp(-dt_s / att.pitch_time_constant_s);
   for (int k = 0; k < n; ++k) {
-    (*u_ref)(roll_cmd_row, k) = (x_ref(roll_row, k + 1) - a_roll * x_ref(roll_row, k)) /
-                                ((1.0 - a_roll) * att.roll_gain);
+    (*u_ref)(roll_cmd_row, k) =
+        (x_ref(roll_row, k + 1) - a_roll * x_ref(roll_row, k)) / ((1.0 - a_roll) * att.roll_gain);
     (*u_ref)(pitch_cmd_row, k) = (x_ref(pitch_row, k + 1) - a_pitch * x_ref(pitch_row, k)) /
                                  ((1.0 - a_pitch) * att.pitch_gain);
   }

@@ -156,11 +156,10 @@ void cost_weights_from_yaml(const detail::YamlMap& m, MpcCostSettings* c) {
   c->r_command = m.vec3_or("r_command", c->r_command, any);
   c->r_delta_command = m.vec3_or("r_delta_command", c->r_delta_command, any);
   if (m.has("input_reference")) {
-    c->input_reference =
-        m.choice_or("input_reference", "steady_state", {"steady_state", "trajectory"}) ==
-                "trajectory"
-            ? InputReference::kTrajectory
-            : InputReference::kSteadyState;
+    c->input_reference = m.choice_or("input_reference", "steady_state",
+                                     {"steady_state", "trajectory"}) == "trajectory"
+                             ? InputReference::kTrajectory
+                             : InputReference::kSteadyState;
   }
 }
 

@@ -92,8 +92,8 @@ TEST_P(LatencyTargets, FiftyHertzOdometryUnderAHundredHertzLoopWithAConsistentFo
   fast.vehicle.attitude_model =
       identify_attitude_model(simulate_attitude_log(fast.vehicle, chirp, 1), fit).attitude_model();
   EXPECT_GT(fast.vehicle.attitude_model.delay_s, 0.02);  // the plant's lag, seen as a delay
-  for (MpcCostSettings* c : {static_cast<MpcCostSettings*>(&fast.lmpc),
-                             static_cast<MpcCostSettings*>(&fast.nmpc)}) {
+  for (MpcCostSettings* c :
+       {static_cast<MpcCostSettings*>(&fast.lmpc), static_cast<MpcCostSettings*>(&fast.nmpc)}) {
     c->horizon_steps = 200;
     c->dt_s = 0.01;
     c->input_reference = InputReference::kTrajectory;

@@ -100,8 +100,7 @@ TEST(NmpcCostOverride, InputReferenceIsSharedAndMayBeOverridden) {
   const Scenario both = parse(kBase + "controller:\n  lmpc: {input_reference: trajectory}\n");
   EXPECT_EQ(both.lmpc.input_reference, InputReference::kTrajectory);
   EXPECT_EQ(both.nmpc.input_reference, InputReference::kTrajectory);
-  const Scenario nmpc_only =
-      parse(kBase + "controller:\n  nmpc: {input_reference: trajectory}\n");
+  const Scenario nmpc_only = parse(kBase + "controller:\n  nmpc: {input_reference: trajectory}\n");
   EXPECT_EQ(nmpc_only.lmpc.input_reference, InputReference::kSteadyState);
   EXPECT_EQ(nmpc_only.nmpc.input_reference, InputReference::kTrajectory);
   try {

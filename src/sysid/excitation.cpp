@@ -1,6 +1,8 @@
 #include "mavmpc/sysid/excitation.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
@@ -94,8 +96,18 @@ AttitudeLog simulate_attitude_log(const VehicleParams& vehicle, const Excitation
   sensor_settings.rate_hz = settings.log_rate_hz;
   OdometrySensor sensor(settings.use_odometry ? sensor_settings : OdometrySettings{}, sim.step_s(),
                         seed);
+  // Each odometry message is logged at the time it describes (its stamp, t - latency), as a
+  // flight log's attitude must be: the fit's delay is then the attitude loop's alone, which is
+  // what the vehicle file's delay_s means (the predictor brings the stamps forward separately).
+  std::vector<double> stamp_s, stamp_roll, stamp_pitch;
+  const auto record = [&](const VehicleState& m) {
+    const EulerAngles e = euler_from_quaternion(m.attitude);
+    stamp_s.push_back(m.time_s);
+    stamp_roll.push_back(e.roll_rad);
+    stamp_pitch.push_back(e.pitch_rad);
+  };
   VehicleState measured = sim.state();
-  if (settings.use_odometry) sensor.update(sim.state(), &measured);
+  if (settings.use_odometry && sensor.update(sim.state(), &measured)) record(measured);
 
   AttitudeLog log;
   log.source = "simulated " + vehicle.name + " (" + to_string(settings.signal) + ", seed " +
@@ -112,8 +124,7 @@ AttitudeLog simulate_attitude_log(const VehicleParams& vehicle, const Excitation
     cmd.yaw_rate_radps = 0.0;
     // Hover thrust with the commanded tilt compensated so that the height stays roughly level.
     cmd.thrust_n = vehicle.hover_thrust_n() / (std::cos(cmd.roll_rad) * std::cos(cmd.pitch_rad));
-    const EulerAngles e =
-        euler_from_quaternion(settings.use_odometry ? measured.attitude : sim.state().attitude);
+    const EulerAngles e = euler_from_quaternion(sim.state().attitude);
     log.time_s.push_back(t);
     log.roll_cmd_rad.push_back(cmd.roll_rad);
     log.roll_rad.push_back(e.roll_rad);
@@ -124,7 +135,29 @@ AttitudeLog simulate_attitude_log(const VehicleParams& vehicle, const Excitation
     sim.set_command(cmd);
     for (int k = 0; k < divisor; ++k) {
       sim.step();
-      if (settings.use_odometry) sensor.update(sim.state(), &measured);
+      if (settings.use_odometry && sensor.update(sim.state(), &measured)) record(measured);
+    }
+  }
+  if (settings.use_odometry) {
+    // The measured attitude at each tick, interpolated between the stamps around it; the last
+    // latency's worth of ticks, which no message describes yet, is left out.
+    std::size_t j = 0, kept = 0;
+    for (std::size_t i = 0; i < log.time_s.size(); ++i) {
+      const double t = log.time_s[i];
+      while (j + 1 < stamp_s.size() && stamp_s[j + 1] < t) ++j;
+      if (stamp_s.empty() || t > stamp_s.back()) break;
+      double w = 0.0;
+      if (j + 1 < stamp_s.size() && stamp_s[j + 1] > stamp_s[j]) {
+        w = std::clamp((t - stamp_s[j]) / (stamp_s[j + 1] - stamp_s[j]), 0.0, 1.0);
+      }
+      const std::size_t n = std::min(j + 1, stamp_s.size() - 1);
+      log.roll_rad[i] = (1.0 - w) * stamp_roll[j] + w * stamp_roll[n];
+      log.pitch_rad[i] = (1.0 - w) * stamp_pitch[j] + w * stamp_pitch[n];
+      kept = i + 1;
+    }
+    for (auto* v : {&log.time_s, &log.roll_cmd_rad, &log.roll_rad, &log.pitch_cmd_rad,
+                    &log.pitch_rad, &log.yaw_rate_cmd_radps, &log.thrust_n}) {
+      v->resize(kept);
     }
   }
   log.validate();

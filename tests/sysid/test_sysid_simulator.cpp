@@ -179,6 +179,27 @@ TEST(SysidOnSimulator, TrueStateFitIsAbove90Percent) {
   EXPECT_GT(id.pitch.fit_percent, 90.0);
 }
 
+// Odometry latency is not attitude-loop delay: each message is logged at the time it
+// describes, so the fitted delay is the loop's alone, the same with 40 ms of sensor latency as
+// with none (logged at its arrival, the message would add its 40 ms to delay_s, and the state
+// predictor, which brings the stamps forward itself, would then compensate them twice).
+TEST(SysidOnSimulator, OdometryLatencyDoesNotEnterTheFittedDelay) {
+  ExcitationSettings s;
+  s.sensor.latency_s = 0.0;
+  SysidSettings fit;
+  fit.fit_delay = true;
+  const AttitudeIdentification prompt = identify_attitude_model(simulate_attitude_log(neo(), s, 2), fit);
+  s.sensor.latency_s = 0.04;
+  const AttitudeLog late_log = simulate_attitude_log(neo(), s, 2);
+  const AttitudeIdentification late = identify_attitude_model(late_log, fit);
+  EXPECT_GT(prompt.roll.delay_s, 0.03);  // the loop's own lag, seen as a delay
+  EXPECT_NEAR(late.roll.delay_s, prompt.roll.delay_s, 0.003);
+  EXPECT_NEAR(late.pitch.delay_s, prompt.pitch.delay_s, 0.003);
+  EXPECT_NEAR(late.roll.gain, prompt.roll.gain, 0.01);
+  // The last 40 ms, which no message describes yet, are not in the log.
+  EXPECT_NEAR(late_log.time_s.back(), s.total_duration_s() - 0.04, 0.011);
+}
+
 TEST(SysidOnSimulator, TinyExcitationRaisesTheWarning) {
   ExcitationSettings s;
   s.amplitude_rad = 0.02 * kPi / 180.0;  // 0.02 deg against 0.2 deg of odometry noise

@@ -188,7 +188,8 @@ TEST(SysidOnSimulator, OdometryLatencyDoesNotEnterTheFittedDelay) {
   s.sensor.latency_s = 0.0;
   SysidSettings fit;
   fit.fit_delay = true;
-  const AttitudeIdentification prompt = identify_attitude_model(simulate_attitude_log(neo(), s, 2), fit);
+  const AttitudeIdentification prompt =
+      identify_attitude_model(simulate_attitude_log(neo(), s, 2), fit);
   s.sensor.latency_s = 0.04;
   const AttitudeLog late_log = simulate_attitude_log(neo(), s, 2);
   const AttitudeIdentification late = identify_attitude_model(late_log, fit);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "core/yaml_map.hpp"
 #include "mavmpc/core/config_error.hpp"
@@ -37,39 +38,42 @@ std::string rethrown(const detail::YamlMap& m, const std::string& where,
   return "not thrown";
 }
 
-TEST(YamlMapRethrow, FindsTheLineOfANestedFieldAListEntryAndAVectorEntry) {
-  const detail::YamlMap m = detail::YamlMap::parse(kText, "f.yaml");
-  EXPECT_THAT(rethrown(m, "v", "v: 'limits.roll_max_deg' = 95: must be in (0, 90)"),
-              StrEq("f.yaml:3: 'limits.roll_max_deg' = 95: must be in (0, 90)"));
-  EXPECT_THAT(rethrown(m, "v", "v: 'gusts[1].duration_s' = -1: must be > 0"),
-              StrEq("f.yaml:7: 'gusts[1].duration_s' = -1: must be > 0"));
-  EXPECT_THAT(rethrown(m, "v", "v: 'position_m[2]' = 1: must be <= 0"),
-              StrEq("f.yaml:8: 'position_m[2]' = 1: must be <= 0"));
-  // A part the file does not hold: the line of the deepest part it does hold.
-  EXPECT_THAT(rethrown(m, "v", "v: 'limits.thrust_max_n' = 0: must be > 0"),
-              StrEq("f.yaml:3: 'limits.thrust_max_n' = 0: must be > 0"));
-}
-
-TEST(YamlMapRethrow, ANestedMappingPrefixesItsPath) {
+TEST(YamlMapRethrow, MovesTheMessageToTheFieldsLine) {
   const detail::YamlMap root = detail::YamlMap::parse(kText, "f.yaml");
   const detail::YamlMap section = root.map("section");
-  EXPECT_THAT(rethrown(section, "s", "s: 'gain' = 3: must be in [0, 1]"),
-              StrEq("f.yaml:10: 'section.gain' = 3: must be in [0, 1]"));
-  // A field the mapping does not hold, and a rule over no one field: the mapping's line and path.
-  EXPECT_THAT(rethrown(section, "s", "s: 'other' = 0: must be > 0"),
-              StrEq("f.yaml:10: 'section.other' = 0: must be > 0"));
-  EXPECT_THAT(rethrown(section, "s", "s: hover is outside the thrust range"),
-              StrEq("f.yaml:10: 'section': hover is outside the thrust range"));
-}
-
-TEST(YamlMapRethrow, TheDocumentKeepsAMessageAboutNoneOfItsKeys) {
-  const detail::YamlMap m = detail::YamlMap::parse(kText, "f.yaml");
-  EXPECT_THAT(rethrown(m, "f.yaml", "f.yaml: hover thrust is outside the thrust range"),
-              StrEq("f.yaml: hover thrust is outside the thrust range"));
-  EXPECT_THAT(rethrown(m, "f.yaml", "f.yaml: 'latency_s' = 2: must be in [0, 1]"),
-              StrEq("f.yaml: 'latency_s' = 2: must be in [0, 1]"));
-  EXPECT_THAT(rethrown(m, "f.yaml", "f.yaml: controller.pid: 'x' = 1: must be 0"),
-              StrEq("f.yaml: controller.pid: 'x' = 1: must be 0"));
+  struct Case {
+    const detail::YamlMap* map;
+    std::string where, thrown, expected;
+  };
+  const std::vector<Case> cases = {
+      // A nested field, a list entry's field, a vector entry.
+      {&root, "v", "v: 'limits.roll_max_deg' = 95: must be in (0, 90)",
+       "f.yaml:3: 'limits.roll_max_deg' = 95: must be in (0, 90)"},
+      {&root, "v", "v: 'gusts[1].duration_s' = -1: must be > 0",
+       "f.yaml:7: 'gusts[1].duration_s' = -1: must be > 0"},
+      {&root, "v", "v: 'position_m[2]' = 1: must be <= 0",
+       "f.yaml:8: 'position_m[2]' = 1: must be <= 0"},
+      // A part the file does not hold: the line of the deepest part it does hold.
+      {&root, "v", "v: 'limits.thrust_max_n' = 0: must be > 0",
+       "f.yaml:3: 'limits.thrust_max_n' = 0: must be > 0"},
+      // A nested mapping prefixes its path; a field it does not hold, and a rule over no one
+      // field, get its line and path.
+      {&section, "s", "s: 'gain' = 3: must be in [0, 1]",
+       "f.yaml:10: 'section.gain' = 3: must be in [0, 1]"},
+      {&section, "s", "s: 'other' = 0: must be > 0", "f.yaml:10: 'section.other' = 0: must be > 0"},
+      {&section, "s", "s: hover is outside the thrust range",
+       "f.yaml:10: 'section': hover is outside the thrust range"},
+      // The document keeps a message about none of its keys as it is.
+      {&root, "f.yaml", "f.yaml: hover thrust is outside the thrust range",
+       "f.yaml: hover thrust is outside the thrust range"},
+      {&root, "f.yaml", "f.yaml: 'latency_s' = 2: must be in [0, 1]",
+       "f.yaml: 'latency_s' = 2: must be in [0, 1]"},
+      {&root, "f.yaml", "f.yaml: controller.pid: 'x' = 1: must be 0",
+       "f.yaml: controller.pid: 'x' = 1: must be 0"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_THAT(rethrown(*c.map, c.where, c.thrown), StrEq(c.expected)) << c.thrown;
+  }
 }
 
 struct Settings {

@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <limits>
 #include <memory>
 #include <set>
 #include <string>
@@ -15,6 +16,10 @@
 #include "mavmpc/core/types.hpp"
 
 namespace mavmpc::detail {
+
+/// Bounds of an integer read as a value only (integer(key, -kAnyInt, kAnyInt)): what an int
+/// holds; its range is the settings' validate()'s.
+constexpr int kAnyInt = std::numeric_limits<int>::max();
 
 class YamlMap {
  public:

@@ -1,25 +1,12 @@
 #include "experiment/faults_yaml.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <string>
 #include <vector>
 
 #include "mavmpc/experiment/faults.hpp"
 
 namespace mavmpc {
-namespace {
-
-constexpr int kAnyInt = std::numeric_limits<int>::max();
-
-// FaultSettings::validate(), its error ("<source>: faults: '<field>' ...") rethrown at the line
-// of the field in the `faults:` mapping m.
-void validate_faults_at(const detail::YamlMap& m, const Scenario& s) {
-  const int rotors = static_cast<int>(s.vehicle.rotors.size());
-  m.check_at(s.source + ": faults", [&] { s.faults.validate(s.source, rotors); });
-}
-
-}  // namespace
 
 // The `faults:` section (docs/faults.md). Sensor, wind and trajectory faults are folded into
 // the scenario's own settings here; the rest is applied by the runner. Values only: the ranges
@@ -82,7 +69,7 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
     const detail::YamlMap rm = m.map("rotor_failure");
     RotorFailure r;
     r.time_s = rm.number("time_s", any);
-    r.rotor_index = rm.integer("rotor", -kAnyInt, kAnyInt);
+    r.rotor_index = rm.integer("rotor", -detail::kAnyInt, detail::kAnyInt);
     r.detection_delay_s = rm.number_or("detection_delay_s", 0.0, any);
     rm.finish();
     f.rotor_failure = r;
@@ -157,7 +144,9 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
     em.finish();
   }
   m.finish();
-  validate_faults_at(m, *s);
+  // FaultSettings::validate() names its fields "<source>: faults: 'odometry.drop_probability'".
+  const int rotors = static_cast<int>(s->vehicle.rotors.size());
+  m.check_at(s->source + ": faults", [&] { f.validate(s->source, rotors); });
 }
 
 }  // namespace mavmpc

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <limits>
 
 #include "core/yaml_map.hpp"
 #include "experiment/faults_yaml.hpp"
@@ -200,7 +199,7 @@ void cost_weights_from_yaml(const detail::YamlMap& m, MpcCostSettings* c) {
   }
 }
 
-constexpr int kAnyInt = std::numeric_limits<int>::max();
+using detail::kAnyInt;
 
 PidSettings pid_from_yaml(const detail::YamlMap& m) {
   PidSettings p;

@@ -108,7 +108,6 @@ class Session {
           const OffboardSettings& settings, const std::atomic<bool>& stop,
           const std::function<void(const std::string&)>& on_event)
       : scenario_(scenario),
-        controller_(controller),
         link_(link),
         settings_(settings),
         stop_(stop),
@@ -582,7 +581,6 @@ class Session {
   }
 
   const Scenario& scenario_;
-  Controller& controller_;
   MavlinkLink& link_;
   const OffboardSettings& settings_;
   const std::atomic<bool>& stop_;

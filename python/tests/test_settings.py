@@ -118,3 +118,12 @@ def test_scenario_settings_are_the_files():
     assert s.lmpc.horizon_steps == 20 and s.lmpc.dt_s == 0.1
     s.lmpc.horizon_steps = 25  # nested settings are edited in place
     assert s.lmpc.horizon_steps == 25
+
+
+def test_input_reference_is_bound_for_both_mpcs_with_the_papers_default():
+    for cls in (mavmpc.LinearMpcSettings, mavmpc.NonlinearMpcSettings):
+        assert cls().input_reference == mavmpc.InputReference.steady_state
+        s = cls(input_reference=mavmpc.InputReference.trajectory)
+        assert s.input_reference == mavmpc.InputReference.trajectory
+        with pytest.raises(TypeError):
+            cls(input_reference="dynamic")

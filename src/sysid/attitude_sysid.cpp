@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "linear_interpolation.hpp"
 #include "mavmpc/core/config_error.hpp"
 
 namespace mavmpc {
@@ -517,13 +518,10 @@ AttitudeIdentification identify_attitude_model(const AttitudeLog& log,
   id.time_s.resize(m);
   for (auto* v : {&id.roll_cmd_rad, &id.roll_rad, &id.pitch_cmd_rad, &id.pitch_rad}) v->resize(m);
   // Linear interpolation onto the uniform grid (identity for a uniformly sampled log).
-  std::size_t k = 0;
+  detail::ForwardInterpolator lerp(log.time_s);
   for (std::size_t i = 0; i < m; ++i) {
     const double t = std::min(t0 + static_cast<double>(i) * ts, log.time_s.back());
-    while (k + 2 < n && log.time_s[k + 1] <= t) ++k;
-    const double w =
-        std::clamp((t - log.time_s[k]) / (log.time_s[k + 1] - log.time_s[k]), 0.0, 1.0);
-    auto lerp = [&](const std::vector<double>& v) { return (1.0 - w) * v[k] + w * v[k + 1]; };
+    lerp.seek(t);
     id.time_s[i] = t;
     id.roll_cmd_rad[i] = lerp(log.roll_cmd_rad);
     id.roll_rad[i] = lerp(log.roll_rad);

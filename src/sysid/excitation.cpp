@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "linear_interpolation.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
 
@@ -139,21 +140,26 @@ AttitudeLog simulate_attitude_log(const VehicleParams& vehicle, const Excitation
     }
   }
   if (settings.use_odometry) {
-    // The measured attitude at each tick, interpolated between the stamps around it; the last
-    // latency's worth of ticks, which no message describes yet, is left out.
-    std::size_t j = 0, kept = 0;
-    for (std::size_t i = 0; i < log.time_s.size(); ++i) {
-      const double t = log.time_s[i];
-      while (j + 1 < stamp_s.size() && stamp_s[j + 1] < t) ++j;
-      if (stamp_s.empty() || t > stamp_s.back()) break;
-      double w = 0.0;
-      if (j + 1 < stamp_s.size() && stamp_s[j + 1] > stamp_s[j]) {
-        w = std::clamp((t - stamp_s[j]) / (stamp_s[j + 1] - stamp_s[j]), 0.0, 1.0);
-      }
-      const std::size_t n = std::min(j + 1, stamp_s.size() - 1);
-      log.roll_rad[i] = (1.0 - w) * stamp_roll[j] + w * stamp_roll[n];
-      log.pitch_rad[i] = (1.0 - w) * stamp_pitch[j] + w * stamp_pitch[n];
-      kept = i + 1;
+    // The measured attitude at each tick, interpolated between the stamps around it (sorted:
+    // with latency jitter a later message may describe an earlier time); the last latency's
+    // worth of ticks, which no message describes yet, is left out.
+    std::vector<std::size_t> order(stamp_s.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return stamp_s[a] < stamp_s[b]; });
+    std::vector<double> times, roll, pitch;
+    for (const std::size_t i : order) {
+      times.push_back(stamp_s[i]);
+      roll.push_back(stamp_roll[i]);
+      pitch.push_back(stamp_pitch[i]);
+    }
+    detail::ForwardInterpolator lerp(times);
+    std::size_t kept = 0;
+    while (kept < log.time_s.size() && !times.empty() && log.time_s[kept] <= times.back()) {
+      lerp.seek(log.time_s[kept]);
+      log.roll_rad[kept] = lerp(roll);
+      log.pitch_rad[kept] = lerp(pitch);
+      ++kept;
     }
     for (auto* v : {&log.time_s, &log.roll_cmd_rad, &log.roll_rad, &log.pitch_cmd_rad,
                     &log.pitch_rad, &log.yaw_rate_cmd_radps, &log.thrust_n}) {

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -199,6 +200,20 @@ TEST(SysidOnSimulator, OdometryLatencyDoesNotEnterTheFittedDelay) {
   EXPECT_NEAR(late.roll.gain, prompt.roll.gain, 0.01);
   // The last 40 ms, which no message describes yet, are not in the log.
   EXPECT_NEAR(late_log.time_s.back(), s.total_duration_s() - 0.04, 0.011);
+  // With jittered latency (stamps out of order) the messages are put back in time order: the
+  // logged attitude (noise off) is the true one at each tick up to the interpolation between
+  // irregular stamps: measured 1.05e-3 rad at worst; in arrival order it would be 2.1e-3.
+  s.sensor.latency_s = 0.01;
+  s.sensor.latency_jitter_s = 0.03;
+  s.sensor.attitude_noise_rad = 0.0;
+  const AttitudeLog jittered = simulate_attitude_log(neo(), s, 2);
+  s.use_odometry = false;
+  const AttitudeLog truth = simulate_attitude_log(neo(), s, 2);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < jittered.time_s.size(); ++i) {
+    worst = std::max(worst, std::abs(jittered.roll_rad[i] - truth.roll_rad[i]));
+  }
+  EXPECT_LT(worst, 1.5e-3);
 }
 
 TEST(SysidOnSimulator, TinyExcitationRaisesTheWarning) {

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -42,29 +43,57 @@ std::string read_holder(int fd) {
 OutputDirectoryLock::OutputDirectoryLock(const fs::path& dir, const std::string& holder)
     : dir_(dir) {
   std::error_code ec;
+  created_dir_ = !fs::exists(fs::symlink_status(dir_, ec));
   fs::create_directories(dir_, ec);
   if (ec) throw ConfigError(dir_.string() + ": cannot create output directory: " + ec.message());
   if (!fs::is_directory(dir_, ec)) {
     throw ConfigError(dir_.string() + ": cannot use as output directory: not a directory");
   }
-  const fs::path lock_path = dir_ / kLockFileName;
-  fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) {
-    throw ConfigError(lock_path.string() +
-                      ": cannot open the output directory's lock file: " + errno_text());
-  }
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
-    const std::string who = read_holder(fd_);
+  // A refusal must leave nothing behind: not the directory this constructor made.
+  struct RemoveCreatedDirOnThrow {
+    const OutputDirectoryLock& lock;
+    bool armed = true;
+    ~RemoveCreatedDirOnThrow() {
+      std::error_code ignored;
+      if (armed && lock.created_dir_) fs::remove(lock.dir_, ignored);  // only if empty
+    }
+  } cleanup{*this};
+  lock_path_ = dir_ / kLockFileName;
+  // The holder removes the lock file when it is done, so a lock taken on a file that was removed
+  // (or replaced) meanwhile is not the directory's lock: take it again on the file there now.
+  for (int attempt = 0;; ++attempt) {
+    fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      throw ConfigError(lock_path_.string() +
+                        ": cannot open the output directory's lock file: " + errno_text());
+    }
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      const std::string who = read_holder(fd_);
+      ::close(fd_);
+      fd_ = -1;
+      if (err == EWOULDBLOCK) {
+        throw ConfigError(dir_.string() + ": output directory is in use by " + who +
+                          " (lock file " + lock_path_.string() +
+                          "); wait for it to finish or choose another --out");
+      }
+      throw ConfigError(lock_path_.string() +
+                        ": cannot lock the output directory: " + std::strerror(err));
+    }
+    struct stat held {};
+    struct stat there {};
+    if (::fstat(fd_, &held) == 0 && ::stat(lock_path_.c_str(), &there) == 0 &&
+        held.st_dev == there.st_dev && held.st_ino == there.st_ino) {
+      break;
+    }
     ::close(fd_);
     fd_ = -1;
-    if (err == EWOULDBLOCK) {
-      throw ConfigError(dir_.string() + ": output directory is in use by " + who + " (lock file " +
-                        lock_path.string() + "); wait for it to finish or choose another --out");
+    if (attempt == 100) {
+      throw ConfigError(lock_path_.string() +
+                        ": cannot lock the output directory: the lock file keeps being replaced");
     }
-    throw ConfigError(lock_path.string() +
-                      ": cannot lock the output directory: " + std::strerror(err));
   }
+  cleanup.armed = false;
   // The holder line: what the next process quotes when it is refused.
   char when[32] = "";
   const std::time_t now = std::time(nullptr);
@@ -89,14 +118,14 @@ OutputDirectoryLock::OutputDirectoryLock(const fs::path& dir, const std::string&
 }
 
 OutputDirectoryLock::~OutputDirectoryLock() {
-  if (fd_ >= 0) {
-    // Leave the (empty) lock file: removing it would race with a process that opened it and is
-    // about to lock it, and two processes would then lock two different files.
-    if (::ftruncate(fd_, 0) != 0) {
-      // Nothing to do: the lock is released by close either way.
-    }
-    ::close(fd_);
-  }
+  if (fd_ < 0) return;
+  // Removed while still held: a process that opened the old file meanwhile finds, once it holds
+  // that file's lock, that the name is gone and locks the file then at the name (constructor).
+  ::unlink(lock_path_.c_str());
+  ::close(fd_);
+  // A directory this lock created and nothing was written into (a refused run): not left behind.
+  std::error_code ignored;
+  if (created_dir_) fs::remove(dir_, ignored);  // fails, and keeps it, unless it is empty
 }
 
 AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)) {
@@ -146,7 +175,27 @@ void write_file_atomically(const fs::path& path, const std::string& text) {
   f.commit();
 }
 
+void create_output_directory(const fs::path& dir, const std::string& writer) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw ConfigError(dir.string() + ": cannot create output directory: " + ec.message());
+  write_file_atomically(dir / kOutputMarkerName, "written by " + writer + "\n");
+}
+
 void remove_outputs(const fs::path& dir, const std::vector<std::string>& names) {
+  // Every directory is checked before anything is removed: a refusal leaves all as it was.
+  for (const std::string& name : names) {
+    const fs::path p = dir / name;
+    std::error_code ec;
+    if (!fs::is_directory(fs::symlink_status(p, ec)) || fs::is_empty(p, ec) ||
+        fs::exists(p / kOutputMarkerName, ec)) {
+      continue;
+    }
+    throw ConfigError(p.string() + ": not removed: this folder holds files but no " +
+                      kOutputMarkerName +
+                      " marker, so it was not written by mavmpc; move it away or choose another "
+                      "--out");
+  }
   for (const std::string& name : names) {
     const fs::path p = dir / name;
     std::error_code ec;

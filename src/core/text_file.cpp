@@ -10,7 +10,8 @@
 
 namespace mavmpc::detail {
 
-std::ifstream open_text_file(const std::string& path, const std::string& what) {
+std::ifstream open_text_file(const std::string& path, const std::string& what,
+                             std::uintmax_t max_bytes) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -23,9 +24,9 @@ std::ifstream open_text_file(const std::string& path, const std::string& what) {
   }
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) throw ConfigError(path + ": cannot open " + what + ": " + ec.message());
-  if (size > kMaxTextFileBytes) {
+  if (size > max_bytes) {
     throw ConfigError(path + ": cannot open " + what + ": " + std::to_string(size) +
-                      " bytes, more than the " + std::to_string(kMaxTextFileBytes >> 20) +
+                      " bytes, more than the " + std::to_string(max_bytes >> 20) +
                       " MiB an input file may have");
   }
   std::ifstream in(path, std::ios::binary);
@@ -33,8 +34,9 @@ std::ifstream open_text_file(const std::string& path, const std::string& what) {
   return in;
 }
 
-std::string read_text_file(const std::string& path, const std::string& what) {
-  std::ifstream in = open_text_file(path, what);
+std::string read_text_file(const std::string& path, const std::string& what,
+                           std::uintmax_t max_bytes) {
+  std::ifstream in = open_text_file(path, what, max_bytes);
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

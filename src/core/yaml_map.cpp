@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 
 #include "core/text_file.hpp"
@@ -53,6 +54,122 @@ std::string key_text(const YAML::Node& key, const std::string& source) {
   throw ConfigError(source + line_of(key) + ": a key must be a word, found " + kind_of(key));
 }
 
+// Where the quoted scalar that opens at text[open] ends (the index of its closing quote), or
+// npos. Double quotes end at an unescaped '"'; single quotes at a ' not doubled ('').
+std::size_t closing_quote(const std::string& text, std::size_t open) {
+  const char quote = text[open];
+  for (std::size_t i = open + 1; i < text.size(); ++i) {
+    if (quote == '"' && text[i] == '\\') {
+      ++i;
+    } else if (text[i] == quote) {
+      if (quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;
+      } else {
+        return i;
+      }
+    }
+  }
+  return std::string::npos;
+}
+
+// yaml-cpp takes a quote that is never closed as a scalar running to the end of the file, which
+// swallows every key after it ("'vehicle' is missing" at line 1): say where the quote opens.
+void check_quotes_closed(const YAML::Node& node, const std::string& text,
+                         const std::string& source) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      check_quotes_closed(kv.first, text, source);
+      check_quotes_closed(kv.second, text, source);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) check_quotes_closed(item, text, source);
+  } else if (node.IsScalar()) {
+    const YAML::Mark m = node.Mark();
+    if (m.pos < 0 || static_cast<std::size_t>(m.pos) >= text.size()) return;
+    const std::size_t open = static_cast<std::size_t>(m.pos);
+    if ((text[open] != '"' && text[open] != '\'') || node.Tag() != "!") return;
+    if (closing_quote(text, open) == std::string::npos) {
+      throw ConfigError(source + ":" + std::to_string(m.line + 1) + ": YAML syntax error: the " +
+                        (text[open] == '"' ? "double" : "single") + " quote opened at column " +
+                        std::to_string(m.column + 1) + " is never closed");
+    }
+  }
+}
+
+// yaml-cpp 0.7 (Debian 12's) never returns from some ',' tokens in block context: the fuzzer
+// found ",", " ?\n,", "- a\n," and "\0, ". In block context a ',' may only stand inside a
+// scalar ("a, b"); where a node starts (a line's start, after "key: ", "- ", "? " or a '---'
+// marker, or after a control character) it is refused before yaml-cpp reads the text. Inside
+// [...] or {...} lists, quotes and comments a ',' is yaml-cpp's to judge. (A plain scalar
+// continued on a line that starts with ',' is refused with it: no mavmpc file needs one.)
+void refuse_block_flow_entry(const std::string& text, const std::string& source) {
+  const auto blank_or_end = [&](std::size_t i) {
+    return i >= text.size() || text[i] == ' ' || text[i] == '\t' || text[i] == '\r' ||
+           text[i] == '\n';
+  };
+  int line = 1;
+  int flow_depth = 0;
+  bool in_scalar = false;  // inside a plain scalar of block context
+  char quote = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      in_scalar = false;
+      continue;
+    }
+    if (quote != 0) {  // inside a quoted scalar: only its end matters
+      if (quote == '"' && c == '\\') {
+        ++i;
+      } else if (c == static_cast<unsigned char>(quote)) {
+        quote = 0;
+      }
+      continue;
+    }
+    const bool after_blank = i == 0 || blank_or_end(i - 1);
+    if (c == '#' && after_blank) {  // a comment runs to the end of the line
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    if (flow_depth > 0) {
+      if (c == '"' || c == '\'') quote = static_cast<char>(c);
+      if (c == '[' || c == '{') ++flow_depth;
+      if (c == ']' || c == '}') --flow_depth;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') continue;
+    if (in_scalar) {
+      if (c == ':' && blank_or_end(i + 1)) in_scalar = false;  // "key: value"
+      continue;
+    }
+    // Where a node may start.
+    if (c == ',') {
+      throw ConfigError(source + ":" + std::to_string(line) +
+                        ": YAML syntax error: ',' where a value starts (outside a [...] or "
+                        "{...} list)");
+    }
+    if ((c == '-' || c == '?' || c == ':') && blank_or_end(i + 1)) continue;  // indicators
+    if ((i == 0 || text[i - 1] == '\n') && blank_or_end(i + 3) &&
+        (text.compare(i, 3, "---") == 0 || text.compare(i, 3, "...") == 0)) {
+      i += 2;  // a document marker: a node may follow
+      continue;
+    }
+    if (c == '!' || c == '&' || c == '*') {
+      // A tag, anchor or alias is a prefix of the node (or the node): skip its name; the node
+      // may still start after it.
+      while (i + 1 < text.size() && !blank_or_end(i + 1) && text[i + 1] != ',') ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      quote = static_cast<char>(c);
+    } else if (c == '[' || c == '{') {
+      ++flow_depth;
+    } else if (c >= 0x20 && c != 0x7f) {
+      in_scalar = true;  // anchors, tags, block scalar indicators and plain scalars alike
+    }
+  }
+}
+
 }  // namespace
 
 YamlMap::YamlMap(const YAML::Node& node, std::string source, std::string path)
@@ -81,13 +198,23 @@ YamlMap::YamlMap(const YAML::Node& node, std::string source, std::string path)
 }
 
 YamlMap YamlMap::parse(const std::string& text, const std::string& source) {
-  YAML::Node root;
+  refuse_block_flow_entry(text, source);
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) +
                       ": YAML syntax error: " + e.msg);
   }
+  // yaml-cpp reads only the first document of YAML::Load: the rest would be ignored unseen.
+  for (std::size_t i = 1; i < documents.size(); ++i) {
+    if (documents[i].IsNull()) continue;  // a trailing '---' with nothing after it
+    throw ConfigError(source + line_of(documents[i]) +
+                      ": a second YAML document (after '---'): a mavmpc file is one document; "
+                      "remove the '---' or put the second document in a file of its own");
+  }
+  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  check_quotes_closed(root, text, source);
   return YamlMap(root, source);
 }
 

@@ -102,15 +102,61 @@ TEST(AtomicFile, UnwritableDirectoryIsAnErrorNamingThePath) {
 
 TEST(RemoveOutputs, RemovesOnlyTheNamedEntries) {
   const fs::path dir = fresh_dir("remove");
+  create_output_directory(dir / "runs", "test");
   fs::create_directories(dir / "runs" / "a");
+  fs::create_directories(dir / "plots");  // empty: nothing to lose
   std::ofstream(dir / "report.md") << "stale";
   std::ofstream(dir / "runs" / "a" / "log.csv") << "stale";
   std::ofstream(dir / "mine.txt") << "user file";
   remove_outputs(dir, {"report.md", "runs", "plots"});
   EXPECT_FALSE(fs::exists(dir / "report.md"));
   EXPECT_FALSE(fs::exists(dir / "runs"));
+  EXPECT_FALSE(fs::exists(dir / "plots"));
   EXPECT_TRUE(fs::exists(dir / "mine.txt"));
   fs::remove_all(dir);
+}
+
+TEST(RemoveOutputs, AFolderWithoutTheMarkerIsRefusedAndNothingIsRemoved) {
+  const fs::path dir = fresh_dir("remove_foreign");
+  fs::create_directories(dir / "runs");
+  std::ofstream(dir / "report.md") << "stale";
+  std::ofstream(dir / "runs" / "my_precious.txt") << "the user's";
+  try {
+    remove_outputs(dir, {"report.md", "runs"});
+    FAIL() << "a folder mavmpc did not write was removed";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr((dir / "runs").string() + ": not removed"),
+                                HasSubstr(kOutputMarkerName)));
+  }
+  EXPECT_EQ(read(dir / "runs" / "my_precious.txt"), "the user's");
+  EXPECT_TRUE(fs::exists(dir / "report.md")) << "a refusal must leave everything as it was";
+  fs::remove_all(dir);
+}
+
+TEST(OutputDirectoryLock, LeavesNoLockFileAndNoDirectoryItCreatedForNothing) {
+  const fs::path parent = fresh_dir("lock_cleanup");
+  fs::create_directories(parent);
+  { const OutputDirectoryLock lock(parent / "new", "test"); }
+  EXPECT_FALSE(fs::exists(parent / "new")) << "an empty directory the lock made was left";
+  {
+    const OutputDirectoryLock lock(parent / "used", "test");
+    std::ofstream(lock.dir() / "log.csv") << "written";
+  }
+  EXPECT_TRUE(fs::exists(parent / "used" / "log.csv"));
+  EXPECT_FALSE(fs::exists(parent / "used" / OutputDirectoryLock::kLockFileName));
+  // A directory that was there stays, even empty; only the lock file goes.
+  fs::create_directories(parent / "existing");
+  { const OutputDirectoryLock lock(parent / "existing", "test"); }
+  EXPECT_TRUE(fs::is_directory(parent / "existing"));
+  EXPECT_TRUE(fs::is_empty(parent / "existing"));
+  // A second holder is refused and leaves the first one's lock in place.
+  {
+    const OutputDirectoryLock first(parent / "held", "first");
+    EXPECT_THROW(OutputDirectoryLock(parent / "held", "second"), ConfigError);
+    EXPECT_TRUE(fs::exists(parent / "held" / OutputDirectoryLock::kLockFileName));
+    EXPECT_THROW(OutputDirectoryLock(parent / "held", "third"), ConfigError);
+  }
+  fs::remove_all(parent);
 }
 
 TEST(TextFormat, NeverCutsALongValue) {

@@ -97,5 +97,60 @@ TEST(YamlMapRethrow, ValidateAtChecksTheSettingsAndNamesTheLine) {
   EXPECT_NO_THROW(section.validate_at(s, "section"));
 }
 
+std::string parse_error(const std::string& text) {
+  try {
+    detail::YamlMap::parse(text, "f.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(YamlMapParse, ASecondDocumentIsAnErrorAtItsLine) {
+  EXPECT_THAT(parse_error("name: x\nduration_s: 5\n---\nduration_s: 9\n"),
+              ::testing::StartsWith("f.yaml:4: a second YAML document (after '---')"));
+  // A leading '---' and a trailing one with nothing after it are one document.
+  EXPECT_EQ(parse_error("---\nname: x\n---\n"), "no error");
+}
+
+// yaml-cpp 0.7 never returns from a document whose first token is ',' (the fuzzer's one-byte
+// file ","): refused with its line before yaml-cpp reads it. On the old code each of these hung.
+TEST(YamlMapParse, ADocumentStartingWithACommaIsAnErrorNotAHang) {
+  const std::string what =
+      ": YAML syntax error: ',' where a value starts (outside a [...] or {...} list)";
+  EXPECT_EQ(parse_error(","), "f.yaml:1" + what);
+  EXPECT_EQ(parse_error("\n,2  "), "f.yaml:2" + what);
+  EXPECT_EQ(parse_error("# a comment\n  , x"), "f.yaml:2" + what);
+  EXPECT_EQ(parse_error("name: x\n---\n,"), "f.yaml:3" + what);
+  EXPECT_EQ(parse_error("--- ,"), "f.yaml:1" + what);
+  EXPECT_EQ(parse_error(" ?\n, "), "f.yaml:2" + what);
+  EXPECT_EQ(parse_error("- a\n,"), "f.yaml:2" + what);
+  EXPECT_EQ(parse_error("name: x\n,\n"), "f.yaml:2" + what);
+  EXPECT_EQ(parse_error(std::string("\0, ", 3)), "f.yaml:1" + what);
+  EXPECT_EQ(parse_error("name: ,x\n"), "f.yaml:1" + what);
+  EXPECT_EQ(parse_error("!,"), "f.yaml:1" + what);  // after a tag, an anchor or an alias
+  EXPECT_EQ(parse_error("a: &x ,"), "f.yaml:1" + what);
+  EXPECT_EQ(parse_error("a: *x,"), "f.yaml:1" + what);
+  // A comma anywhere else is yaml-cpp's to judge: inside a value, a flow list (also one that
+  // goes over lines), a quoted scalar or a comment.
+  EXPECT_EQ(parse_error("name: a, b\nlist: [1, 2]\nl2: [1\n  , 2]\nq: 'x\n, y'\n# c, d\n"
+                        "d: Take off, fly , land  # and, a comment\n"),
+            "no error");
+}
+
+TEST(YamlMapParse, AnUnclosedQuoteIsASyntaxErrorWhereItOpens) {
+  EXPECT_THAT(parse_error("description: \"a test\nvehicle: neo.yaml\nduration_s: 5\n"),
+              StrEq("f.yaml:1: YAML syntax error: the double quote opened at column 14 is never "
+                    "closed"));
+  EXPECT_THAT(parse_error("name: x\ndescription: 'it''s\nduration_s: 5\n"),
+              StrEq("f.yaml:2: YAML syntax error: the single quote opened at column 14 is never "
+                    "closed"));
+  // Closed quotes, escapes and doubled single quotes are fine, in keys, values and lists.
+  const detail::YamlMap m = detail::YamlMap::parse(
+      "\"name\": \"say \\\"hi\\\"\"\nnote: 'it''s'\nlist: ['a', \"b\"]\n", "f.yaml");
+  EXPECT_EQ(m.text_or("name", ""), "say \"hi\"");
+  EXPECT_EQ(m.text_or("note", ""), "it's");
+}
+
 }  // namespace
 }  // namespace mavmpc

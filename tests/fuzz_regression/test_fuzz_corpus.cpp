@@ -56,7 +56,9 @@ std::vector<fs::path> seeds_of(Target t) {
       dirs.push_back(kSource / "tests" / "data" / "sysid");
       break;
     case Target::kMavlinkStream:
-      break;  // fuzz/seeds/mavlink_stream only
+    case Target::kDataflashLog:
+    case Target::kUlogLog:
+      break;  // fuzz/seeds/<target> only
   }
   std::vector<fs::path> out;
   for (const auto& d : dirs) {

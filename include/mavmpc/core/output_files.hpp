@@ -19,7 +19,8 @@ namespace mavmpc {
 /// An exclusive lock on an output directory: flock(LOCK_EX | LOCK_NB) on `<dir>/.mavmpc.lock`,
 /// held until destruction (or process exit: the kernel releases it, so a killed run leaves no
 /// stale lock). The lock file holds one line naming the holder (pid, what it is doing, when it
-/// started), quoted in the refusal of the next process.
+/// started), quoted in the refusal of the next process. Destruction removes the lock file, and
+/// the directory too if this lock created it and it is empty: a refused run leaves nothing.
 class OutputDirectoryLock {
  public:
   /// Creates dir (and its parents) if missing and takes the lock. Throws ConfigError naming the
@@ -36,6 +37,8 @@ class OutputDirectoryLock {
 
  private:
   std::filesystem::path dir_;
+  std::filesystem::path lock_path_;
+  bool created_dir_ = false;  ///< the directory did not exist before this lock
   int fd_ = -1;
 };
 
@@ -68,9 +71,21 @@ class AtomicFile {
 /// AtomicFile in one call.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 
-/// Removes the named entries (files or directories, recursively) under dir if they exist, e.g. a
-/// command's own outputs of an earlier run before it writes new ones. Throws ConfigError naming
-/// the entry and the reason if one cannot be removed.
+/// Name of the marker file a command puts in every directory it creates for its outputs
+/// (`runs/`, `plots/`): the proof that a later remove_outputs may delete the directory.
+inline constexpr const char* kOutputMarkerName = ".mavmpc-output";
+
+/// Creates dir (and its parents) and the marker file kOutputMarkerName in it, whose one line
+/// names the writer ("written by mavmpc compare"). Throws ConfigError naming the directory and
+/// the reason if it cannot.
+void create_output_directory(const std::filesystem::path& dir, const std::string& writer);
+
+/// Removes the named entries under dir if they exist, e.g. a command's own outputs of an earlier
+/// run before it writes new ones. A file is removed; a directory only if it is empty or holds
+/// the marker of create_output_directory (it is then removed recursively). Throws ConfigError
+/// before removing anything if a named directory holds files without the marker ("<dir>: not
+/// removed: ... was not written by mavmpc"), or naming the entry and the reason if one cannot be
+/// removed.
 void remove_outputs(const std::filesystem::path& dir, const std::vector<std::string>& names);
 
 }  // namespace mavmpc

@@ -16,7 +16,8 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 # The library and the entry are built with -fsanitize=fuzzer-no-link,address,undefined (the fuzz
 # preset's CMAKE_CXX_FLAGS); the targets link libFuzzer's main.
-foreach(target IN ITEMS vehicle_yaml scenario_yaml trajectory_csv sysid_log mavlink_stream)
+foreach(target IN ITEMS vehicle_yaml scenario_yaml trajectory_csv sysid_log mavlink_stream
+                       dataflash_log ulog_log)
   add_executable(fuzz_${target} fuzz_main.cpp)
   target_link_libraries(fuzz_${target} PRIVATE mavmpc_fuzz_entry)
   target_compile_definitions(fuzz_${target} PRIVATE MAVMPC_FUZZ_TARGET="${target}")

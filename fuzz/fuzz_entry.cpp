@@ -12,6 +12,9 @@
 #include "mavmpc/mavlink/messages.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
 #include "mavmpc/sysid/attitude_log.hpp"
+#include "mavmpc/sysid/autopilot_log.hpp"
+#include "mavmpc/sysid/dataflash_log.hpp"
+#include "mavmpc/sysid/ulog_log.hpp"
 #include "mavmpc/trajectory/csv_trajectory.hpp"
 
 namespace mavmpc::fuzz {
@@ -93,23 +96,84 @@ std::string check_log(const AttitudeLog& log) {
 void decode_any(const mavlink::Frame& f) {
   using namespace mavlink;
   switch (f.message_id) {
-    case kIdHeartbeat: { Heartbeat m; decode(f, &m); break; }
-    case kIdAttitudeQuaternion: { AttitudeQuaternion m; decode(f, &m); break; }
-    case kIdLocalPositionNed: { LocalPositionNed m; decode(f, &m); break; }
-    case kIdCommandLong: { CommandLong m; decode(f, &m); break; }
-    case kIdCommandAck: { CommandAck m; decode(f, &m); break; }
-    case kIdSetAttitudeTarget: { SetAttitudeTarget m; decode(f, &m); break; }
-    case kIdTimesync: { Timesync m; decode(f, &m); break; }
-    case kIdStatustext: { Statustext m; decode(f, &m); break; }
-    case kIdOdometry: { Odometry m; decode(f, &m); break; }
-    default: break;
+    case kIdHeartbeat: {
+      Heartbeat m;
+      decode(f, &m);
+      break;
+    }
+    case kIdAttitudeQuaternion: {
+      AttitudeQuaternion m;
+      decode(f, &m);
+      break;
+    }
+    case kIdLocalPositionNed: {
+      LocalPositionNed m;
+      decode(f, &m);
+      break;
+    }
+    case kIdCommandLong: {
+      CommandLong m;
+      decode(f, &m);
+      break;
+    }
+    case kIdCommandAck: {
+      CommandAck m;
+      decode(f, &m);
+      break;
+    }
+    case kIdSetAttitudeTarget: {
+      SetAttitudeTarget m;
+      decode(f, &m);
+      break;
+    }
+    case kIdTimesync: {
+      Timesync m;
+      decode(f, &m);
+      break;
+    }
+    case kIdStatustext: {
+      Statustext m;
+      decode(f, &m);
+      break;
+    }
+    case kIdOdometry: {
+      Odometry m;
+      decode(f, &m);
+      break;
+    }
+    case kIdParamRequestRead: {
+      ParamRequestRead m;
+      decode(f, &m);
+      break;
+    }
+    case kIdParamValue: {
+      ParamValue m;
+      decode(f, &m);
+      break;
+    }
+    case kIdAttitudeTarget: {
+      AttitudeTarget m;
+      decode(f, &m);
+      break;
+    }
+    case kIdSetPositionTargetLocalNed: {
+      SetPositionTargetLocalNed m;
+      decode(f, &m);
+      break;
+    }
+    case kIdExtendedSysState: {
+      ExtendedSysState m;
+      decode(f, &m);
+      break;
+    }
+    default:
+      break;
   }
 }
 
 bool same_frame(const mavlink::Frame& a, const mavlink::Frame& b) {
   return a.sequence == b.sequence && a.system_id == b.system_id &&
-         a.component_id == b.component_id && a.message_id == b.message_id &&
-         a.payload == b.payload;
+         a.component_id == b.component_id && a.message_id == b.message_id && a.payload == b.payload;
 }
 
 std::string check_mavlink_stream(const std::string& text) {
@@ -119,18 +183,23 @@ std::string check_mavlink_stream(const std::string& text) {
   parser.parse(bytes, text.size(), [&](const mavlink::Frame& f) { whole.push_back(f); });
   for (const mavlink::Frame& f : whole) {
     const mavlink::MessageInfo* info = mavlink::find_message_info(f.message_id);
-    if (info == nullptr) return "the parser returned a frame of unknown id " + std::to_string(f.message_id);
+    if (info == nullptr)
+      return "the parser returned a frame of unknown id " + std::to_string(f.message_id);
     if (f.payload_length > info->max_length) return "the parser returned an over-long payload";
     decode_any(f);
     // Re-encoding gives a frame that parses back to the same frame.
     std::uint8_t out[mavlink::kMaxFrameLength];
-    const std::size_t n = mavlink::encode_frame(f.sequence, f.system_id, f.component_id,
-                                                f.message_id, f.payload.data(), info->max_length, out);
+    const std::size_t n =
+        mavlink::encode_frame(f.sequence, f.system_id, f.component_id, f.message_id,
+                              f.payload.data(), info->max_length, out);
     if (n == 0) return "a parsed frame does not re-encode";
     mavlink::FrameParser again;
     int count = 0;
     bool same = false;
-    again.parse(out, n, [&](const mavlink::Frame& g) { ++count; same = same_frame(f, g); });
+    again.parse(out, n, [&](const mavlink::Frame& g) {
+      ++count;
+      same = same_frame(f, g);
+    });
     if (count != 1 || !same) return "a parsed frame does not survive re-encoding";
   }
   // The same frames whatever the chunking: split into pieces of varying size.
@@ -149,6 +218,40 @@ std::string check_mavlink_stream(const std::string& text) {
   return "";
 }
 
+// Reads every column of every record: the reader must cope with any record its scan accepted.
+std::string check_dataflash(const std::string& text, const std::string& source) {
+  const DataflashLog log(text, source);
+  std::size_t records = 0;
+  double sink = 0.0;
+  log.for_each_record([&](const DataflashRecord& r) {
+    ++records;
+    for (std::size_t c = 0; c < r.format().format.size(); ++c) {
+      if (r.column_is_numeric(c)) sink += r.number(c) == 0.0 ? 0.0 : 1.0;
+      sink += static_cast<double>(r.text(c).size());
+    }
+  });
+  if (records > log.record_count()) return "for_each_record saw more records than the scan";
+  if (!std::isfinite(sink)) return "unreachable";
+  return check_log(parse_dataflash_attitude_log(text, source).attitude);
+}
+
+std::string check_ulog(const std::string& text, const std::string& source) {
+  const UlogLog log(text, source);
+  std::size_t messages = 0;
+  double sink = 0.0;
+  log.for_each_data([&](const UlogData& d) {
+    ++messages;
+    for (const UlogField& f : log.formats()[d.subscription().format].fields) {
+      for (std::size_t i = 0; i < f.count && d.has(f, i); ++i) {
+        sink += d.number(f, i) == 0.0 ? 0.0 : 1.0;
+      }
+    }
+  });
+  if (messages != log.data_message_count()) return "for_each_data saw another number of messages";
+  if (!std::isfinite(sink)) return "unreachable";
+  return check_log(parse_ulog_attitude_log(text, source).attitude);
+}
+
 std::string load(Target target, const std::string& text) {
   const std::string source = source_name(target);
   switch (target) {
@@ -164,6 +267,10 @@ std::string load(Target target, const std::string& text) {
       return check_log(parse_attitude_log_csv(text, source));
     case Target::kMavlinkStream:
       return check_mavlink_stream(text);
+    case Target::kDataflashLog:
+      return check_dataflash(text, source);
+    case Target::kUlogLog:
+      return check_ulog(text, source);
   }
   return "unknown target";
 }
@@ -171,9 +278,9 @@ std::string load(Target target, const std::string& text) {
 }  // namespace
 
 const std::vector<Target>& all_targets() {
-  static const std::vector<Target> targets = {Target::kVehicleYaml, Target::kScenarioYaml,
-                                              Target::kTrajectoryCsv, Target::kSysidLog,
-                                              Target::kMavlinkStream};
+  static const std::vector<Target> targets = {
+      Target::kVehicleYaml,   Target::kScenarioYaml, Target::kTrajectoryCsv, Target::kSysidLog,
+      Target::kMavlinkStream, Target::kDataflashLog, Target::kUlogLog};
   return targets;
 }
 
@@ -189,6 +296,10 @@ const char* target_name(Target target) {
       return "sysid_log";
     case Target::kMavlinkStream:
       return "mavlink_stream";
+    case Target::kDataflashLog:
+      return "dataflash_log";
+    case Target::kUlogLog:
+      return "ulog_log";
   }
   return "unknown";
 }
@@ -202,6 +313,8 @@ std::optional<Target> target_from_name(const std::string& name) {
 
 const char* source_name(Target target) {
   if (target == Target::kMavlinkStream) return "fuzz_input.mavlink";
+  if (target == Target::kDataflashLog) return "fuzz_input.BIN";
+  if (target == Target::kUlogLog) return "fuzz_input.ulg";
   return (target == Target::kVehicleYaml || target == Target::kScenarioYaml) ? "fuzz_input.yaml"
                                                                              : "fuzz_input.csv";
 }

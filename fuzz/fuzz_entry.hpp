@@ -22,17 +22,21 @@ enum class Target {
   /// message, re-encodes to a frame that parses back to itself, decodes, and the same frames
   /// come out when the stream is split into chunks.
   kMavlinkStream,
+  /// DataflashLog (every numeric and text column of every record read), then
+  /// parse_dataflash_attitude_log.
+  kDataflashLog,
+  /// UlogLog (every basic field of every data message read), then parse_ulog_attitude_log.
+  kUlogLog,
 };
 
 /// Every target, in a fixed order.
 const std::vector<Target>& all_targets();
-/// "vehicle_yaml", "scenario_yaml", "trajectory_csv", "sysid_log", "mavlink_stream": the fuzzer's
-/// and the corpus
-/// folder's name.
+/// "vehicle_yaml", "scenario_yaml", "trajectory_csv", "sysid_log", "mavlink_stream",
+/// "dataflash_log", "ulog_log": the fuzzer's and the corpus folder's name.
 const char* target_name(Target target);
 std::optional<Target> target_from_name(const std::string& name);
-/// The source name the entry passes to the loader ("fuzz_input.yaml" or "fuzz_input.csv"); a
-/// ConfigError message must contain it.
+/// The source name the entry passes to the loader ("fuzz_input.yaml", "fuzz_input.csv",
+/// "fuzz_input.BIN", ...); a ConfigError message must contain it.
 const char* source_name(Target target);
 
 struct Outcome {

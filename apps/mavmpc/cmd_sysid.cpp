@@ -8,13 +8,16 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "cli_values.hpp"
 #include "commands.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
 #include "mavmpc/sysid/attitude_log.hpp"
 #include "mavmpc/sysid/attitude_sysid.hpp"
+#include "mavmpc/sysid/autopilot_log.hpp"
 #include "mavmpc/sysid/excitation.hpp"
 
 namespace mavmpc::cli {
@@ -26,6 +29,7 @@ struct SysidOptions {
   std::string log;
   std::string simulate;
   AttitudeLogColumns columns;
+  std::optional<std::string> from_s, to_s;  // --from, --to: unset = automatic segment
   double amplitude_deg = 5.0;
   double duration_s = 10.0;
   long long seed = 1;
@@ -130,9 +134,17 @@ void sysid_command(const SysidOptions& o) {
   settings.max_delay_s = o.max_delay_s;
   settings.validate("sysid (--max-delay)");
 
+  FlightLogWindow window;
+  if (o.from_s) window.from_s = parse_number("--from", *o.from_s, Range::any());
+  if (o.to_s) window.to_s = parse_number("--to", *o.to_s, Range::any());
+  if (!o.simulate.empty() && window.given()) {
+    throw ConfigError("sysid: --from/--to select a segment of --log, not of --simulate");
+  }
   AttitudeLog log;
+  std::optional<AutopilotAttitudeLog> flight;
   if (!o.log.empty()) {
-    log = load_attitude_log_csv(o.log, o.columns);
+    flight = load_flight_log(o.log, window, o.columns);
+    log = flight->attitude;
   } else {
     const VehicleParams vehicle = load_vehicle_file(o.simulate);
     ExcitationSettings ex;
@@ -154,10 +166,25 @@ void sysid_command(const SysidOptions& o) {
   if (!o.quiet) {
     std::printf("sysid of %s: %zu samples at %.4g s\n", id.source.c_str(), id.time_s.size(),
                 id.sample_time_s);
+    if (flight) {
+      std::printf("%s log: command %s, response %s; segment %.3f .. %.3f s (%s)\n",
+                  to_string(flight->format), flight->command_signal.c_str(),
+                  flight->response_signal.c_str(), flight->segment_start_s, flight->segment_end_s,
+                  flight->segment_reason.c_str());
+    }
     print_axis(id.roll);
     print_axis(id.pitch);
     std::printf("\nvehicle-file snippet (paste over the attitude_model: section):\n%s",
                 attitude_model_yaml(id).c_str());
+    if (flight && !mavlink_throttle_yaml(flight->throttle).empty()) {
+      std::printf("\nfrom the autopilot's parameters (paste over the mavlink: section):\n%s",
+                  mavlink_throttle_yaml(flight->throttle).c_str());
+    }
+  }
+  if (flight) {
+    for (const std::string& note : flight->notes) {
+      std::fprintf(stderr, "mavmpc sysid: note: %s\n", note.c_str());
+    }
   }
   for (const AxisFit* f : {&id.roll, &id.pitch}) {
     for (const SysidWarning& w : f->warnings) {
@@ -171,11 +198,14 @@ void sysid_command(const SysidOptions& o) {
   fs::create_directories(out, ec);
   if (ec) throw ConfigError(o.out + ": cannot create output directory: " + ec.message());
   write_text(out / "attitude_model.yaml", attitude_model_yaml(id));
-  write_text(out / "sysid.json", sysid_json(id) + "\n");
+  write_text(out / "sysid.json", sysid_json(id, flight ? &*flight : nullptr) + "\n");
+  const std::string throttle_yaml = flight ? mavlink_throttle_yaml(flight->throttle) : "";
+  if (!throttle_yaml.empty()) write_text(out / "mavlink.yaml", throttle_yaml);
   write_response_csv(out / "sysid_response.csv", id);
   if (!o.quiet) {
-    std::printf("wrote %s, %s and %s\n", (out / "attitude_model.yaml").c_str(),
-                (out / "sysid.json").c_str(), (out / "sysid_response.csv").c_str());
+    std::printf("wrote %s, %s and %s%s\n", (out / "attitude_model.yaml").c_str(),
+                (out / "sysid.json").c_str(), (out / "sysid_response.csv").c_str(),
+                throttle_yaml.empty() ? "" : (" and " + (out / "mavlink.yaml").string()).c_str());
   }
   if (o.plot) plot(o, out / "sysid_response.csv", out / "sysid.png");
 }
@@ -188,7 +218,13 @@ void add_sysid_command(CLI::App& app) {
       "sysid",
       "Identify the first-order attitude model (tau, k; eq. 5) from a log or the "
       "simulator and write the vehicle-file snippet");
-  c->add_option("--log", o->log, "Flight log CSV with a header row");
+  c->add_option("--log", o->log,
+                "Flight log: ArduPilot DataFlash (.BIN), PX4 ULog (.ulg) or CSV with a header "
+                "row (chosen by content)");
+  c->add_option("--from", o->from_s,
+                "Log: identify from this time on [s, the log's clock] instead of the automatic "
+                "segment");
+  c->add_option("--to", o->to_s, "Log: identify up to this time [s, the log's clock]");
   c->add_option("--simulate", o->simulate, "Vehicle file: excite and log its simulator instead");
   c->add_option("--time-col", o->columns.time, "Time column [s]")->capture_default_str();
   c->add_option("--roll-cmd-col", o->columns.roll_cmd, "Commanded roll column")

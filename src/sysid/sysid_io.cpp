@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mavmpc/sysid/attitude_sysid.hpp"
+#include "mavmpc/sysid/autopilot_log.hpp"
 
 namespace mavmpc {
 
@@ -43,7 +44,7 @@ std::string attitude_model_yaml(const AttitudeIdentification& id) {
   return s;
 }
 
-std::string sysid_json(const AttitudeIdentification& id) {
+std::string sysid_json(const AttitudeIdentification& id, const AutopilotAttitudeLog* log) {
   auto axis = [](const AxisFit& f) {
     nlohmann::json w = nlohmann::json::array();
     for (const SysidWarning& x : f.warnings) {
@@ -68,6 +69,27 @@ std::string sysid_json(const AttitudeIdentification& id) {
   nlohmann::json j{{"source", id.source},         {"sample_time_s", id.sample_time_s},
                    {"samples", id.time_s.size()}, {"roll", axis(id.roll)},
                    {"pitch", axis(id.pitch)},     {"has_warnings", id.has_warnings()}};
+  if (log != nullptr) {
+    const auto optional = [](const std::optional<double>& v) {
+      return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+    };
+    const LoggedThrottleMap& t = log->throttle;
+    j["log"] = {{"format", to_string(log->format)},
+                {"command", log->command_signal},
+                {"response", log->response_signal},
+                {"segment_start_s", log->segment_start_s},
+                {"segment_end_s", log->segment_end_s},
+                {"segment", log->segment_reason},
+                {"notes", log->notes},
+                {"mavlink",
+                 {{"hover_throttle", optional(t.hover_throttle)},
+                  {"hover_throttle_parameter", t.hover_throttle_parameter},
+                  {"thrust_curve_parameter", t.thrust_curve_parameter},
+                  {"thrust_curve_value", optional(t.thrust_curve_value)},
+                  {"thrust_model_factor", optional(t.thrust_model_factor)},
+                  {"median_throttle", optional(t.median_throttle)},
+                  {"throttle_signal", t.throttle_signal}}}};
+  }
   return j.dump(2);
 }
 

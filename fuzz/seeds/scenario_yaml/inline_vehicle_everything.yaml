@@ -66,6 +66,10 @@ observer:
   max_gap_s: 0.1
   calibration_duration_s: 0.5
   force_offset_n: [0, 0, 0]
+  estimate_velocity_bias: true
+  velocity_bias_random_walk_mps: 0.002
+  initial_velocity_bias_std_mps: 0.05
+  max_velocity_bias_mps: 0.5
   integral: {enabled: true, gain_per_s2: 0.5, ball_radius_m: 0.3, limit_n: 3}
 controller:
   pid:

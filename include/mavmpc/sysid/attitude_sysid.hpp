@@ -113,7 +113,10 @@ AttitudeIdentification identify_attitude_model(const AttitudeLog& log,
 /// and delay) that parse_vehicle_yaml accepts in place of a vehicle file's section.
 std::string attitude_model_yaml(const AttitudeIdentification& id);
 
-/// JSON object with both axes' values, bounds, fit figures and warnings (no time series).
-std::string sysid_json(const AttitudeIdentification& id);
+struct AutopilotAttitudeLog;
+/// JSON object with both axes' values, bounds, fit figures and warnings (no time series); with
+/// the log, also a "log" object: its format, the signals used, the segment and the throttle map
+/// the log gives.
+std::string sysid_json(const AttitudeIdentification& id, const AutopilotAttitudeLog* log = nullptr);
 
 }  // namespace mavmpc

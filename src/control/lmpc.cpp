@@ -106,7 +106,6 @@ void LinearMpc::condense() {
   if (!qp_.set_hessian(h_, BoxQpSolver::HessianUse::kConstant)) {
     throw ConfigError("lmpc: condensed Hessian is not positive definite (check r_command)");
   }
-
 }
 
 void LinearMpc::set_up_riccati() {
@@ -350,9 +349,9 @@ ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
                       planned_inputs().allFinite();
   if (usable) {
     u_applied_ = u0;
-    out.status = status == QpStatus::kOptimal  ? ControllerStatus::kOk
-                 : info.deadline_reached ? ControllerStatus::kDeadline
-                                               : ControllerStatus::kIterationLimit;
+    out.status = status == QpStatus::kOptimal ? ControllerStatus::kOk
+                 : info.deadline_reached      ? ControllerStatus::kDeadline
+                                              : ControllerStatus::kIterationLimit;
     const auto& ws = rqp_ ? rqp_->working_set() : qp_.working_set();
     for (int i = 0; i < kHoverInputSize; ++i) {
       if (ws[static_cast<std::size_t>(i)] != BoundState::kFree) out.saturated = true;

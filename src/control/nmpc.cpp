@@ -593,8 +593,7 @@ double NonlinearMpc::line_search(const State& x0) noexcept {
   for (int k = 0; k <= n_; ++k) {
     xs_trial_.col(k) = xs_.col(k) + dx_.col(k);
     if (k < n_) {
-      us_trial_.col(k) =
-          (us_.col(k) + du.segment<kNu>(kNu * k)).cwiseMax(u_min_).cwiseMin(u_max_);
+      us_trial_.col(k) = (us_.col(k) + du.segment<kNu>(kNu * k)).cwiseMax(u_min_).cwiseMin(u_max_);
     }
   }
   if (merit(xs_trial_, us_trial_, x0, mu) <= m0 + armijo + slack) return 1.0;
@@ -606,8 +605,7 @@ double NonlinearMpc::line_search(const State& x0) noexcept {
       soc_.col(k + 1) = xn - xs_trial_.col(k + 1);
       xs_trial_.col(k + 1) = xn;
     }
-    if (ok && xs_trial_.allFinite() &&
-        merit(xs_trial_, us_trial_, x0, mu) <= m0 + armijo + slack) {
+    if (ok && xs_trial_.allFinite() && merit(xs_trial_, us_trial_, x0, mu) <= m0 + armijo + slack) {
       soc_.col(0).setZero();
       dx_ += soc_;
       return 1.0;

@@ -74,16 +74,21 @@ ControllerOutput ReferenceGovernor::update(const ControllerInput& input) noexcep
   // are, and the cost sees a bounded error.
   const Vec3 e0 = governed_.points.front().position_m - p;
   const double d0 = e0.norm();
+  bool shifted = false;
   if (d0 > settings_.max_position_error_m) {
     const Vec3 shift = (1.0 - settings_.max_position_error_m / d0) * e0;
     for (ReferencePoint& q : governed_.points) q.position_m -= shift;
-    acted = true;
+    shifted = true;
+    // Odometry noise puts a set point at the limit (the 3 m step) over it by millimetres: that
+    // is applied but no limitation of the reference worth reporting.
+    acted = acted || shift.norm() > kReportedShiftMin_m;
   }
-  if (!acted) return inner_->update(input);
+  if (!acted && !shifted) return inner_->update(input);
   ControllerInput governed_input = input;
   governed_input.reference = &governed_;
   ControllerOutput out = inner_->update(governed_input);
-  if (out.status == ControllerStatus::kOk) out.status = ControllerStatus::kReferenceLimited;
+  if (acted && out.status == ControllerStatus::kOk)
+    out.status = ControllerStatus::kReferenceLimited;
   return out;
 }
 

@@ -60,6 +60,12 @@ void DisturbanceObserverSettings::validate(const std::string& where) const {
   for (int i = 0; i < 3; ++i) {
     require_in_range(where, "force_offset_n", force_offset_n(i), Range::closed(-1e5, 1e5));
   }
+  require_in_range(where, "velocity_bias_random_walk_mps", velocity_bias_random_walk_mps,
+                   Range::closed(0.0, 10.0));
+  require_in_range(where, "initial_velocity_bias_std_mps", initial_velocity_bias_std_mps,
+                   Range::open_closed(0.0, 10.0));
+  require_in_range(where, "max_velocity_bias_mps", max_velocity_bias_mps,
+                   Range::open_closed(0.0, 10.0));
 }
 
 void IntegralActionSettings::validate(const std::string& where) const {
@@ -83,6 +89,14 @@ DisturbanceObserver::DisturbanceObserver(const VehicleParams& vehicle,
   q_diag_.segment<3>(3).setConstant(std::pow(settings_.velocity_process_noise, 2));
   q_diag_.segment<3>(6).setConstant(std::pow(settings_.attitude_process_noise, 2));
   q_diag_.segment<3>(kForce).setConstant(std::pow(settings_.force_random_walk_n, 2));
+  // Without the bias estimate b_v has no process noise and no place in H: it stays at zero with
+  // zero cross-covariance, so the other states see exactly the 12-state filter.
+  const bool bias = settings_.estimate_velocity_bias;
+  q_diag_.segment<3>(kVelocityBias)
+      .setConstant(bias ? std::pow(settings_.velocity_bias_random_walk_mps, 2) : 0.0);
+  h_.setZero();
+  h_.leftCols<kMeasurementSize>().setIdentity();
+  if (bias) h_.block<3, 3>(Dynamics::kVelocity, kVelocityBias).setIdentity();
   input_(Dynamics::kThrust) = kGravity;
   reset();
 }
@@ -170,19 +184,31 @@ DisturbanceObserver::Covariance DisturbanceObserver::transition_jacobian(const S
   return phi;
 }
 
-void DisturbanceObserver::initialise_from(const Measurement& m, double time_s,
-                                          bool keep_force) noexcept {
-  const Vec3 force = keep_force ? Vec3(z_.segment<3>(kForce)) : Vec3::Zero();
-  const Covariance p_force = p_;
-  z_.head<kMeasurementSize>() = m;
-  z_.segment<3>(kForce) = force;
+void DisturbanceObserver::set_prior_covariance() noexcept {
   p_.setZero();
   p_.topLeftCorner<kMeasurementSize, kMeasurementSize>() = r_;
+  p_.block<3, 3>(kForce, kForce) =
+      Mat3::Identity() * settings_.initial_force_std_n * settings_.initial_force_std_n;
+  p_.block<3, 3>(kVelocityBias, kVelocityBias) = Mat3::Identity() *
+                                                 settings_.initial_velocity_bias_std_mps *
+                                                 settings_.initial_velocity_bias_std_mps;
+}
+
+void DisturbanceObserver::initialise_from(const Measurement& m, double time_s,
+                                          bool keep_force) noexcept {
+  // A restart keeps the disturbances (force and velocity bias) and their covariance: a gap or a
+  // jump in the data says nothing about them.
+  const Vec3 force = keep_force ? Vec3(z_.segment<3>(kForce)) : Vec3::Zero();
+  const Vec3 bias = keep_force ? Vec3(z_.segment<3>(kVelocityBias)) : Vec3::Zero();
+  const Covariance p_old = p_;
+  z_.head<kMeasurementSize>() = m;
+  z_.segment<3>(Dynamics::kVelocity) -= bias;
+  z_.segment<3>(kForce) = force;
+  z_.segment<3>(kVelocityBias) = bias;
+  set_prior_covariance();
   if (keep_force) {
-    p_.block<3, 3>(kForce, kForce) = p_force.block<3, 3>(kForce, kForce);
-  } else {
-    p_.block<3, 3>(kForce, kForce) =
-        Mat3::Identity() * settings_.initial_force_std_n * settings_.initial_force_std_n;
+    p_.block<3, 3>(kForce, kForce) = p_old.block<3, 3>(kForce, kForce);
+    p_.block<3, 3>(kVelocityBias, kVelocityBias) = p_old.block<3, 3>(kVelocityBias, kVelocityBias);
   }
   time_s_ = time_s;
   initialised_ = true;
@@ -199,10 +225,7 @@ bool DisturbanceObserver::repair_covariance() noexcept {
     return false;
   }
   if (!finite) {
-    p_.setZero();
-    p_.topLeftCorner<kMeasurementSize, kMeasurementSize>() = r_;
-    p_.block<3, 3>(kForce, kForce) =
-        Mat3::Identity() * settings_.initial_force_std_n * settings_.initial_force_std_n;
+    set_prior_covariance();
     return true;
   }
   Eigen::SelfAdjointEigenSolver<Covariance> eig(p_);
@@ -246,12 +269,11 @@ ObserverStatus DisturbanceObserver::update(const VehicleState& odometry) noexcep
   p_pred.diagonal() += q_diag_ * dt;
 
   // Update. The innovation uses the PREDICTED state (one of the release's defects used the old
-  // one); the yaw innovation is wrapped.
-  Measurement innovation = m - z_pred.head<kMeasurementSize>();
+  // one); the yaw innovation is wrapped. h(z) = H z is linear.
+  Measurement innovation = m - h_ * z_pred;
   innovation(Dynamics::kYaw) = wrap_angle(innovation(Dynamics::kYaw));
-  const auto p_hz = p_pred.leftCols<kMeasurementSize>();  // P H^T, H = [I 0]
-  Eigen::Matrix<double, kMeasurementSize, kMeasurementSize> s =
-      p_pred.topLeftCorner<kMeasurementSize, kMeasurementSize>() + r_;
+  const Eigen::Matrix<double, kStateSize, kMeasurementSize> p_hz = p_pred * h_.transpose();
+  Eigen::Matrix<double, kMeasurementSize, kMeasurementSize> s = h_ * p_hz + r_;
   const Eigen::LLT<Eigen::Matrix<double, kMeasurementSize, kMeasurementSize>> llt(s);
   if (llt.info() != Eigen::Success) return ObserverStatus::kRejectedNonFinite;
 
@@ -279,14 +301,16 @@ ObserverStatus DisturbanceObserver::update(const VehicleState& odometry) noexcep
   z_pred += k * innovation;
   z_pred(Dynamics::kYaw) = wrap_angle(z_pred(Dynamics::kYaw));
   // Joseph form keeps P symmetric positive semi-definite in floating point.
-  Covariance ikh = Covariance::Identity();
-  ikh.leftCols<kMeasurementSize>() -= k;
+  const Covariance ikh = Covariance::Identity() - k * h_;
   p_ = ikh * p_pred * ikh.transpose() + k * r_ * k.transpose();
   ++updates_since_init_;
   z_ = z_pred;
   z_.segment<3>(kForce) = z_.segment<3>(kForce)
                               .cwiseMax(-settings_.max_force_n * 2.0)
                               .cwiseMin(settings_.max_force_n * 2.0);
+  z_.segment<3>(kVelocityBias) = z_.segment<3>(kVelocityBias)
+                                     .cwiseMax(-settings_.max_velocity_bias_mps)
+                                     .cwiseMin(settings_.max_velocity_bias_mps);
   time_s_ = odometry.time_s;
 
   if (calibrating_) {

@@ -23,21 +23,17 @@ void StatePredictorSettings::validate(const std::string& where) const {
 
 StatePredictor::StatePredictor(const VehicleParams& model, const StatePredictorSettings& settings,
                                double command_period_s)
-    : model_(model),
-      settings_(settings),
-      delay_s_(model.attitude_model.delay_s),
-      dynamics_(model) {
+    : model_(model), settings_(settings), delay_s_(model.attitude_model.delay_s), dynamics_(model) {
   settings_.validate();
   model_.validate(model_.name);
-  require_in_range("predictor", "command_period_s", command_period_s,
-                   Range::open_closed(0.0, 1.0));
+  require_in_range("predictor", "command_period_s", command_period_s, Range::open_closed(0.0, 1.0));
   const double needed = (settings_.max_prediction_s + delay_s_) / command_period_s + 2.0;
   if (needed > static_cast<double>(kHistorySize)) {
-    throw ConfigError("predictor: 'max_prediction_s' = " +
-                      format_number(settings_.max_prediction_s) + " plus the attitude delay " +
-                      format_number(delay_s_) + " s needs " + format_number(std::ceil(needed)) +
-                      " commands at a control period of " + format_number(command_period_s) +
-                      " s: must be at most " + std::to_string(kHistorySize));
+    throw ConfigError(
+        "predictor: 'max_prediction_s' = " + format_number(settings_.max_prediction_s) +
+        " plus the attitude delay " + format_number(delay_s_) + " s needs " +
+        format_number(std::ceil(needed)) + " commands at a control period of " +
+        format_number(command_period_s) + " s: must be at most " + std::to_string(kHistorySize));
   }
   reset(AttitudeCommand{0.0, 0.0, 0.0, model_.hover_thrust_n()});
 }

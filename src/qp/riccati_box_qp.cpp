@@ -74,11 +74,12 @@ void RiccatiBoxQp<NX, NU, NR>::Factor<NZ>::allocate(int n) {
 
 template <int NX, int NU, int NR>
 RiccatiBoxQp<NX, NU, NR>::RiccatiBoxQp(int horizon, const BoxQpSettings& settings,
-                                   const InputWeight& r, const InputWeight& r_delta)
+                                       const InputWeight& r, const InputWeight& r_delta)
     : n_(horizon), settings_(settings), r_(r), r_delta_(r_delta) {
   require_in_range("riccati_qp", "horizon", horizon, Range::closed(1, 1e5));
   settings_.validate("riccati_qp");
-  if (!r_.allFinite() || !r_delta_.allFinite() || Eigen::LLT<InputWeight>(r_).info() != Eigen::Success) {
+  if (!r_.allFinite() || !r_delta_.allFinite() ||
+      Eigen::LLT<InputWeight>(r_).info() != Eigen::Success) {
     throw ConfigError("riccati_qp: the input weight R must be finite and positive definite");
   }
   rate_ = !r_delta_.isZero(0.0);
@@ -280,17 +281,17 @@ bool RiccatiBoxQp<NX, NU, NR>::factorize() noexcept {
 }
 
 template <int NX, int NU, int NR>
-double RiccatiBoxQp<NX, NU, NR>::bound_value(int var, const Eigen::Ref<const Eigen::VectorXd>& lb,
-                                         const Eigen::Ref<const Eigen::VectorXd>& ub) const
-    noexcept {
+double RiccatiBoxQp<NX, NU, NR>::bound_value(
+    int var, const Eigen::Ref<const Eigen::VectorXd>& lb,
+    const Eigen::Ref<const Eigen::VectorXd>& ub) const noexcept {
   return state_[static_cast<std::size_t>(var)] == BoundState::kUpper ? ub[var] : lb[var];
 }
 
 template <int NX, int NU, int NR>
 template <int NZ>
-void RiccatiBoxQp<NX, NU, NR>::subproblem_impl(Factor<NZ>& f,
-                                           const Eigen::Ref<const Eigen::VectorXd>& lb,
-                                           const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
+void RiccatiBoxQp<NX, NU, NR>::subproblem_impl(
+    Factor<NZ>& f, const Eigen::Ref<const Eigen::VectorXd>& lb,
+    const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
   using ZVector = typename Factor<NZ>::ZVector;
   using UVector = Eigen::Matrix<double, NU, 1>;
   // Vector pass: p_N = q_N, w = P c + p, qu = r + B'w, u = K z + kff + t with t the fixed
@@ -333,7 +334,8 @@ void RiccatiBoxQp<NX, NU, NR>::subproblem_impl(Factor<NZ>& f,
       f.pvec.col(k).noalias() += ar_[ku].transpose().lazyProduct(w);
     } else {
       f.pvec.col(k) = qbar;
-      f.pvec.col(k).template head<NR>().noalias() += ar_[ku].transpose().lazyProduct(w.template head<NR>());
+      f.pvec.col(k).template head<NR>().noalias() +=
+          ar_[ku].transpose().lazyProduct(w.template head<NR>());
     }
     f.pvec.col(k).noalias() += f.qux[ku].transpose().lazyProduct(kff);
   }
@@ -371,8 +373,9 @@ void RiccatiBoxQp<NX, NU, NR>::subproblem_impl(Factor<NZ>& f,
 }
 
 template <int NX, int NU, int NR>
-bool RiccatiBoxQp<NX, NU, NR>::solve_subproblem(const Eigen::Ref<const Eigen::VectorXd>& lb,
-                                            const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
+bool RiccatiBoxQp<NX, NU, NR>::solve_subproblem(
+    const Eigen::Ref<const Eigen::VectorXd>& lb,
+    const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
   xr_holds_u_ = false;
   if (!factorize_working_set()) return false;
   if (rate_) {
@@ -472,12 +475,12 @@ bool RiccatiBoxQp<NX, NU, NR>::out_of_time() noexcept {
 
 template <int NX, int NU, int NR>
 QpStatus RiccatiBoxQp<NX, NU, NR>::solve(const Eigen::Ref<const StateVector>& x0,
-                                     const Eigen::Ref<const StateTrajectory>& c,
-                                     const Eigen::Ref<const StateTrajectory>& q,
-                                     const Eigen::Ref<const InputTrajectory>& r,
-                                     const Eigen::Ref<const Eigen::VectorXd>& lb,
-                                     const Eigen::Ref<const Eigen::VectorXd>& ub,
-                                     bool warm_start) noexcept {
+                                         const Eigen::Ref<const StateTrajectory>& c,
+                                         const Eigen::Ref<const StateTrajectory>& q,
+                                         const Eigen::Ref<const InputTrajectory>& r,
+                                         const Eigen::Ref<const Eigen::VectorXd>& lb,
+                                         const Eigen::Ref<const Eigen::VectorXd>& ub,
+                                         bool warm_start) noexcept {
   info_ = BoxQpInfo{};
   stage_factorizations_ = 0;
   g0_valid_ = false;
@@ -647,8 +650,9 @@ QpStatus RiccatiBoxQp<NX, NU, NR>::solve(const Eigen::Ref<const StateVector>& x0
 }
 
 template <int NX, int NU, int NR>
-QpStatus RiccatiBoxQp<NX, NU, NR>::finish(QpStatus status, const Eigen::Ref<const Eigen::VectorXd>& lb,
-                                      const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
+QpStatus RiccatiBoxQp<NX, NU, NR>::finish(QpStatus status,
+                                          const Eigen::Ref<const Eigen::VectorXd>& lb,
+                                          const Eigen::Ref<const Eigen::VectorXd>& ub) noexcept {
   info_.status = status;
   const int nv = NU * n_;
   int active = 0;

@@ -102,6 +102,21 @@ TEST(ReferenceGovernor, MovesAFarReferenceToTheLimitKeepingItsShape) {
   EXPECT_NEAR(e.normalized().dot(Vec3(10, -10, 10).normalized()), 1.0, 1e-12);
 }
 
+TEST(ReferenceGovernor, AShiftThatNoiseMakesIsNotALimitation) {
+  // A 3 m set point seen through odometry 4 mm off: moved back to the limit, but not reported
+  // as a limited reference (the run would read as "could not follow").
+  ReferenceGovernorSettings s;
+  s.max_position_error_m = 3.0;
+  Governed g = make(s);
+  const ReferenceHorizon ref = moving(4, Vec3(3, 0, 1), Vec3::Zero(), Vec3::Zero());
+  const ControllerOutput noisy = g.governor->update(at(Vec3(-0.004, 0, 1), &ref));
+  EXPECT_EQ(noisy.status, ControllerStatus::kOk);
+  EXPECT_NEAR((g.inner->seen.points[0].position_m - Vec3(2.996, 0, 1)).norm(), 0.0, 1e-12);
+  // Beyond the tolerance it is a limitation.
+  const ControllerOutput far = g.governor->update(at(Vec3(-0.2, 0, 1), &ref));
+  EXPECT_EQ(far.status, ControllerStatus::kReferenceLimited);
+}
+
 TEST(ReferenceGovernor, HoldsWhereAnInfeasibleReferenceWasFirstSeen) {
   Governed g = make();  // NEO: T_max / m = 11.8 m/s^2, the limit 1.5 x that
   const ReferenceHorizon fine = moving(4, Vec3(0, 0, 2), Vec3::Zero(), Vec3(4, 0, 0));

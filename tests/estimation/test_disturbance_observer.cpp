@@ -24,17 +24,19 @@ VehicleState odometry_of(const State& z, double t) {
   VehicleState s;
   s.time_s = t;
   s.position_m = z.segment<3>(0);
-  s.velocity_mps = z.segment<3>(3);
+  // The odometry reports the velocity plus its bias (the filter's measurement model).
+  s.velocity_mps = z.segment<3>(3) + z.segment<3>(DisturbanceObserver::kVelocityBias);
   s.attitude = quaternion_from_euler({z(6), z(7), z(8)});
   return s;
 }
 
 State moving_state() {
   State z;
-  z << 1.0, -2.0, 3.0,  // p
-      4.0, -3.0, 0.5,   // v: fast, so the rotor drag (eq. 3b) is large
-      0.2, -0.15, 0.7,  // roll, pitch, yaw
-      2.0, -1.0, 0.5;   // F_ext [N]
+  z << 1.0, -2.0, 3.0,    // p
+      4.0, -3.0, 0.5,     // v: fast, so the rotor drag (eq. 3b) is large
+      0.2, -0.15, 0.7,    // roll, pitch, yaw
+      2.0, -1.0, 0.5,     // F_ext [N]
+      0.03, -0.02, 0.01;  // b_v [m/s]
   return z;
 }
 
@@ -48,7 +50,7 @@ TEST(DisturbanceObserver, CovarianceModelIsTheDerivativeOfTheMeanModel) {
   for (double dt : {0.01, 0.037}) {
     const Covariance phi = obs.transition_jacobian(z, dt);
     Covariance fd;
-    for (int j = 0; j < 12; ++j) {
+    for (int j = 0; j < DisturbanceObserver::kStateSize; ++j) {
       const double h = 1e-6 * std::max(1.0, std::abs(z(j)));
       State zp = z, zm = z;
       zp(j) += h;
@@ -178,11 +180,13 @@ TEST(DisturbanceObserver, NeesStaysInsideItsChiSquareBounds) {
   const AttitudeCommand cmd{0.05, -0.03, 0.1, v.hover_thrust_n() * 1.02};
   model.set_command(cmd);
   const double dt = 0.01;
-  Eigen::Matrix<double, 12, 1> q;
+  constexpr int n = DisturbanceObserver::kStateSize;
+  Eigen::Matrix<double, n, 1> q;
   q << Vec3::Constant(std::pow(s.position_process_noise, 2)),
       Vec3::Constant(std::pow(s.velocity_process_noise, 2)),
       Vec3::Constant(std::pow(s.attitude_process_noise, 2)),
-      Vec3::Constant(std::pow(s.force_random_walk_n, 2));
+      Vec3::Constant(std::pow(s.force_random_walk_n, 2)),
+      Vec3::Constant(std::pow(s.velocity_bias_random_walk_mps, 2));
   const Eigen::Matrix<double, 9, 1> r =
       (Eigen::Matrix<double, 9, 1>() << Vec3::Constant(s.position_noise_m),
        Vec3::Constant(s.velocity_noise_mps), Vec3::Constant(s.attitude_noise_rad))
@@ -196,6 +200,7 @@ TEST(DisturbanceObserver, NeesStaysInsideItsChiSquareBounds) {
     obs.set_command(cmd);
     State z = State::Zero();
     z.segment<3>(9) = Vec3(1, -1, 0.5);
+    z.segment<3>(DisturbanceObserver::kVelocityBias) = Vec3(0.02, -0.01, 0.0);
     for (int k = 0; k <= steps; ++k) {
       State meas_state = z;
       for (int i = 0; i < 9; ++i) meas_state(i) += r(i) * n01(rng);
@@ -206,14 +211,14 @@ TEST(DisturbanceObserver, NeesStaysInsideItsChiSquareBounds) {
         nees_sum += e.dot(obs.covariance().ldlt().solve(e));
       }
       z = model.predict_mean(z, dt);
-      for (int i = 0; i < 12; ++i) z(i) += std::sqrt(q(i) * dt) * n01(rng);
+      for (int i = 0; i < n; ++i) z(i) += std::sqrt(q(i) * dt) * n01(rng);
     }
   }
-  // runs * mean NEES ~ chi-square with 12 runs dof: 99 % two-sided bounds.
+  // runs * mean NEES ~ chi-square with n runs dof: 99 % two-sided bounds.
   const double mean = nees_sum / runs;
-  const double half_width = 2.576 * std::sqrt(2.0 * 12 / runs);
-  EXPECT_GT(mean, 12.0 - half_width);
-  EXPECT_LT(mean, 12.0 + half_width);
+  const double half_width = 2.576 * std::sqrt(2.0 * n / runs);
+  EXPECT_GT(mean, n - half_width);
+  EXPECT_LT(mean, n + half_width);
 }
 
 TEST(DisturbanceObserver, SettingsAreValidated) {

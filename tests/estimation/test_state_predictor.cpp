@@ -46,7 +46,8 @@ void fly(const VehicleParams& v, double delay_s, double t_odometry, double t_tar
     if (i == total) *at_target = plant.state();
     // Every command sent at a tick goes into the history (those sent after t_target - delay
     // act after the target and cannot matter).
-    if (i % per_tick == 0) predictor->record_command((i / per_tick) * kTick, command_at(i / per_tick, v.mass_kg));
+    if (i % per_tick == 0)
+      predictor->record_command((i / per_tick) * kTick, command_at(i / per_tick, v.mass_kg));
     // The plant acts on the command sent delay_steps ago.
     const int j = i - delay_steps;
     if (j >= 0 && j % per_tick == 0) plant.set_command(command_at(j / per_tick, v.mass_kg));

@@ -83,11 +83,11 @@ TEST(CommandLimits, TiltCompensationIsEq9WithTheAnglesLimited) {
   const CommandLimits l = limits();
   // Level: no compensation. Tilted inside the limits: T_z / (cos(phi) cos(theta)).
   EXPECT_EQ(tilt_compensated_thrust_n(20.0, 0.0, 0.0, l), 20.0);
-  EXPECT_NEAR(tilt_compensated_thrust_n(20.0, 0.3, -0.2, l),
-              20.0 / (std::cos(0.3) * std::cos(0.2)), 1e-12);
+  EXPECT_NEAR(tilt_compensated_thrust_n(20.0, 0.3, -0.2, l), 20.0 / (std::cos(0.3) * std::cos(0.2)),
+              1e-12);
   // Beyond the limits the angles are limited first (the division stays well conditioned).
-  EXPECT_NEAR(tilt_compensated_thrust_n(20.0, 1.4, -1.5, l),
-              20.0 / (std::cos(0.5) * std::cos(0.4)), 1e-12);
+  EXPECT_NEAR(tilt_compensated_thrust_n(20.0, 1.4, -1.5, l), 20.0 / (std::cos(0.5) * std::cos(0.4)),
+              1e-12);
   // The vertical part of the result is the requested one.
   const double t = tilt_compensated_thrust_n(12.0, 0.25, 0.35, l);
   EXPECT_NEAR(t * std::cos(0.25) * std::cos(0.35), 12.0, 1e-12);

@@ -291,7 +291,6 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> tight_ipopt() {
   return app;
 }
 
-
 // horizon 0: the default N = 20 with every third trial at N = 12; else that N over 2 s.
 void compare_with_ipopt(IntegratorType type, int trials, unsigned seed,
                         QpMethod method = QpMethod::kCondensed, int horizon = 0) {
@@ -365,7 +364,6 @@ void compare_with_ipopt(IntegratorType type, int trials, unsigned seed,
   // The comparison must cover the constrained case too.
   EXPECT_GE(with_active_bounds, 1);
 }
-
 
 TEST(NonlinearMpcVsIpopt, ConvergedSqpEqualsIpoptWithRk4) {
   compare_with_ipopt(IntegratorType::kRk4, 6, 11);
@@ -501,4 +499,3 @@ TEST(NonlinearMpcVsIpopt, ConvergedSqpEqualsIpoptWithGaussLegendre) {
 
 }  // namespace
 }  // namespace mavmpc
-

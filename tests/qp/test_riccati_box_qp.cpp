@@ -92,8 +92,8 @@ StageProblem<NX> random_problem(std::mt19937& rng, int n, bool rate, double boun
   }
   p.q[static_cast<std::size_t>(n)](0, 0) += 1.0;
   p.r = 0.5 * Eigen::Matrix3d::Identity() + 0.1 * Eigen::Matrix3d::Ones();
-  p.rd = rate ? Eigen::Matrix3d(Eigen::Vector3d(2.0, 0.5, 1.0).asDiagonal())
-              : Eigen::Matrix3d::Zero();
+  p.rd =
+      rate ? Eigen::Matrix3d(Eigen::Vector3d(2.0, 0.5, 1.0).asDiagonal()) : Eigen::Matrix3d::Zero();
   for (int i = 0; i < NX; ++i) p.x0[i] = 3.0 * nd(rng);
   p.c = StageProblem<NX>::Qp::StateTrajectory::Zero(NX, n);
   p.ql = StageProblem<NX>::Qp::StateTrajectory::Zero(NX, n + 1);

@@ -91,9 +91,7 @@ class LinearMpc final : public Controller {
   const Eigen::VectorXd& input_lower_bounds() const { return lb_; }  ///< 3N, heading-free
   const Eigen::VectorXd& input_upper_bounds() const { return ub_; }
   /// U of the last successful QP solve: u_k = U.segment<3>(3k), heading-free, T_cmd in m/s^2.
-  const Eigen::VectorXd& planned_inputs() const {
-    return rqp_ ? rqp_->solution() : qp_.solution();
-  }
+  const Eigen::VectorXd& planned_inputs() const { return rqp_ ? rqp_->solution() : qp_.solution(); }
   /// x_ref,k, k = 0..N, of the last update.
   const StateTrajectory& state_reference() const { return x_ref_; }
   /// u_ref,k, k = 0..N-1, of the last update (eq. 10 minus the disturbance).

@@ -231,11 +231,11 @@ class NonlinearMpc final : public Controller {
   Eigen::VectorXd ub_;
   QpMethod method_;
   BoxQpSolver qp_;
-  std::optional<RiccatiBoxQp<kNx, kNu, kNr>> rqp_;  // the Riccati path's solver
-  std::vector<StateMatrix, Eigen::aligned_allocator<StateMatrix>> qh_;            // its Q_k + T_k
+  std::optional<RiccatiBoxQp<kNx, kNu, kNr>> rqp_;                      // the Riccati path's solver
+  std::vector<StateMatrix, Eigen::aligned_allocator<StateMatrix>> qh_;  // its Q_k + T_k
   std::vector<Eigen::Matrix2d, Eigen::aligned_allocator<Eigen::Matrix2d>> tilt_;  // T_k (tilt)
-  StateTrajectory ql_;                         // its linear state terms Q_k (x_k - x_ref,k)
-  InputTrajectory rl_;                         // and input terms
+  StateTrajectory ql_;  // its linear state terms Q_k (x_k - x_ref,k)
+  InputTrajectory rl_;  // and input terms
   Input u_prev_ = Input::Zero();
   Input u_prev_used_ = Input::Zero();
   bool have_prev_input_ = false;

@@ -37,7 +37,8 @@ struct ReferenceGovernorSettings {
 /// - if the current point is farther than max_position_error_m from the vehicle, the whole
 ///   horizon is moved along that error until it is max_position_error_m away (shape, velocities
 ///   and accelerations kept). A jump later inside a previewed horizon is not limited.
-/// When either acts and the wrapped controller reports kOk, the status is kReferenceLimited.
+/// When either acts and the wrapped controller reports kOk, the status is kReferenceLimited (a
+/// shift of at most kReportedShiftMin_m, what odometry noise makes, is applied without it).
 /// Horizons of another length than the wrapped controller's, missing or non-finite references
 /// and states pass through unchanged (the wrapped controller reports them). update() never
 /// allocates, throws or does I/O (as long as the wrapped controller does not).
@@ -58,6 +59,10 @@ class ReferenceGovernor final : public Controller {
   const Controller& inner() const { return *inner_; }
   Controller& inner() { return *inner_; }
   const ReferenceGovernorSettings& settings() const { return settings_; }
+
+  /// A shift of the reference by at most this is applied but reported as kOk: odometry noise
+  /// moves a set point at the limit across it by millimetres [m].
+  static constexpr double kReportedShiftMin_m = 0.05;
 
  private:
   bool feasible(const ReferenceHorizon& ref, const Vec3& external_force_n) const noexcept;

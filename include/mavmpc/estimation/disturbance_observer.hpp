@@ -1,7 +1,8 @@
 #pragma once
 /// \file The disturbance observer of §6: an extended Kalman filter on the controllers' own
 /// model (eq. 3a, 3b, 5, with heading psi), augmented with the external force as a random-walk
-/// state, driven by the commands actually sent and fed by odometry.
+/// state and, optionally, the odometry's velocity bias (an output disturbance), driven by the
+/// commands actually sent and fed by odometry.
 
 #include <Eigen/Core>
 #include <string>
@@ -43,6 +44,14 @@ struct DisturbanceObserverSettings {
   double calibration_duration_s = 0.0;
   /// A fixed, previously calibrated offset subtracted from the output [N] (world frame).
   Vec3 force_offset_n = Vec3::Zero();
+  /// Estimate a bias of the odometry's velocity (measured v = v + b_v, world frame) as a random
+  /// walk beside F_ext, so that an estimator whose velocity disagrees with its own position
+  /// (ArduPilot's EKF: 1.5-3 cm/s) is not read as a force: offset-free hover on such odometry.
+  /// The controllers then get the odometry's velocity minus b_v. Off: the paper's filter.
+  bool estimate_velocity_bias = true;
+  double velocity_bias_random_walk_mps = 0.002;  ///< how fast b_v may drift [m/s/sqrt(s)], >= 0
+  double initial_velocity_bias_std_mps = 0.05;   ///< prior sigma of b_v [m/s], > 0
+  double max_velocity_bias_mps = 0.5;            ///< clamp of each component of b_v [m/s]
 
   /// Throws ConfigError naming the field, the value and the allowed range.
   void validate(const std::string& where = "observer") const;
@@ -61,16 +70,20 @@ enum class ObserverStatus {
 };
 const char* to_string(ObserverStatus s);
 
-/// The EKF. State z = (p, v, phi, theta, psi, F_ext) (12); F_ext in newtons, world frame.
+/// The EKF. State z = (p, v, phi, theta, psi, F_ext, b_v) (15); F_ext in newtons, b_v the
+/// odometry's velocity bias in m/s, both world frame; measured (p, v + b_v, phi, theta, psi).
+/// Without estimate_velocity_bias b_v stays 0 and uncoupled (exactly the 12-state filter).
 /// update() and set_command() never allocate or throw.
 class DisturbanceObserver {
  public:
-  static constexpr int kStateSize = 12;
+  static constexpr int kStateSize = 15;
   static constexpr int kMeasurementSize = 9;
-  static constexpr int kForce = 9;  ///< F_ext: z(9..11)
+  static constexpr int kForce = 9;          ///< F_ext: z(9..11)
+  static constexpr int kVelocityBias = 12;  ///< b_v: z(12..14)
   using State = Eigen::Matrix<double, kStateSize, 1>;
   using Covariance = Eigen::Matrix<double, kStateSize, kStateSize>;
   using Measurement = Eigen::Matrix<double, kMeasurementSize, 1>;
+  using MeasurementJacobian = Eigen::Matrix<double, kMeasurementSize, kStateSize>;
 
   /// Throws ConfigError on invalid settings or vehicle.
   DisturbanceObserver(const VehicleParams& vehicle, const DisturbanceObserverSettings& settings);
@@ -87,6 +100,9 @@ class DisturbanceObserver {
   Vec3 external_force_n() const;
   /// The filter's raw force state (before the offset) [N].
   Vec3 raw_force_n() const { return z_.segment<3>(kForce); }
+  /// Estimated velocity bias of the odometry [m/s], world frame (zero when not estimated or
+  /// before the first message): the controllers' velocity is the odometry's minus this.
+  Vec3 velocity_bias_mps() const { return z_.segment<3>(kVelocityBias); }
   /// The offset currently subtracted (fixed offset plus calibration, once finished) [N].
   Vec3 force_offset_n() const { return offset_n_; }
   bool calibrating() const { return calibrating_; }
@@ -113,6 +129,7 @@ class DisturbanceObserver {
   State derivative(const State& z, Eigen::Matrix<double, kStateSize, kStateSize>* jac) const;
   void initialise_from(const Measurement& m, double time_s, bool keep_force) noexcept;
   bool repair_covariance() noexcept;
+  void set_prior_covariance() noexcept;
 
   VehicleParams vehicle_;
   DisturbanceObserverSettings settings_;
@@ -122,6 +139,7 @@ class DisturbanceObserver {
   Covariance p_ = Covariance::Identity();
   Eigen::Matrix<double, kMeasurementSize, kMeasurementSize> r_;
   Eigen::Matrix<double, kStateSize, 1> q_diag_;  // continuous process-noise intensities
+  MeasurementJacobian h_;                        // H = [I 0 0] (+ I on b_v's velocity rows)
   Vec3 offset_n_ = Vec3::Zero();
   Vec3 calibration_sum_n_ = Vec3::Zero();
   int calibration_samples_ = 0;

@@ -82,7 +82,8 @@ class RiccatiBoxQp {
   QpStatus solve(const Eigen::Ref<const StateVector>& x0,
                  const Eigen::Ref<const StateTrajectory>& c,
                  const Eigen::Ref<const StateTrajectory>& q,
-                 const Eigen::Ref<const InputTrajectory>& r, const Eigen::Ref<const Eigen::VectorXd>& lb,
+                 const Eigen::Ref<const InputTrajectory>& r,
+                 const Eigen::Ref<const Eigen::VectorXd>& lb,
                  const Eigen::Ref<const Eigen::VectorXd>& ub, bool warm_start) noexcept;
 
   /// U of the last solve.
@@ -116,7 +117,7 @@ class RiccatiBoxQp {
   }
 
  private:
-  static constexpr int kNy = NX - NR;            // unreachable trailing states
+  static constexpr int kNy = NX - NR;  // unreachable trailing states
   static constexpr int kNyStore = kNy > 0 ? kNy : 1;
   using RMatrix = Eigen::Matrix<double, NR, NR>;  // reduced stage data
   using RInputMatrix = Eigen::Matrix<double, NR, NU>;
@@ -131,9 +132,9 @@ class RiccatiBoxQp {
     using ZMatrix = Eigen::Matrix<double, NZ, NZ>;
     using ZVector = Eigen::Matrix<double, NZ, 1>;
     using KMatrix = Eigen::Matrix<double, NU, NZ>;
-    std::vector<ZMatrix, Eigen::aligned_allocator<ZMatrix>> p;    // P_k, k = 1..N
-    std::vector<KMatrix, Eigen::aligned_allocator<KMatrix>> qux;  // S + B'PA (unmasked)
-    std::vector<KMatrix, Eigen::aligned_allocator<KMatrix>> k;    // feedback gain (masked)
+    std::vector<ZMatrix, Eigen::aligned_allocator<ZMatrix>> p;            // P_k, k = 1..N
+    std::vector<KMatrix, Eigen::aligned_allocator<KMatrix>> qux;          // S + B'PA (unmasked)
+    std::vector<KMatrix, Eigen::aligned_allocator<KMatrix>> k;            // feedback gain (masked)
     std::vector<InputWeight, Eigen::aligned_allocator<InputWeight>> quu;  // R + B'PB
     std::vector<InputWeight, Eigen::aligned_allocator<InputWeight>> quu_inv;  // masked Quu^-1
     Eigen::Matrix<double, NZ, Eigen::Dynamic> pvec;  // p_k of the vector pass
@@ -191,26 +192,26 @@ class RiccatiBoxQp {
   InputTrajectory rl_;
   Eigen::Matrix<double, kNyStore, Eigen::Dynamic> ys_;  // unreachable states y_0..y_N
 
-  Factor<NR> f_;    // used when !rate_
-  Factor<kNz> fz_;  // used when rate_
+  Factor<NR> f_;                           // used when !rate_
+  Factor<kNz> fz_;                         // used when rate_
   std::vector<std::uint8_t> factor_mask_;  // free-input mask each stage's factor was built for
   int factor_from_ = 0;                    // stages <= this must be refactorised (-1: none)
   bool factor_ok_ = false;
   int stage_factorizations_ = 0;
 
-  Eigen::VectorXd u_;      // iterate / solution
-  Eigen::VectorXd us_;     // subproblem solution
-  Eigen::VectorXd grad_;   // dJ/dU at us_ (subproblem) or u_ (finish)
-  Eigen::VectorXd y_;      // multipliers
-  Eigen::VectorXd g0_;     // dJ/dU at 0
-  Eigen::VectorXd zero_;   // U = 0
-  bool g0_valid_ = false;  // g0_ belongs to the last solve's data
+  Eigen::VectorXd u_;        // iterate / solution
+  Eigen::VectorXd us_;       // subproblem solution
+  Eigen::VectorXd grad_;     // dJ/dU at us_ (subproblem) or u_ (finish)
+  Eigen::VectorXd y_;        // multipliers
+  Eigen::VectorXd g0_;       // dJ/dU at 0
+  Eigen::VectorXd zero_;     // U = 0
+  bool g0_valid_ = false;    // g0_ belongs to the last solve's data
   bool xr_holds_u_ = false;  // xr_ holds the states of u_
   bool g0_trouble_ = false;  // g0_ was not finite
-  InputTrajectory qu_;     // stage gradients' constant parts of the vector pass
-  RTrajectory xr_;         // reduced states of us_ (the subproblem's forward pass)
-  RTrajectory xr_scratch_;  // forward simulations for g0 and reduced_gradient()
-  StateTrajectory xs_;     // states of the solution (xr_ and ys_)
+  InputTrajectory qu_;       // stage gradients' constant parts of the vector pass
+  RTrajectory xr_;           // reduced states of us_ (the subproblem's forward pass)
+  RTrajectory xr_scratch_;   // forward simulations for g0 and reduced_gradient()
+  StateTrajectory xs_;       // states of the solution (xr_ and ys_)
   std::vector<BoundState> state_;
   std::vector<int> drop_;
   BoxQpInfo info_;

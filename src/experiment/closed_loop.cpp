@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "mavmpc/control/land_detector.hpp"
 #include "core/text_format.hpp"
+#include "mavmpc/control/land_detector.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/estimation/disturbance_observer.hpp"
 #include "mavmpc/estimation/force_engagement.hpp"
@@ -110,8 +110,13 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
   result.ticks.reserve(static_cast<std::size_t>(ticks));
 
   // The lowest height the reference has asked for so far: sinking further than
-  // safety.max_altitude_loss_m below it is a failure (a vehicle that cannot hold its height).
+  // safety.max_sink_m below it is an event, further than safety.max_altitude_loss_m a failure
+  // (a vehicle that cannot hold its height). Only once the vehicle has reached that height: a
+  // start on the ground or below the reference is a climb, not a loss.
   double lowest_reference_z = scenario.trajectory->sample(0.0).position_m.z();
+  bool reached_reference_height =
+      plant.state().position_m.z() >= lowest_reference_z - scenario.safety.max_sink_m;
+  const double yaw_rate_limit = scenario.vehicle.limits.yaw_rate_max_radps * (1.0 + 1e-9);
 
   for (long k = 0; k < ticks; ++k) {
     if (stop_request != nullptr && stop_request->load()) {
@@ -137,6 +142,9 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
     rec.external_force_true_n = plant.model_disturbance_force_n();
     const ControllerOutput out = loop.tick(rec.time_s, fresh ? &odometry : nullptr, !landed, &rec);
     lowest_reference_z = std::min(lowest_reference_z, rec.reference.position_m.z());
+    if (std::abs(rec.reference.yaw_rate_radps) > yaw_rate_limit) {
+      ++result.summary.yaw_rate_infeasible_ticks;
+    }
     rec.landed = landed;
     result.ticks.push_back(rec);
 
@@ -172,10 +180,20 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
     // the old "hit the ground": with a ground the vehicle can no longer sink below it.
     const bool new_touchdown = ground.touchdowns > touchdowns_seen;
     touchdowns_seen = ground.touchdowns;
-    const bool hit_floor =
-        new_touchdown && scenario.safety.min_altitude_m &&
-        ground.height_m <= *scenario.safety.min_altitude_m &&
-        scenario.trajectory->phase(plant.time_s()) == TrajectoryPhase::kFlight;
+    if (new_touchdown &&
+        ground.last_touchdown_speed_mps > result.summary.hardest_touchdown_speed_mps) {
+      result.summary.hardest_touchdown_speed_mps = ground.last_touchdown_speed_mps;
+      result.summary.hardest_touchdown_time_s = ground.last_touchdown_time_s;
+    }
+    const double sink_m = lowest_reference_z - now.position_m.z();
+    reached_reference_height = reached_reference_height || sink_m <= scenario.safety.max_sink_m;
+    if (reached_reference_height && sink_m > scenario.safety.max_sink_m) {
+      ++result.summary.sink_ticks;
+      result.summary.max_sink_m = std::max(result.summary.max_sink_m, sink_m);
+    }
+    const bool hit_floor = new_touchdown && scenario.safety.min_altitude_m &&
+                           ground.height_m <= *scenario.safety.min_altitude_m &&
+                           scenario.trajectory->phase(plant.time_s()) == TrajectoryPhase::kFlight;
     // %.3g-style digits where a bound is crossed by a hair: "z = -0.00 m" says nothing.
     std::string reason;
     if (ground.crashed) {
@@ -196,11 +214,11 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
           crossing_text(now.position_m.z(), *scenario.safety.min_altitude_m) +
           " m, below safety.min_altitude_m = " + format_number(*scenario.safety.min_altitude_m) +
           " m) at t = " + detail::format_text("%.2f", plant.time_s()) + " s";
-    } else if (lowest_reference_z - now.position_m.z() > scenario.safety.max_altitude_loss_m) {
+    } else if (reached_reference_height && sink_m > scenario.safety.max_altitude_loss_m) {
       reason = detail::format_text(
           "lost altitude: z = %.3f m is %.3f m below the lowest reference height %.3f m (limit "
           "safety.max_altitude_loss_m = %s m) at t = %.2f s: the vehicle cannot hold its height",
-          now.position_m.z(), lowest_reference_z - now.position_m.z(), lowest_reference_z,
+          now.position_m.z(), sink_m, lowest_reference_z,
           format_number(scenario.safety.max_altitude_loss_m).c_str(), plant.time_s());
     } else if (!landed) {
       const double err =
@@ -230,6 +248,11 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
   result.summary.touchdowns = ground.touchdowns;
   result.summary.touchdown_speed_mps = ground.last_touchdown_speed_mps;
   result.summary.touchdown_tilt_rad = ground.last_touchdown_tilt_rad;
+  result.summary.hardest_touchdown_speed_mps = flown.hardest_touchdown_speed_mps;
+  result.summary.hardest_touchdown_time_s = flown.hardest_touchdown_time_s;
+  result.summary.sink_ticks = flown.sink_ticks;
+  result.summary.max_sink_m = flown.max_sink_m;
+  result.summary.yaw_rate_infeasible_ticks = flown.yaw_rate_infeasible_ticks;
   result.summary.complete = flown.complete;
   result.summary.stop_reason = flown.stop_reason;
   return result;
@@ -240,10 +263,15 @@ RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ti
   const std::size_t n = ticks.size();
   std::vector<double> t(n), ex(n), ey(n), ez(n), solve(n), roll(n), pitch(n), thrust(n);
   std::vector<bool> sat(n);
+  // A landing's reference aims below the ground to press the vehicle onto it: the vehicle can be
+  // no lower than the ground, so the error is measured from the reference clipped there.
+  const GroundSettings& ground = scenario.sim.ground;
   for (std::size_t i = 0; i < n; ++i) {
     const TickRecord& r = ticks[i];
     t[i] = r.time_s;
-    const Vec3 e = r.truth.position_m - r.reference.position_m;
+    Vec3 reachable = r.reference.position_m;
+    if (ground.enabled) reachable.z() = std::max(reachable.z(), ground.height_m);
+    const Vec3 e = r.truth.position_m - reachable;
     ex[i] = e.x();
     ey[i] = e.y();
     ez[i] = e.z();
@@ -271,6 +299,8 @@ RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ti
     }
   }
   s.rmse = rmse(t, ex, ey, ez, scenario.metrics_start_s, t_end);
+  s.rmse_time_weighted = rmse_time_weighted(t, ex, ey, ez, scenario.metrics_start_s, t_end,
+                                            1.0 / scenario.control_rate_hz);
   s.max_error_m = max_error_norm(t, ex, ey, ez, scenario.metrics_start_s, t_end);
   const std::vector<double> zero(n, 0.0);
   s.max_altitude_error_m = max_error_norm(t, zero, zero, ez, scenario.metrics_start_s, t_end);

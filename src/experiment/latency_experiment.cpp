@@ -15,7 +15,8 @@ nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlo
 
 }  // namespace
 
-std::vector<Scenario> latency_scenarios(const Scenario& base, const std::vector<double>& latencies_s,
+std::vector<Scenario> latency_scenarios(const Scenario& base,
+                                        const std::vector<double>& latencies_s,
                                         std::vector<LatencyCase>* cases) {
   std::vector<Scenario> out;
   cases->clear();
@@ -42,8 +43,8 @@ std::vector<ComparisonJob> latency_jobs(const std::vector<std::string>& controll
   return jobs;
 }
 
-std::string latency_report(const std::vector<RunResult>& runs, const std::vector<LatencyCase>& cases,
-                           const std::string& plot_note) {
+std::string latency_report(const std::vector<RunResult>& runs,
+                           const std::vector<LatencyCase>& cases, const std::string& plot_note) {
   // (controller, latency ms, on) -> RMSE, in first-seen controller order.
   std::vector<std::string> controllers;
   std::map<std::string, std::map<int, std::pair<double, double>>> rmse;  // ms -> (on, off)
@@ -83,7 +84,8 @@ std::string latency_report(const std::vector<RunResult>& runs, const std::vector
   return o.str();
 }
 
-std::string latency_json(const std::vector<RunResult>& runs, const std::vector<LatencyCase>& cases) {
+std::string latency_json(const std::vector<RunResult>& runs,
+                         const std::vector<LatencyCase>& cases) {
   nlohmann::json j = nlohmann::json::array();
   for (std::size_t i = 0; i < runs.size() && !cases.empty(); ++i) {
     const RunResult& r = runs[i];

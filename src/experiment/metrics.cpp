@@ -25,34 +25,60 @@ double crossing(double t0, double v0, double t1, double v1, double level) {
   return t0 + (level - v0) / (v1 - v0) * (t1 - t0);
 }
 
+// sqrt(sum_k w_k e_k^2 / sum_k w_k) per axis and of the norm, over the samples in
+// [t_begin, t_end]; weight(k) >= 0. NaN when no sample is in the window or the weights sum to 0.
+template <typename Weight>
+RmseResult weighted_rmse(const char* what, const std::vector<double>& time_s,
+                         const std::vector<double>& error_x, const std::vector<double>& error_y,
+                         const std::vector<double>& error_z, double t_begin, double t_end,
+                         Weight&& weight) {
+  require_same_size(what, time_s.size(), error_x.size());
+  require_same_size(what, time_s.size(), error_y.size());
+  require_same_size(what, time_s.size(), error_z.size());
+  double sx = 0.0, sy = 0.0, sz = 0.0, total = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < time_s.size(); ++k) {
+    if (time_s[k] < t_begin || time_s[k] > t_end) continue;
+    const double w = weight(k);
+    sx += w * error_x[k] * error_x[k];
+    sy += w * error_y[k] * error_y[k];
+    sz += w * error_z[k] * error_z[k];
+    total += w;
+    ++n;
+  }
+  RmseResult r;
+  r.samples = n;
+  if (n == 0 || !(total > 0.0)) {
+    r.x = r.y = r.z = r.xyz = kNaN;
+    return r;
+  }
+  r.x = std::sqrt(sx / total);
+  r.y = std::sqrt(sy / total);
+  r.z = std::sqrt(sz / total);
+  r.xyz = std::sqrt((sx + sy + sz) / total);
+  return r;
+}
+
 }  // namespace
 
 RmseResult rmse(const std::vector<double>& time_s, const std::vector<double>& error_x,
                 const std::vector<double>& error_y, const std::vector<double>& error_z,
                 double t_begin, double t_end) {
-  require_same_size("rmse", time_s.size(), error_x.size());
-  require_same_size("rmse", time_s.size(), error_y.size());
-  require_same_size("rmse", time_s.size(), error_z.size());
-  double sx = 0.0, sy = 0.0, sz = 0.0;
-  int n = 0;
-  for (std::size_t k = 0; k < time_s.size(); ++k) {
-    if (time_s[k] < t_begin || time_s[k] > t_end) continue;
-    sx += error_x[k] * error_x[k];
-    sy += error_y[k] * error_y[k];
-    sz += error_z[k] * error_z[k];
-    ++n;
-  }
-  RmseResult r;
-  r.samples = n;
-  if (n == 0) {
-    r.x = r.y = r.z = r.xyz = kNaN;
-    return r;
-  }
-  r.x = std::sqrt(sx / n);
-  r.y = std::sqrt(sy / n);
-  r.z = std::sqrt(sz / n);
-  r.xyz = std::sqrt((sx + sy + sz) / n);
-  return r;
+  // Weight 1 sums exactly: the same figures as a plain mean of squares.
+  return weighted_rmse("rmse", time_s, error_x, error_y, error_z, t_begin, t_end,
+                       [](std::size_t) { return 1.0; });
+}
+
+RmseResult rmse_time_weighted(const std::vector<double>& time_s, const std::vector<double>& error_x,
+                              const std::vector<double>& error_y,
+                              const std::vector<double>& error_z, double t_begin, double t_end,
+                              double final_interval_s) {
+  // The error is held until the next sample (the next tick's command replaces this one).
+  return weighted_rmse(
+      "rmse_time_weighted", time_s, error_x, error_y, error_z, t_begin, t_end, [&](std::size_t k) {
+        const double held_s = k + 1 < time_s.size() ? time_s[k + 1] - time_s[k] : final_interval_s;
+        return std::max(0.0, held_s);
+      });
 }
 
 double max_error_norm(const std::vector<double>& time_s, const std::vector<double>& error_x,

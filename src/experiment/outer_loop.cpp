@@ -28,6 +28,19 @@ void OuterLoop::reset(const AttitudeCommand& acting, const VehicleState& odometr
   engagement_.reset();
   integral_.reset();
   accepted_ = odometry;
+  last_command_ = acting;
+}
+
+void OuterLoop::hold_on_ground() noexcept {
+  engagement_.reset();
+  integral_.reset();
+}
+
+void OuterLoop::lift_off() noexcept {
+  observer_.reset();
+  observer_.set_command(last_command_);
+  engagement_.reset();
+  integral_.reset();
 }
 
 ControllerOutput OuterLoop::tick(double time_s, const VehicleState* odometry, bool engaged,
@@ -72,8 +85,11 @@ ControllerOutput OuterLoop::tick(double time_s, const VehicleState* odometry, bo
         accepted_.position_m - scenario_.trajectory->sample(accepted_.time_s).position_m;
     rec->external_force_est_n += integral_.update(error, tick_s_);
   }
-  // What the controller sees: the accepted message brought forward to t + delay.
-  rec->estimate = predictor_.predict(accepted_, time_s + lead_s_, rec->external_force_est_n);
+  // What the controller sees: the accepted message, its velocity bias removed (zero unless the
+  // observer estimates it), brought forward to t + delay.
+  VehicleState unbiased = accepted_;
+  if (scenario_.observer_enabled) unbiased.velocity_mps -= observer_.velocity_bias_mps();
+  rec->estimate = predictor_.predict(unbiased, time_s + lead_s_, rec->external_force_est_n);
 
   ControllerOutput out;
   if (engaged) {
@@ -96,6 +112,7 @@ ControllerOutput OuterLoop::tick(double time_s, const VehicleState* odometry, bo
 }
 
 void OuterLoop::command_sent(double time_s, const AttitudeCommand& command) noexcept {
+  last_command_ = command;
   observer_.set_command(command);
   predictor_.record_command(time_s, command);
 }

@@ -66,6 +66,9 @@ std::string results_json(const RunResult& run, int indent) {
   j["seed"] = run.seed;
   j["rmse_m"] = {
       {"x", num(s.rmse.x)}, {"y", num(s.rmse.y)}, {"z", num(s.rmse.z)}, {"xyz", num(s.rmse.xyz)}};
+  const RmseResult& w = s.rmse_time_weighted;
+  j["rmse_time_weighted_m"] = {
+      {"x", num(w.x)}, {"y", num(w.y)}, {"z", num(w.z)}, {"xyz", num(w.xyz)}};
   j["max_error_m"] = num(s.max_error_m);
   j["max_altitude_error_m"] = num(s.max_altitude_error_m);
   j["force_error_n"] = {{"x", num(s.force_error_n.x)},
@@ -97,6 +100,9 @@ std::string results_json(const RunResult& run, int indent) {
   j["reference_limited_ticks"] = s.reference_limited_ticks;
   j["odometry_rejected"] = s.odometry_rejected;
   j["odometry_outliers"] = s.odometry_outliers;
+  j["sink_ticks"] = s.sink_ticks;
+  j["max_sink_m"] = num(s.max_sink_m);
+  j["yaw_rate_infeasible_ticks"] = s.yaw_rate_infeasible_ticks;
   j["crashed"] = s.crashed;
   j["crash_reason"] = s.crash_reason;
   j["complete"] = s.complete;
@@ -109,6 +115,8 @@ std::string results_json(const RunResult& run, int indent) {
     j["ground"] = {{"touchdowns", s.touchdowns},
                    {"touchdown_speed_mps", num(s.touchdown_speed_mps)},
                    {"touchdown_tilt_deg", num(s.touchdown_tilt_rad * 180.0 / kPi)},
+                   {"hardest_touchdown_speed_mps", num(s.hardest_touchdown_speed_mps)},
+                   {"hardest_touchdown_time_s", num(s.hardest_touchdown_time_s)},
                    {"landed", s.landed},
                    {"landed_time_s", s.landed ? num(s.landed_time_s) : nlohmann::json()}};
   }
@@ -116,17 +124,32 @@ std::string results_json(const RunResult& run, int indent) {
 }
 
 std::string run_events_text(const RunSummary& s) {
-  if (s.reference_limited_ticks == 0 && s.invalid_inputs == 0 && s.deadline_misses == 0 &&
-      s.solver_failures == 0) {
-    return "";
+  std::string text;
+  if (s.reference_limited_ticks > 0 || s.invalid_inputs > 0 || s.deadline_misses > 0 ||
+      s.solver_failures > 0) {
+    text = detail::format_text(
+        "reference limited on %d ticks, %d invalid inputs, %d deadline misses, %d solver "
+        "failures",
+        s.reference_limited_ticks, s.invalid_inputs, s.deadline_misses, s.solver_failures);
   }
-  return detail::format_text(
-      "reference limited on %d ticks, %d invalid inputs, %d deadline misses, %d solver failures",
-      s.reference_limited_ticks, s.invalid_inputs, s.deadline_misses, s.solver_failures);
+  if (s.sink_ticks > 0) {
+    detail::append_format(&text,
+                          "%s%d ticks below the reference height by more than safety.max_sink_m "
+                          "(by up to %.2f m): the vehicle cannot hold its height",
+                          text.empty() ? "" : "; ", s.sink_ticks, s.max_sink_m);
+  }
+  if (s.yaw_rate_infeasible_ticks > 0) {
+    detail::append_format(&text,
+                          "%s%d ticks of a yaw reference turning faster than the yaw-rate limit "
+                          "(limits.yaw_rate_max_deg_s): the heading falls behind",
+                          text.empty() ? "" : "; ", s.yaw_rate_infeasible_ticks);
+  }
+  return text;
 }
 
 bool could_not_follow(const RunSummary& s) {
-  return s.reference_limited_ticks > 0 || s.solver_failures > 0;
+  return s.reference_limited_ticks > 0 || s.solver_failures > 0 || s.sink_ticks > 0 ||
+         s.yaw_rate_infeasible_ticks > 0;
 }
 
 std::string summary_table(const std::vector<const RunResult*>& runs) {
@@ -153,9 +176,10 @@ std::string summary_table(const std::vector<const RunResult*>& runs) {
     if (s.crashed) o += "    crash: " + s.crash_reason + "\n";
     if (s.touchdowns > 0 || s.landed) {
       detail::append_format(&o,
-                            "%-22s %-6s ground: %d touchdown(s), last at %.2f m/s, tilt %.1f deg; "
-                            "%s\n",
-                            "", "", s.touchdowns, s.touchdown_speed_mps,
+                            "%-22s %-6s ground: %d touchdown(s), hardest %.2f m/s at t = %.2f s, "
+                            "last at %.2f m/s, tilt %.1f deg; %s\n",
+                            "", "", s.touchdowns, s.hardest_touchdown_speed_mps,
+                            s.hardest_touchdown_time_s, s.touchdown_speed_mps,
                             s.touchdown_tilt_rad * 180.0 / kPi,
                             s.landed ? "landed, rotors idle" : "not landed");
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/text_file.hpp"
 #include "core/yaml_map.hpp"
 #include "experiment/faults_yaml.hpp"
 #include "mavmpc/core/config_error.hpp"
@@ -20,6 +21,7 @@ void SafetyLimits::validate(const std::string& where) const {
                    Range::open_closed(0.0, 1e4));
   require_angle_in_range_deg(where, "safety.max_tilt_deg", max_tilt_rad,
                              Range::open_closed(0.0, 180.0));
+  require_in_range(where, "safety.max_sink_m", max_sink_m, Range::open_closed(0.0, 100.0));
   require_in_range(where, "safety.max_altitude_loss_m", max_altitude_loss_m,
                    Range::open_closed(0.0, 1e4));
   if (min_altitude_m) {
@@ -127,19 +129,20 @@ void Scenario::validate() const {
     is.validate(source + ": initial_state");
     const double ground = sim.ground.height_m;
     if (is.on_ground && !sim.ground.enabled) {
-      throw ConfigError(source + ": 'initial_state.on_ground' = true needs a ground "
+      throw ConfigError(source +
+                        ": 'initial_state.on_ground' = true needs a ground "
                         "(simulation.ground.enabled: true)");
     }
     if (is.on_ground && is.position_m && std::abs(is.position_m->z() - ground) > 1e-9) {
-      throw ConfigError(source + ": 'initial_state.position_m' z = " +
-                        format_number(is.position_m->z()) +
+      throw ConfigError(source +
+                        ": 'initial_state.position_m' z = " + format_number(is.position_m->z()) +
                         " with on_ground: true: must be the ground height " +
                         format_number(ground) + " m (or leave position_m out)");
     }
     if (!is.on_ground && sim.ground.enabled && is.position_m && is.position_m->z() < ground) {
-      throw ConfigError(source + ": 'initial_state.position_m' z = " +
-                        format_number(is.position_m->z()) + ": must not be below the ground (z = " +
-                        format_number(ground) + " m)");
+      throw ConfigError(source +
+                        ": 'initial_state.position_m' z = " + format_number(is.position_m->z()) +
+                        ": must not be below the ground (z = " + format_number(ground) + " m)");
     }
   }
 }
@@ -274,6 +277,12 @@ void observer_from_yaml(const detail::YamlMap& m, Scenario* s) {
       m.integer_or("outlier_max_consecutive", o.outlier_max_consecutive, -kAnyInt, kAnyInt);
   o.calibration_duration_s = m.number_or("calibration_duration_s", o.calibration_duration_s, any);
   o.force_offset_n = m.vec3_or("force_offset_n", o.force_offset_n, any);
+  o.estimate_velocity_bias = m.boolean_or("estimate_velocity_bias", o.estimate_velocity_bias);
+  o.velocity_bias_random_walk_mps =
+      m.number_or("velocity_bias_random_walk_mps", o.velocity_bias_random_walk_mps, any);
+  o.initial_velocity_bias_std_mps =
+      m.number_or("initial_velocity_bias_std_mps", o.initial_velocity_bias_std_mps, any);
+  o.max_velocity_bias_mps = m.number_or("max_velocity_bias_mps", o.max_velocity_bias_mps, any);
   s->engagement.ramp_s = m.number_or("engagement_ramp_s", s->engagement.ramp_s, any);
   s->engagement.pass_sigma = m.number_or("engagement_pass_sigma", s->engagement.pass_sigma, any);
   if (m.has("integral")) {
@@ -311,6 +320,28 @@ std::string resolve(const std::string& base_dir, const std::string& file) {
   const std::filesystem::path p(file);
   if (p.is_absolute() || base_dir.empty()) return file;
   return (std::filesystem::path(base_dir) / p).lexically_normal().string();
+}
+
+// A reference the vehicle cannot reach because it is under the ground (outside a landing, whose
+// reference aims below the ground on purpose): why, or empty. Sampled at the control ticks of a
+// validated scenario (at most kMaxScenarioControlTicks).
+std::string reference_below_ground(const Scenario& s) {
+  if (!s.sim.ground.enabled) return "";
+  const double ground_m = s.sim.ground.height_m;
+  const long ticks = static_cast<long>(std::floor(s.duration_s * s.control_rate_hz));
+  for (long k = 0; k <= ticks; ++k) {
+    const double t = static_cast<double>(k) / s.control_rate_hz;
+    if (s.trajectory->phase(t) == TrajectoryPhase::kLanding) continue;
+    const double z = s.trajectory->sample(t).position_m.z();
+    if (z < ground_m - 1e-9) {
+      return "asks for a height below the ground: z = " + format_number(z) +
+             " m at t = " + format_number(t) + " s, below the ground at " +
+             format_number(ground_m) +
+             " m (simulation.ground.height_m); allowed: at or above the ground, except while "
+             "landing";
+    }
+  }
+  return "";
 }
 
 Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir,
@@ -355,13 +386,15 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
   s.reference_preview = m.boolean_or("reference_preview", true);
   if (m.has("simulation")) s.sim = sim_from_yaml(m.map("simulation"), s.sim);
   if (takeoff || land) {
-    if (takeoff && s.step) tm.fail("takeoff", "cannot precede a step trajectory (step metrics)");
     if (!s.sim.ground.enabled) {
       tm.fail(takeoff ? "takeoff" : "land", "needs a ground (simulation.ground.enabled: true)");
     }
     try {
-      s.trajectory = std::make_shared<MissionTrajectory>(s.trajectory, s.sim.ground.height_m,
-                                                         takeoff, land);
+      const auto mission =
+          std::make_shared<MissionTrajectory>(s.trajectory, s.sim.ground.height_m, takeoff, land);
+      // The step happens on the mission's clock, after the take-off.
+      if (s.step) s.step->step_time_s += mission->mission_start_s();
+      s.trajectory = mission;
     } catch (const ConfigError& e) {
       tm.fail(takeoff ? "takeoff" : "land", e.what());
     }
@@ -402,6 +435,7 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
     safety.max_tilt_rad = sm.angle_deg_or("max_tilt_deg", safety.max_tilt_rad, any);
     safety.max_altitude_loss_m =
         sm.number_or("max_altitude_loss_m", safety.max_altitude_loss_m, any);
+    safety.max_sink_m = sm.number_or("max_sink_m", safety.max_sink_m, any);
     if (sm.has("min_altitude_m")) safety.min_altitude_m = sm.number("min_altitude_m", any);
     sm.finish();
     m.validate_at(safety, s.source);  // its fields are named "safety.max_tilt_deg"
@@ -442,21 +476,42 @@ Scenario scenario_from_map(const detail::YamlMap& m, const std::string& base_dir
   }
   m.finish();
   m.check_at(s.source, [&] { s.validate(); });
+  const std::string below = reference_below_ground(s);
+  if (!below.empty()) m.fail("trajectory", below);
   return s;
+}
+
+}  // namespace
+
+namespace {
+
+// The folder as an absolute path (so that a copy parsed again in another working directory
+// finds the same files); left as it is if the working directory cannot be read.
+std::string absolute_folder(const std::string& folder) {
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(folder.empty() ? "." : folder, ec);
+  return ec ? folder : abs.lexically_normal().string();
 }
 
 }  // namespace
 
 Scenario parse_scenario_yaml(const std::string& text, const std::string& source,
                              const std::string& base_dir) {
-  return scenario_from_map(detail::YamlMap::parse(text, source), base_dir,
-                           std::filesystem::path(source).stem().string());
+  Scenario s = scenario_from_map(detail::YamlMap::parse(text, source), base_dir,
+                                 std::filesystem::path(source).stem().string());
+  s.yaml_text = text;
+  s.base_dir = absolute_folder(base_dir);
+  return s;
 }
 
 Scenario load_scenario_file(const std::string& path) {
   const std::filesystem::path p(path);
-  return scenario_from_map(detail::YamlMap::load_file(path), p.parent_path().string(),
-                           p.stem().string());
+  const std::string text = detail::read_text_file(path, "file");
+  Scenario s = scenario_from_map(detail::YamlMap::parse(text, path), p.parent_path().string(),
+                                 p.stem().string());
+  s.yaml_text = text;
+  s.base_dir = absolute_folder(p.parent_path().string());
+  return s;
 }
 
 }  // namespace mavmpc

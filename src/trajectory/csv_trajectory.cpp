@@ -98,6 +98,9 @@ void hermite_coefficients(const double* k0, const double* k1, double h, double c
 // together they keep the interpolation and its derivatives finite (no overflow to inf or NaN).
 constexpr double kMaxCsvMagnitude = 1e9;
 constexpr double kMinCsvRowSpacing = 1e-6;
+// Consecutive rows' yaws at most this far apart the short way [rad]: within 45 deg of half a
+// turn the direction of the turn between them is a guess (200 deg apart: -160 or +200?).
+constexpr double kMaxCsvYawChangeBetweenRows_rad = 0.75 * kPi;
 // Bound on a polynomial coefficient: then value, slope / h and curvature / h^2 stay finite.
 constexpr double kMaxCoefficient = 1e250;
 
@@ -267,8 +270,21 @@ void CsvTrajectory::parse(std::istream& in, const std::string& source) {
     if (ch == 3 && !has_yaw_) continue;
     double* k = knots_[ch].data();
     if (ch == 3) {  // unwrap yaw so interpolation takes the short way between rows
-      for (std::size_t i = 1; i < n; ++i)
-        k[3 * i] = k[3 * (i - 1)] + wrap_angle(k[3 * i] - k[3 * (i - 1)]);
+      for (std::size_t i = 1; i < n; ++i) {
+        const double turn = wrap_angle(k[3 * i] - k[3 * (i - 1)]);
+        // Near half a turn the short way is a guess (200 deg apart: -160 or +200?): refuse it.
+        if (std::abs(turn) > kMaxCsvYawChangeBetweenRows_rad) {
+          const double deg = 180.0 / kPi;
+          fail(line_of_row(in, i),
+               "yaw changes by " + format_number(turn * deg) +
+                   " deg from the previous row the short way (" +
+                   format_number((turn - std::copysign(2.0 * kPi, turn)) * deg) +
+                   " deg the other way): the direction of the turn is ambiguous; give rows at "
+                   "most " +
+                   format_number(kMaxCsvYawChangeBetweenRows_rad * deg) + " deg apart");
+        }
+        k[3 * i] = k[3 * (i - 1)] + turn;
+      }
     }
     const bool has_v = present[vel_col[ch]];
     const bool has_a = acc_col[ch] >= 0 && present[acc_col[ch]];

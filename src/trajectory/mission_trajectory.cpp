@@ -67,8 +67,7 @@ void SmoothMove::sample(double t, double* s, double* v, double* a) const {
 }
 
 MissionTrajectory::MissionTrajectory(std::shared_ptr<const Trajectory> inner,
-                                     double ground_height_m,
-                                     std::optional<TakeoffSettings> takeoff,
+                                     double ground_height_m, std::optional<TakeoffSettings> takeoff,
                                      std::optional<LandingSettings> land)
     : inner_(std::move(inner)), ground_m_(ground_height_m), takeoff_(takeoff), land_(land) {
   if (!inner_) throw ConfigError("trajectory: take-off/landing around no trajectory");
@@ -98,10 +97,10 @@ MissionTrajectory::MissionTrajectory(std::shared_ptr<const Trajectory> inner,
     end_ = inner_->sample(inner_duration);
     const double height = end_.position_m.z() - ground_m_;
     if (!(height >= kMinClearanceM)) {
-      throw ConfigError("trajectory: 'land': the trajectory ends at z = " +
-                        format_number(end_.position_m.z()) + " m, " + format_number(height) +
-                        " m above the ground: must be at least " + format_number(kMinClearanceM) +
-                        " m above it");
+      throw ConfigError(
+          "trajectory: 'land': the trajectory ends at z = " + format_number(end_.position_m.z()) +
+          " m, " + format_number(height) + " m above the ground: must be at least " +
+          format_number(kMinClearanceM) + " m above it");
     }
     descent_ =
         SmoothMove(height + land_->below_ground_m, land_->speed_mps, land_->acceleration_mps2);

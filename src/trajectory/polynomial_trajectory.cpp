@@ -1,9 +1,9 @@
 #include "mavmpc/trajectory/polynomial_trajectory.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "mavmpc/core/config_error.hpp"
 #include "trajectory/poly_eval.hpp"
@@ -43,61 +43,136 @@ Eigen::MatrixXd unit_hermite_matrix(int r) {
   return a;
 }
 
+// A symmetric band matrix: entry (i, j) with |i - j| <= w stored once, as lower(i, i - j).
+class SymmetricBand {
+ public:
+  SymmetricBand(int size, int half_width)
+      : n_(size), w_(half_width), lower_(static_cast<std::size_t>(size) * (half_width + 1), 0.0) {}
+  int size() const { return n_; }
+  int half_width() const { return w_; }
+  double& at(int i, int j) {  // requires 0 <= i - j <= w
+    return lower_[static_cast<std::size_t>(i) * (w_ + 1) + static_cast<std::size_t>(i - j)];
+  }
+  double get(int i, int j) const {
+    if (i < j) std::swap(i, j);
+    if (i - j > w_) return 0.0;
+    return lower_[static_cast<std::size_t>(i) * (w_ + 1) + static_cast<std::size_t>(i - j)];
+  }
+
+  // Solves M x = b in place (b becomes x) for a symmetric positive definite M, by a band
+  // Cholesky factorisation: O(n w^2) time, O(n w) memory. The matrix is first scaled to a unit
+  // diagonal, which keeps the factorisation accurate when segment times differ by orders of
+  // magnitude (the entries scale with T^(1-2r)). Returns false if M is not positive definite.
+  bool solve_spd(std::vector<double>* b) {
+    std::vector<double> scale(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) {
+      const double d = at(i, i);
+      if (!(d > 0.0)) return false;
+      scale[i] = 1.0 / std::sqrt(d);
+    }
+    for (int i = 0; i < n_; ++i) {
+      for (int j = std::max(0, i - w_); j <= i; ++j) at(i, j) *= scale[i] * scale[j];
+    }
+    for (int i = 0; i < n_; ++i) {  // L L^T, L stored over the lower band
+      for (int j = std::max(0, i - w_); j <= i; ++j) {
+        double sum = at(i, j);
+        for (int k = std::max(0, i - w_); k < j; ++k) sum -= at(i, k) * at(j, k);
+        if (i == j) {
+          if (!(sum > 0.0)) return false;
+          at(i, i) = std::sqrt(sum);
+        } else {
+          at(i, j) = sum / at(j, j);
+        }
+      }
+    }
+    std::vector<double>& x = *b;
+    for (int i = 0; i < n_; ++i) x[i] *= scale[i];
+    for (int i = 0; i < n_; ++i) {  // L y = b
+      double sum = x[i];
+      for (int k = std::max(0, i - w_); k < i; ++k) sum -= at(i, k) * x[k];
+      x[i] = sum / at(i, i);
+    }
+    for (int i = n_ - 1; i >= 0; --i) {  // L^T x = y
+      double sum = x[i];
+      for (int k = i + 1; k <= std::min(n_ - 1, i + w_); ++k) sum -= at(k, i) * x[k];
+      x[i] = sum / at(i, i);
+    }
+    for (int i = 0; i < n_; ++i) x[i] *= scale[i];
+    return true;
+  }
+
+ private:
+  int n_;
+  int w_;
+  std::vector<double> lower_;
+};
+
 // One channel of the closed-form solve (Richter, Bry & Roy 2013, sec. 3): the unknowns are the
 // derivatives 0..r-1 at every knot, d = [knot 0: d0..d_{r-1}, knot 1: ...]. Segment i's
 // coefficients in s = tau / T_i are b_i = A^-1 S_i [d_i; d_{i+1}] with S_i = diag(T_i^k), and
 // its cost is T_i^(1-2r) b_i^T Q b_i (the chain rule d/dt = T^-1 d/ds). Fixed entries: the
 // given knot values, and derivatives 1..r-1 at both ends (zero: rest to rest). The rest are
-// free and minimise the quadratic cost d^T R d: R_ff d_f = -R_fp d_p.
+// free and minimise the quadratic cost d^T R d: R_ff d_f = -R_fp d_p. A segment couples only
+// its two knots, so R is a band matrix of half-width 2r - 1, and so is R_ff (the free indices
+// in order): the solve is linear in the number of waypoints.
 RowMatrix solve_channel(const std::vector<double>& times, int r,
                         const std::vector<std::optional<double>>& values) {
   const int m = static_cast<int>(times.size());
   const int n = 2 * r;
   const int k_total = (m + 1) * r;
+  const int w = n - 1;
   const Eigen::MatrixXd a_inv = unit_hermite_matrix(r).inverse();
   const Eigen::MatrixXd q = unit_cost_matrix(r);
   const Eigen::MatrixXd h_unit = a_inv.transpose() * q * a_inv;
 
-  Eigen::MatrixXd big_r = Eigen::MatrixXd::Zero(k_total, k_total);
+  SymmetricBand big_r(k_total, w);
   for (int i = 0; i < m; ++i) {
     Eigen::VectorXd scale(n);
     for (int k = 0; k < r; ++k) scale[k] = scale[r + k] = std::pow(times[i], k);
     const Eigen::MatrixXd h_seg =
         std::pow(times[i], 1 - 2 * r) * scale.asDiagonal() * h_unit * scale.asDiagonal();
-    const Eigen::Index first = static_cast<Eigen::Index>(i) * r;
-    big_r.block(first, first, n, n) += h_seg;  // knots i and i+1 are contiguous in d
+    const int first = i * r;  // knots i and i+1 are contiguous in d
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b <= a; ++b) big_r.at(first + a, first + b) += h_seg(a, b);
+    }
   }
 
-  std::vector<int> fixed, free;
+  std::vector<int> free;
+  std::vector<bool> is_free(static_cast<std::size_t>(k_total), false);
   Eigen::VectorXd d = Eigen::VectorXd::Zero(k_total);
   for (int knot = 0; knot <= m; ++knot) {
     for (int k = 0; k < r; ++k) {
       const int idx = knot * r + k;
       if (k == 0 && values[knot].has_value()) {
-        d[idx] = *values[knot];
-        fixed.push_back(idx);
+        d[idx] = *values[knot];  // fixed
       } else if (k > 0 && (knot == 0 || knot == m)) {
-        fixed.push_back(idx);  // d[idx] = 0
+        // fixed: d[idx] = 0
       } else {
         free.push_back(idx);
+        is_free[idx] = true;
       }
     }
   }
   if (!free.empty()) {
     const int nf = static_cast<int>(free.size());
-    const int np = static_cast<int>(fixed.size());
-    Eigen::MatrixXd r_ff(nf, nf), r_fp(nf, np);
-    Eigen::VectorXd d_p(np);
+    SymmetricBand r_ff(nf, w);
+    std::vector<double> rhs(static_cast<std::size_t>(nf), 0.0);
     for (int a = 0; a < nf; ++a) {
-      for (int b = 0; b < nf; ++b) r_ff(a, b) = big_r(free[a], free[b]);
-      for (int b = 0; b < np; ++b) r_fp(a, b) = big_r(free[a], fixed[b]);
+      const int i = free[a];
+      for (int b = std::max(0, a - w); b <= a; ++b) r_ff.at(a, b) = big_r.get(i, free[b]);
+      // -R_fp d_p: the fixed entries of d near i (the band), the free ones being zero here.
+      for (int j = std::max(0, i - w); j <= std::min(k_total - 1, i + w); ++j) {
+        if (!is_free[j]) rhs[a] -= big_r.get(i, j) * d[j];
+      }
     }
-    for (int b = 0; b < np; ++b) d_p[b] = d[fixed[b]];
     // R_ff is symmetric positive definite (a zero-cost free perturbation would be a
-    // polynomial of degree < r with zero end derivatives through the fixed values, i.e. zero);
-    // LDLT with pivoting stays accurate when segment times differ a lot.
-    const Eigen::VectorXd d_f = r_ff.ldlt().solve(-r_fp * d_p);
-    for (int a = 0; a < nf; ++a) d[free[a]] = d_f[a];
+    // polynomial of degree < r with zero end derivatives through the fixed values, i.e. zero).
+    if (!r_ff.solve_spd(&rhs)) {
+      throw ConfigError(
+          "polynomial trajectory: the minimum-derivative problem is singular "
+          "(segment_times_s too far apart to solve in double precision)");
+    }
+    for (int a = 0; a < nf; ++a) d[free[a]] = rhs[a];
   }
 
   RowMatrix coefs(m, n);
@@ -122,6 +197,11 @@ PolynomialTrajectory::PolynomialTrajectory(const std::vector<Waypoint>& waypoint
   if (waypoints.size() < 2) {
     throw ConfigError(where + ": needs at least 2 waypoints, got " +
                       std::to_string(waypoints.size()));
+  }
+  if (waypoints.size() > kMaxPolynomialWaypoints) {
+    throw ConfigError(where + ": 'waypoints' has " + std::to_string(waypoints.size()) +
+                      " waypoints: at most " + std::to_string(kMaxPolynomialWaypoints) +
+                      " (use a CSV trajectory for more)");
   }
   if (segment_times_s.size() != waypoints.size() - 1) {
     throw ConfigError(where + ": " + std::to_string(waypoints.size()) + " waypoints need " +

@@ -108,6 +108,13 @@ std::unique_ptr<Trajectory> build(const detail::YamlMap& map, const std::string&
     for (const std::string& t : trajectory_types()) allowed += (allowed.empty() ? "" : ", ") + t;
     map.fail("type", "= '" + type + "': must be one of " + allowed);
   }
+  // The size is checked before the waypoints are read: too many is an error at the key's line.
+  if (map.has("waypoints") && map.raw("waypoints").IsSequence() &&
+      map.raw("waypoints").size() > kMaxPolynomialWaypoints) {
+    map.fail("waypoints", "has " + std::to_string(map.raw("waypoints").size()) +
+                              " waypoints: at most " + std::to_string(kMaxPolynomialWaypoints) +
+                              " (use a CSV trajectory for more)");
+  }
   std::vector<Waypoint> waypoints;
   for (const detail::YamlMap& w : map.maps("waypoints")) {
     Waypoint wp;

@@ -187,6 +187,14 @@ TEST(ResultsIo, ResultsJsonHasEveryDocumentedKey) {
   EXPECT_EQ(j["crashed"], false);
   EXPECT_NEAR(j["duration_s"].get<double>(), 4.0, 1e-9);
   EXPECT_NEAR(j["rmse_m"]["xyz"].get<double>(), r.summary.rmse.xyz, 1e-12);
+  // `run` ticks evenly: the time-weighted RMSE is the per-tick one to rounding, so figures that
+  // compare runs do not depend on which is read.
+  for (const char* k : {"x", "y", "z", "xyz"}) {
+    const double per_tick = j["rmse_m"][k].get<double>();
+    ASSERT_TRUE(j["rmse_time_weighted_m"][k].is_number()) << k;
+    EXPECT_GT(per_tick, 0.0) << k;
+    EXPECT_NEAR(j["rmse_time_weighted_m"][k].get<double>(), per_tick, 1e-9 * per_tick) << k;
+  }
 
   // A hover run has no step figures: null, not made-up numbers.
   Scenario h = load_scenario_file(kScenarios + "hover_no_wind.yaml");

@@ -111,8 +111,9 @@ TEST(InitialState, ContradictionsAreErrorsNamingTheKey) {
   EXPECT_THAT(error_of("initial_state: {on_ground: true, position_m: [0, 0, 1]}\n"),
               HasSubstr("ground height"));
   EXPECT_THAT(error_of("initial_state: {position_m: [0, 0, -1]}\n"), HasSubstr("below the ground"));
-  EXPECT_THAT(error_of("initial_state: {on_ground: true}\nsimulation: {ground: {enabled: false}}\n"),
-              HasSubstr("needs a ground"));
+  EXPECT_THAT(
+      error_of("initial_state: {on_ground: true}\nsimulation: {ground: {enabled: false}}\n"),
+      HasSubstr("needs a ground"));
   EXPECT_THAT(error_of("initial_state: {on_grund: true}\n"), HasSubstr("on_grund"));
   EXPECT_THAT(error_of("simulation: {ground: {friction: -1}}\n"), HasSubstr("friction"));
 }
@@ -141,8 +142,8 @@ TEST(Engagement, HoverStartsWithoutAKick) {
   double max_tilt_cmd = 0.0, max_excursion = 0.0;
   for (const TickRecord& t : r.ticks) {
     if (t.time_s > 3.0) break;
-    max_tilt_cmd = std::max({max_tilt_cmd, std::abs(t.command.roll_rad),
-                             std::abs(t.command.pitch_rad)});
+    max_tilt_cmd =
+        std::max({max_tilt_cmd, std::abs(t.command.roll_rad), std::abs(t.command.pitch_rad)});
     max_excursion = std::max(max_excursion, (t.truth.position_m - t.reference.position_m).norm());
   }
   EXPECT_LT(max_tilt_cmd, 2.0 * kPi / 180.0);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/experiment/metrics.hpp"
@@ -59,6 +61,68 @@ TEST(Rmse, WindowExcludesOutsideSamples) {
   EXPECT_TRUE(std::isnan(none.xyz));
   EXPECT_TRUE(std::isnan(max_error_norm(t, ex, zero, zero, 10.0, 20.0)));
   EXPECT_THROW(rmse(t, {1.0}, zero, zero, 0.0, 1.0), ConfigError);
+}
+
+TEST(RmseTimeWeighted, IsTheRmsOfTheHeldErrorOverTime) {
+  // Ticks every 10 ms with one stall of 0.5 s after the third: its large error is held for the
+  // whole stall. Independent figure: the zero-order-hold signal resampled on a 1 ms grid, whose
+  // per-sample RMS is the RMS over time.
+  const std::vector<double> t = {0.0, 0.01, 0.02, 0.52, 0.53};
+  const std::vector<double> ex = {0.01, -0.01, 0.10, 0.01, -0.01};
+  const std::vector<double> ez = {0.02, 0.02, -0.05, 0.02, 0.02};
+  const std::vector<double> zero(t.size(), 0.0);
+  std::vector<double> fine_t, fine_x, fine_z;
+  for (int ms = 0; ms < 540; ++ms) {
+    const double tf = ms * 1e-3;
+    std::size_t k = 0;
+    while (k + 1 < t.size() && t[k + 1] <= tf + 1e-12) ++k;
+    fine_t.push_back(tf);
+    fine_x.push_back(ex[k]);
+    fine_z.push_back(ez[k]);
+  }
+  const std::vector<double> fine_zero(fine_t.size(), 0.0);
+  const RmseResult held = rmse(fine_t, fine_x, fine_zero, fine_z, -1.0, 1.0);
+  const RmseResult w = rmse_time_weighted(t, ex, zero, ez, -1.0, 1.0, 0.01);
+  EXPECT_EQ(w.samples, 5);
+  EXPECT_NEAR(w.x, held.x, 1e-12);
+  EXPECT_NEAR(w.z, held.z, 1e-12);
+  EXPECT_NEAR(w.xyz, held.xyz, 1e-12);
+  EXPECT_DOUBLE_EQ(w.y, 0.0);
+  // The per-tick figure hides the stall: the stalled tick counts one fifth, not 50/54.
+  const RmseResult per_tick = rmse(t, ex, zero, ez, -1.0, 1.0);
+  EXPECT_LT(per_tick.x, 0.5 * w.x);
+}
+
+TEST(RmseTimeWeighted, EqualsThePerSampleRmseOnEvenSamples) {
+  std::vector<double> t, ex, ey, ez;
+  for (int k = 0; k < 1000; ++k) {
+    t.push_back(0.01 * k);
+    ex.push_back(0.3 * std::sin(0.7 * k));
+    ey.push_back(0.1 * std::cos(1.3 * k));
+    ez.push_back(0.05 * (k % 7) - 0.1);
+  }
+  for (const auto& [t0, t1] : {std::pair{-1.0, 100.0}, std::pair{2.0, 5.5}}) {
+    const RmseResult a = rmse(t, ex, ey, ez, t0, t1);
+    const RmseResult b = rmse_time_weighted(t, ex, ey, ez, t0, t1, 0.01);
+    EXPECT_EQ(a.samples, b.samples);
+    EXPECT_NEAR(b.x, a.x, 1e-9 * a.x);
+    EXPECT_NEAR(b.y, a.y, 1e-9 * a.y);
+    EXPECT_NEAR(b.z, a.z, 1e-9 * a.z);
+    EXPECT_NEAR(b.xyz, a.xyz, 1e-9 * a.xyz);
+  }
+}
+
+TEST(RmseTimeWeighted, EmptyWindowZeroWeightAndSizeMismatch) {
+  const std::vector<double> t = {0.0, 1.0, 2.0}, e = {1.0, 2.0, 3.0}, zero(3, 0.0);
+  EXPECT_TRUE(std::isnan(rmse_time_weighted(t, e, zero, zero, 5.0, 6.0, 1.0).xyz));
+  EXPECT_EQ(rmse_time_weighted(t, e, zero, zero, 5.0, 6.0, 1.0).samples, 0);
+  // Only the last sample in the window and no time after it: nothing to weigh.
+  const RmseResult last = rmse_time_weighted(t, e, zero, zero, 2.0, 2.0, 0.0);
+  EXPECT_EQ(last.samples, 1);
+  EXPECT_TRUE(std::isnan(last.x));
+  // The window's last sample is weighed by the time to the next sample, inside the window or not.
+  EXPECT_DOUBLE_EQ(rmse_time_weighted(t, e, zero, zero, 0.0, 1.0, 0.0).x, std::sqrt(2.5));
+  EXPECT_THROW(rmse_time_weighted(t, {1.0}, zero, zero, 0.0, 1.0, 1.0), ConfigError);
 }
 
 TEST(StepMetrics, FirstOrderResponse) {

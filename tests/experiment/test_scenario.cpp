@@ -7,6 +7,7 @@
 
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/trajectory/mission_trajectory.hpp"
 #include "mavmpc/trajectory/trajectory_stats.hpp"
 
 namespace mavmpc {
@@ -60,6 +61,26 @@ TEST(Scenario, ShippedPaperScenariosLoad) {
   EXPECT_NEAR(agg.wind.mean_mps.norm(), 11.0, 1e-12);
   EXPECT_GT(agg.wind.turbulence_intensity_mps, 0.0);
   EXPECT_LE(agg.trajectory->duration_s(), agg.duration_s);
+}
+
+// The ArduPilot flights take off, hover, step and land in one scenario: the step happens on the
+// mission's clock, after the take-off (its metrics are measured from there).
+TEST(Scenario, ATakeOffBeforeAStepShiftsTheStepToTheMissionClock) {
+  const std::string dir = std::string(MAVMPC_SOURCE_DIR) + "/config/ardupilot/";
+  const Scenario s = load_scenario_file(dir + "hover_step.yaml");
+  ASSERT_TRUE(s.step.has_value());
+  const auto* mission = dynamic_cast<const MissionTrajectory*>(s.trajectory.get());
+  ASSERT_NE(mission, nullptr);
+  EXPECT_GT(mission->mission_start_s(), 3.0);  // 1.5 m at 0.5 m/s, then 2 s of hold
+  EXPECT_NEAR(s.step->step_time_s, mission->mission_start_s() + 20.0, 1e-12);
+  EXPECT_NEAR(s.trajectory->sample(s.step->step_time_s - 0.01).position_m.x(), 0.0, 1e-12);
+  EXPECT_NEAR(s.trajectory->sample(s.step->step_time_s + 0.01).position_m.x(), 2.0, 1e-12);
+  EXPECT_EQ(s.trajectory->phase(0.0), TrajectoryPhase::kTakeoff);
+  EXPECT_EQ(s.trajectory->phase(s.duration_s), TrajectoryPhase::kLanding);
+  const Scenario circle = load_scenario_file(dir + "circle.yaml");
+  EXPECT_EQ(circle.vehicle.name, "arducopter_sitl_quad");
+  ASSERT_TRUE(circle.vehicle.mavlink.has_value());
+  EXPECT_EQ(circle.vehicle.mavlink->thrust_model_factor, 0.0);
 }
 
 TEST(Scenario, MinimalScenarioUsesDocumentedDefaults) {

@@ -125,6 +125,8 @@ TEST(CsvTrajectory, YawUnwrappedAcrossPi) {
     EXPECT_GT(std::abs(traj.sample(t).yaw_rad), 2.9) << "t = " << t;  // through pi, not 0
   }
   EXPECT_GT(traj.sample(0.5).yaw_rate_radps, 0.0);
+  // A wrap across pi between rows that are close the short way stays accepted.
+  EXPECT_NO_THROW(CsvTrajectory::from_text("t,x,y,z,yaw\n0,0,0,0,3.1\n1,0,0,0,-0.9\n", "wrap.csv"));
 }
 
 std::string error_of(const std::string& name, const std::string& text) {
@@ -163,6 +165,10 @@ TEST(CsvTrajectory, BadFilesNameFileAndLine) {
        "unknown.csv:1:", "unknown column 'vq'"},
       {"duplicate.csv", "t,x,y,z,x\n0,0,0,0,0\n1,0,0,0,0\n",
        "duplicate.csv:1:", "duplicate column 'x'"},
+      // 200 deg apart (3.49 rad): -160 deg the short way or +200 the long way?
+      {"yaw_ambiguous.csv", "t,x,y,z,yaw\n0,0,0,0,0\n1,0,0,0,0.5\n2,0,0,0,3.990658503988659\n",
+       "yaw_ambiguous.csv:4:",
+       "yaw changes by -160 deg from the previous row the short way (200 deg"},
   };
   for (const Case& c : cases) {
     const std::string msg = error_of(c.name, c.text);

@@ -54,10 +54,10 @@ TEST(MissionTrajectory, ClimbsFromTheGroundFliesTheLoopAndLandsBelowTheGround) {
   const MissionTrajectory m(inner, 0.2, TakeoffSettings{}, LandingSettings{});
   // Take-off starts on the ground below the loop's start.
   const ReferencePoint p0 = m.sample(0.0);
-  EXPECT_NEAR((p0.position_m - Vec3(inner->sample(0).position_m.x(),
-                                    inner->sample(0).position_m.y(), 0.2))
-                  .norm(),
-              0.0, 1e-12);
+  EXPECT_NEAR(
+      (p0.position_m - Vec3(inner->sample(0).position_m.x(), inner->sample(0).position_m.y(), 0.2))
+          .norm(),
+      0.0, 1e-12);
   EXPECT_EQ(m.phase(0.0), TrajectoryPhase::kTakeoff);
   // 1.3 m at 0.5 m/s with 1 m/s^2 ramps, then 1 s hover.
   const SmoothMove climb(1.3, 0.5, 1.0);

@@ -323,5 +323,42 @@ TEST(PolynomialTrajectory, ShortSegmentsStayAccurate) {
   }
 }
 
+TEST(PolynomialTrajectory, TenThousandWaypointsSolveThroughTheBand) {
+  // A dense solve needed 12.8 GB here (std::bad_alloc); the band solve needs a few MB. Checked
+  // against what any minimum-snap solution must be: through every waypoint, at rest at both
+  // ends, and C^3 at every join.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::size_t count = 10000;
+  std::vector<Waypoint> w(count);
+  std::vector<double> times(count - 1);
+  for (std::size_t i = 0; i < count; ++i) {
+    w[i].position_m = Vec3(0.5 * static_cast<double>(i), u(rng), 1.5 + 0.5 * u(rng));
+    if (i + 1 < count) times[i] = 0.5 + 0.4 * (u(rng) + 1.0);
+  }
+  const PolynomialTrajectory traj(w, times);
+  for (std::size_t i = 0; i < count; i += 97) {
+    EXPECT_LT((traj.sample(traj.knot_times_s()[i]).position_m - w[i].position_m).norm(), 1e-8)
+        << "waypoint " << i;
+  }
+  EXPECT_LT(traj.sample(traj.duration_s()).velocity_mps.norm(), 1e-12);
+  EXPECT_LT(traj.segment_derivative(0, 0.0, 1).norm(), 1e-9);
+  for (int i = 0; i + 1 < traj.segments(); i += 101) {
+    for (int k = 0; k <= 3; ++k) {
+      const Vec3 l = traj.segment_derivative(i, times[static_cast<std::size_t>(i)], k);
+      const Vec3 r = traj.segment_derivative(i + 1, 0.0, k);
+      EXPECT_LT((l - r).norm(), 1e-6 * (1.0 + l.norm())) << "join " << i << " d" << k;
+    }
+  }
+  // Beyond the limit: an error naming the key, never an allocation failure.
+  std::vector<Waypoint> many(kMaxPolynomialWaypoints + 1);
+  try {
+    PolynomialTrajectory(many, std::vector<double>(many.size() - 1, 1.0));
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'waypoints' has 100001 waypoints: at most 100000"));
+  }
+}
+
 }  // namespace
 }  // namespace mavmpc

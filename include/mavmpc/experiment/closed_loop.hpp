@@ -37,7 +37,10 @@ struct TickRecord {
 
 /// The figures of one run (the results.json keys of docs/design.md).
 struct RunSummary {
-  RmseResult rmse;                    ///< over [metrics_start_s, end] [m]
+  RmseResult rmse;  ///< over [metrics_start_s, end] [m], each tick alike
+  /// The same window, each tick weighted by the time to the next tick (rmse_time_weighted): on
+  /// `mavmpc run`'s even ticks equal to rmse; over MAVLink it counts a stall for how long it was.
+  RmseResult rmse_time_weighted;
   double max_error_m = 0.0;           ///< over the same window [m]
   double max_altitude_error_m = 0.0;  ///< max |z - z_ref| over the same window [m]
   std::optional<StepMetrics> step;    ///< step scenarios only
@@ -57,6 +60,12 @@ struct RunSummary {
   int reference_limited_ticks = 0;  ///< ticks with kReferenceLimited (the governor acted)
   int odometry_rejected = 0;        ///< odometry messages not passed to the controller
   int odometry_outliers = 0;        ///< of those, rejected by the observer's outlier gate
+  /// Ticks more than safety.max_sink_m below the lowest reference height since the vehicle
+  /// first reached it (a vehicle that cannot hold its height), and the deepest such sink [m].
+  int sink_ticks = 0;
+  double max_sink_m = 0.0;
+  /// Ticks whose reference turns faster than the vehicle's yaw-rate limit (it falls behind).
+  int yaw_rate_infeasible_ticks = 0;
   bool crashed = false;
   std::string crash_reason;  ///< empty unless crashed
   /// Ground contact (plants with a ground): touchdowns since the start, and the downward speed
@@ -64,6 +73,9 @@ struct RunSummary {
   int touchdowns = 0;
   double touchdown_speed_mps = 0.0;
   double touchdown_tilt_rad = 0.0;
+  /// The hardest touchdown (fastest downward), e.g. the first of a landing that hops [m/s], [s].
+  double hardest_touchdown_speed_mps = 0.0;
+  double hardest_touchdown_time_s = 0.0;
   /// The land detector fired (a trajectory with `land:`) and the rotors were cut to idle at
   /// landed_time_s [s]; the tracking figures cover the flight up to then.
   bool landed = false;

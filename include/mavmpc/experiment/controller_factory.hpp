@@ -18,6 +18,14 @@ namespace mavmpc {
 /// `compare`'s default set are built from it).
 std::vector<std::string> controller_names();
 
+/// What a user should know before flying `scenario` with `controller` (printed by `mavmpc run`):
+/// the LMPC with a heading that turns faster than kLmpcTurningHeadingWarn_radps, where its
+/// heading-free frame (eq. 6), fixed at the current heading over the horizon, mispredicts.
+std::vector<std::string> run_warnings(const Scenario& scenario, const std::string& controller);
+/// [rad/s]: a 1 rad/s turn on a circle makes the LMPC's error 3.4 to 3.9 times that at a fixed
+/// heading (docs/lmpc.md); 0.2 rad/s is within noise.
+inline constexpr double kLmpcTurningHeadingWarn_radps = 0.2;
+
 /// The named controller behind the scenario's reference governor and stale-state watchdog
 /// (watchdog -> governor -> controller, all behind Controller), built on the vehicle the
 /// controllers believe in (model_vehicle: the vehicle file with the scenario's model faults).

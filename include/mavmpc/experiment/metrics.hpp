@@ -27,6 +27,19 @@ RmseResult rmse(const std::vector<double>& time_s, const std::vector<double>& er
                 const std::vector<double>& error_y, const std::vector<double>& error_z,
                 double t_begin, double t_end);
 
+/// Time-weighted RMSE: each sample's squared error weighted by the time until the next sample
+/// (the series' last sample by final_interval_s), over the samples with t_begin <= t <= t_end:
+/// xyz = sqrt(sum_k w_k |e_k|^2 / sum_k w_k), per axis alike. Where samples come unevenly (a
+/// flight loop that stalled holds its last command, and its error, until the next tick) this is
+/// the RMS error over time, which the per-sample rmse() under-weights; for evenly spaced samples
+/// with final_interval_s the spacing both are the same. samples = those in the window; every
+/// field NaN when there are none or their weights sum to zero. A negative interval (times out of
+/// order) weighs zero.
+RmseResult rmse_time_weighted(const std::vector<double>& time_s, const std::vector<double>& error_x,
+                              const std::vector<double>& error_y,
+                              const std::vector<double>& error_z, double t_begin, double t_end,
+                              double final_interval_s);
+
 /// max_k |e_k| over the samples with t_begin <= t <= t_end [m]; NaN if there are none.
 double max_error_norm(const std::vector<double>& time_s, const std::vector<double>& error_x,
                       const std::vector<double>& error_y, const std::vector<double>& error_z,

@@ -33,6 +33,13 @@ class OuterLoop {
   /// useless once airborne: the ramp alone governs (no significance gate).
   void reset(const AttitudeCommand& acting, const VehicleState& odometry, bool on_ground) noexcept;
 
+  /// On a real vehicle the lift-off comes when the autopilot has spooled up, later than the
+  /// take-off reference starts. Until then (call it each tick on the ground) the force ramp and
+  /// the integral stay closed, so the ground's reaction cannot wind them up; lift_off() then
+  /// starts the observer's force afresh and opens the ramp from zero (docs/mavlink.md).
+  void hold_on_ground() noexcept;
+  void lift_off() noexcept;
+
   /// One tick at time_s (the clock the odometry is stamped in). odometry: the newest message
   /// if one arrived since the last tick, else nullptr. With engaged false (after a landing) the
   /// controller is not called and the command is zero thrust. Fills rec's reference, estimate,
@@ -63,6 +70,7 @@ class OuterLoop {
   double lead_s_ = 0.0;
   bool gate_ = true;  // the engagement's significance gate (off for a start on the ground)
   VehicleState accepted_;
+  AttitudeCommand last_command_;  // the observer's input after lift_off()
 };
 
 }  // namespace mavmpc

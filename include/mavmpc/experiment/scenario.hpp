@@ -38,6 +38,11 @@ struct SafetyLimits {
   /// run as failed, with the reason (`safety.max_altitude_loss_m`) [m]: a vehicle that cannot
   /// hold its height (e.g. too heavy for its rotors) must not be reported as flying.
   double max_altitude_loss_m = 1.0;
+  /// Being more than this below the lowest height the reference has asked for (once the vehicle
+  /// has reached it) is an event: the run could not follow its reference, whatever the
+  /// controller (`safety.max_sink_m`) [m], in (0, 100]. Odometry noise and the paper's
+  /// manoeuvres stay within centimetres; a vehicle near its thrust limit sinks decimetres.
+  double max_sink_m = 0.2;
 
   void validate(const std::string& where) const;
 };
@@ -81,7 +86,11 @@ struct Scenario {
   std::string name;         ///< file stem unless `name:` is given
   std::string description;  ///< one line for reports
   std::string source;       ///< file it came from ("<string>" when parsed from text)
-  VehicleParams vehicle;    ///< the airframe (plant and controllers)
+  /// The YAML text it was parsed from and the folder its relative paths resolve against: what a
+  /// copy in another process (Python's pickle) parses again before it sets the changed fields.
+  std::string yaml_text;
+  std::string base_dir;
+  VehicleParams vehicle;  ///< the airframe (plant and controllers)
   std::shared_ptr<const Trajectory> trajectory;
   SimSettings sim = default_scenario_sim();  ///< with the ground on (simulation.ground.enabled)
   WindSettings wind;

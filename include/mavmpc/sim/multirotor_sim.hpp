@@ -135,8 +135,8 @@ class MultirotorSim : public Plant {
   RotorVector rotor_speed_;
   RotorVector rotor_speed_cmd_;         // applied to the motors over the step
   RotorVector direct_rotor_speed_cmd_;  // set_rotor_speed_command()
-  AttitudeCommand command_;          // what the attitude controller acts on (after the delay)
-  AttitudeCommand pending_command_;  // last set_command(), entering the delay line
+  AttitudeCommand command_;             // what the attitude controller acts on (after the delay)
+  AttitudeCommand pending_command_;     // last set_command(), entering the delay line
   int delay_steps_ = 0;
   std::vector<AttitudeCommand> delay_line_;  // ring of delay_steps_ + 1, sized once
   std::size_t delay_head_ = 0;

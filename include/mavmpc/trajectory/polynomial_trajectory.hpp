@@ -28,14 +28,21 @@ enum class PolynomialOrder {
 /// unknowns (shared by neighbouring segments, which makes them continuous), positions are
 /// fixed at the waypoints, derivatives 1..r-1 are zero at both ends (rest to rest: velocity,
 /// acceleration and, for minimum snap, jerk), the interior derivatives are free and chosen to
-/// minimise sum_i int_0^T_i |p^(r)|^2 dt, a linear solve with the segment cost matrices.
+/// minimise sum_i int_0^T_i |p^(r)|^2 dt, a linear solve with the segment cost matrices. A
+/// segment couples only its two knots, so the system is a band matrix (half-width 2r - 1),
+/// solved by a band Cholesky factorisation in time and memory linear in the waypoints.
 ///
 /// Yaw is a minimum-jerk polynomial (degree 5) through the waypoint yaws, unwrapped first so
 /// each step between given yaws takes the short way (170 deg -> -170 deg passes through 180
 /// deg); the output is wrapped to (-pi, pi], yaw_rate is its derivative.
+/// Most waypoints a polynomial trajectory takes (about 30 MB of coefficients; a CSV trajectory
+/// takes millions of rows).
+inline constexpr std::size_t kMaxPolynomialWaypoints = 100000;
+
 class PolynomialTrajectory : public Trajectory {
  public:
-  /// Throws ConfigError for fewer than 2 waypoints, segment_times_s.size() !=
+  /// Throws ConfigError for fewer than 2 or more than kMaxPolynomialWaypoints waypoints,
+  /// segment_times_s.size() !=
   /// waypoints.size() - 1, a segment time not in (0, 1e6] s, a position beyond 1e6 m or a yaw
   /// beyond 3600 deg either way (NaN and infinity included).
   PolynomialTrajectory(const std::vector<Waypoint>& waypoints,

@@ -31,8 +31,8 @@ SetAttitudeTarget sample_setpoint() {
   ThrottleMapSettings t;
   t.hover_throttle = 0.634;
   t.thrust_model_factor = 1.0;
-  return setpoint_from_command(AttitudeCommand{0.1, -0.2, 0.3, 30.0}, 0.7,
-                               ThrottleMap(t, 33.55));
+  return setpoint_from_command(AttitudeCommand{0.1, -0.2, 0.3, 30.0}, 0.7, ThrottleMap(t, 33.55),
+                               AttitudeSetpointStyle::kYawRateOnly);
 }
 
 template <typename M>
@@ -51,8 +51,7 @@ template <typename M>
 void parse_message(benchmark::State& state, const M& m) {
   std::uint8_t payload[kMaxPayloadLength];
   std::uint8_t frame[kMaxFrameLength];
-  const std::size_t len =
-      encode_frame(0, 1, 1, message_id(m), payload, encode(m, payload), frame);
+  const std::size_t len = encode_frame(0, 1, 1, message_id(m), payload, encode(m, payload), frame);
   FrameParser parser;
   M out;
   for (auto _ : state) {
@@ -67,9 +66,7 @@ void BM_MavlinkParseOdometry(benchmark::State& s) { parse_message(s, sample_odom
 void BM_MavlinkEncodeSetAttitudeTarget(benchmark::State& s) {
   encode_message(s, sample_setpoint());
 }
-void BM_MavlinkParseSetAttitudeTarget(benchmark::State& s) {
-  parse_message(s, sample_setpoint());
-}
+void BM_MavlinkParseSetAttitudeTarget(benchmark::State& s) { parse_message(s, sample_setpoint()); }
 void BM_MavlinkEncodeHeartbeat(benchmark::State& s) { encode_message(s, Heartbeat{}); }
 void BM_MavlinkParseHeartbeat(benchmark::State& s) { parse_message(s, Heartbeat{}); }
 
@@ -93,8 +90,9 @@ void BM_MavlinkFlyTickWithoutController(benchmark::State& state) {
       decode(f, &m);
       state_from_odometry(m, 0.0, &s);
     });
-    const SetAttitudeTarget sp = setpoint_from_command(
-        AttitudeCommand{0.1, -0.2, 0.3, 30.0}, euler_from_quaternion(s.attitude).yaw_rad, map);
+    const SetAttitudeTarget sp = setpoint_from_command(AttitudeCommand{0.1, -0.2, 0.3, 30.0},
+                                                       euler_from_quaternion(s.attitude).yaw_rad,
+                                                       map, AttitudeSetpointStyle::kYawRateOnly);
     benchmark::DoNotOptimize(
         encode_frame(1, 1, 191, kIdSetAttitudeTarget, payload, encode(sp, payload), out));
   }

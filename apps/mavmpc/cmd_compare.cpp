@@ -71,6 +71,20 @@ const std::vector<std::string> kCompareOutputs = {
     "report.md", "results.json", "latency.json", "runs", "plots", "plots_meta.json", "plots.log"};
 const std::vector<std::string> kFaultOutputs = {"faults.md", "faults.json", "runs"};
 
+// The controllers to compare (all when none is given); an unknown name is refused before
+// anything runs or is written.
+std::vector<std::string> checked_controllers(const std::vector<std::string>& given) {
+  const std::vector<std::string> known = controller_names();
+  if (given.empty()) return known;
+  for (const std::string& name : given) {
+    if (std::find(known.begin(), known.end(), name) != known.end()) continue;
+    std::string allowed;
+    for (const std::string& k : known) allowed += (allowed.empty() ? "" : ", ") + k;
+    throw ConfigError("--controllers: unknown controller '" + name + "': allowed: " + allowed);
+  }
+  return given;
+}
+
 // A default path (not given on the command line) is looked up where the shipped files are.
 std::string shipped_or_given(const std::string& value, const std::string& default_value) {
   return value == default_value ? find_shipped_file(value) : value;
@@ -86,10 +100,10 @@ void write_hover_xy_csv(const fs::path& path, const RunResult& run) {
   f << "time_s,x_m,y_m,ref_x_m,ref_y_m,wind_x_mps,wind_y_mps,wind_z_mps\n";
   f << std::fixed;
   for (const TickRecord& t : run.ticks) {
-    f << std::setprecision(4) << t.time_s << std::setprecision(6) << ','
-      << t.truth.position_m.x() << ',' << t.truth.position_m.y() << ','
-      << t.reference.position_m.x() << ',' << t.reference.position_m.y() << std::setprecision(4)
-      << ',' << t.wind_mps.x() << ',' << t.wind_mps.y() << ',' << t.wind_mps.z() << '\n';
+    f << std::setprecision(4) << t.time_s << std::setprecision(6) << ',' << t.truth.position_m.x()
+      << ',' << t.truth.position_m.y() << ',' << t.reference.position_m.x() << ','
+      << t.reference.position_m.y() << std::setprecision(4) << ',' << t.wind_mps.x() << ','
+      << t.wind_mps.y() << ',' << t.wind_mps.z() << '\n';
   }
   file.commit();
 }
@@ -200,8 +214,6 @@ std::string latency_experiment(const CompareOptions& o, const fs::path& out,
 
 // `compare --faults`: every fault scenario for every controller, judged and tabulated.
 void fault_campaign_command(const CompareOptions& o) {
-  const OutputDirectoryLock lock(o.out, "mavmpc compare --faults");
-  remove_outputs(lock.dir(), kFaultOutputs);
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(o.faults_dir)) {
     if (e.path().extension() == ".yaml") files.push_back(e.path());
@@ -210,16 +222,16 @@ void fault_campaign_command(const CompareOptions& o) {
   if (files.empty()) throw ConfigError(o.faults_dir + ": no fault scenario files (*.yaml)");
   std::vector<Scenario> scenarios;
   for (const fs::path& f : files) scenarios.push_back(load_scenario_file(f.string()));
-  const std::vector<std::string> controllers =
-      o.controllers.empty() ? controller_names() : o.controllers;
+  const std::vector<std::string> controllers = checked_controllers(o.controllers);
   const int threads =
       o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const std::vector<ComparisonJob> jobs = comparison_jobs(scenarios.size(), controllers, 1);
 
+  // Everything is checked before --out is touched: a refused campaign leaves nothing there.
+  const OutputDirectoryLock lock(o.out, "mavmpc compare --faults");
+  remove_outputs(lock.dir(), kFaultOutputs);
   const fs::path out(o.out);
-  std::error_code ec;
-  fs::create_directories(out / "runs", ec);
-  if (ec) throw ConfigError(o.out + ": cannot create output directory: " + ec.message());
+  create_output_directory(out / "runs", "mavmpc compare --faults");
   std::fprintf(stderr,
                "mavmpc compare --faults: %zu runs (%zu scenarios x %zu controllers) on %d "
                "threads\n",
@@ -326,26 +338,24 @@ void compare_command(const CompareOptions& given) {
     throw ConfigError("--sweep-only and --no-sweeps exclude each other");
   }
   const bool keep_all = o.keep_logs == "all";
-  const OutputDirectoryLock lock(o.out, "mavmpc compare");
-  remove_outputs(lock.dir(), kCompareOutputs);
   std::vector<Scenario> scenarios;
   if (!o.sweep_only) {
     for (const std::string& name : kExperiments) {
       scenarios.push_back(load_scenario_file((fs::path(o.config_dir) / (name + ".yaml")).string()));
     }
   }
-  const std::vector<std::string> controllers =
-      o.controllers.empty() ? controller_names() : o.controllers;
+  const std::vector<std::string> controllers = checked_controllers(o.controllers);
   const int seeds = o.quick ? 1 : o.seeds;
   const int threads =
       o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const std::vector<ComparisonJob> jobs = comparison_jobs(scenarios.size(), controllers, seeds);
 
+  // Everything is checked before --out is touched: a refused comparison leaves nothing there.
+  const OutputDirectoryLock lock(o.out, "mavmpc compare");
+  remove_outputs(lock.dir(), kCompareOutputs);
   const fs::path out(o.out);
-  std::error_code ec;
-  fs::create_directories(out / "runs", ec);
-  if (ec) throw ConfigError(o.out + ": cannot create output directory: " + ec.message());
-  fs::create_directories(out / "plots", ec);
+  create_output_directory(out / "runs", "mavmpc compare");
+  if (!o.no_plots) create_output_directory(out / "plots", "mavmpc compare");
 
   std::vector<RunResult> runs;
   if (!jobs.empty()) {

@@ -1,4 +1,5 @@
 // `mavmpc fly`: fly a PX4 or ArduPilot vehicle (or `mavmpc sim`) over MAVLink v2.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -13,6 +14,7 @@
 #include "mavmpc/experiment/results_io.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 #include "mavmpc/mavlink/offboard_session.hpp"
+#include "realtime_options.hpp"
 
 namespace mavmpc::cli {
 namespace {
@@ -24,18 +26,31 @@ struct FlyOptions {
   std::string out;
   std::optional<std::string> duration_s;  // unset: the scenario's
   bool quiet = false;
+  std::string setpoints = "attitude";
+  std::string reference = "start";
   mavlink::OffboardSettings settings;
+  RealtimeSettings realtime_setup;
 };
 
 int exit_code_of(mavlink::OffboardEnd e) {
   switch (e) {
-    case mavlink::OffboardEnd::kDuration: return 0;
-    case mavlink::OffboardEnd::kSafetyLimit: return 1;
+    case mavlink::OffboardEnd::kDuration:
+    case mavlink::OffboardEnd::kLanded:
+      return 0;
+    case mavlink::OffboardEnd::kNotFollowing:
+      return 5;
+    case mavlink::OffboardEnd::kVehicleTookOver:
+      return 6;
+    case mavlink::OffboardEnd::kSafetyLimit:
+      return 1;
     case mavlink::OffboardEnd::kLinkLost:
     case mavlink::OffboardEnd::kNoHeartbeat:
-    case mavlink::OffboardEnd::kNoOdometry: return 3;
-    case mavlink::OffboardEnd::kCommandRefused: return 4;
-    case mavlink::OffboardEnd::kInterrupted: return 130;
+    case mavlink::OffboardEnd::kNoOdometry:
+      return 3;
+    case mavlink::OffboardEnd::kCommandRefused:
+      return 4;
+    case mavlink::OffboardEnd::kInterrupted:
+      return 130;
   }
   return 1;
 }
@@ -46,6 +61,14 @@ void fly_command(FlyOptions o) {
   o.settings.duration_s = scenario.duration_s;
   scenario.validate();
   o.settings.validate();
+  apply_realtime_options(o.realtime_setup, o.quiet);  // refused: exit 2 before anything is flown
+  if (o.controller.empty()) {
+    if (o.settings.setpoints != mavlink::OffboardSettings::Setpoints::kPosition) {
+      throw ConfigError("mavmpc fly: '--controller' is required (allowed: " +
+                        cli::controller_option_help() + "), except with --setpoints position");
+    }
+    o.controller = "pid";  // not used: the autopilot's own position controller flies
+  }
   std::unique_ptr<Controller> controller = make_controller(o.controller, scenario);
   // Locked before the flight: another run cannot write here while we fly.
   const OutputDirectoryLock lock(o.out, "mavmpc fly --mavlink " + o.url);
@@ -80,7 +103,26 @@ void fly_command(FlyOptions o) {
   link_json["odometry_age_ms"] = timing_json(r.odometry_age_ms);
   link_json["odometry_to_setpoint_us"] = timing_json(r.loop_latency_us);
   link_json["odometry_gaps"] = r.odometry_gaps;
+  link_json["setpoints"] = r.setpoint_style;
+  link_json["attitude_targets"] = r.attitude_targets;
+  link_json["attitude_targets_matched"] = r.attitude_targets_matched;
   results["link"] = link_json;
+  const auto number_or_null = [](double v) {
+    return std::isnan(v) ? nlohmann::json() : nlohmann::json(v);
+  };
+  results["reference_offset_m"] = {r.reference_offset_m.x(), r.reference_offset_m.y(),
+                                   r.reference_offset_m.z()};
+  nlohmann::json params = nlohmann::json::array();
+  for (const mavlink::ParameterFinding& f : r.parameters) {
+    params.push_back(
+        {{"name", f.name}, {"value", f.value}, {"refused", f.refuse}, {"note", f.text}});
+  }
+  results["autopilot_parameters"] = params;
+  results["takeoff_landing"] = {
+      {"liftoff_s", number_or_null(r.liftoff_s)},
+      {"touchdown_s", number_or_null(r.touchdown_s)},
+      {"vehicle_landed_after_s", number_or_null(r.vehicle_landed_after_s)},
+      {"vehicle_disarmed_after_s", number_or_null(r.vehicle_disarmed_after_s)}};
   results["events"] = r.events;
   write_text_file(out / "results.json", results.dump(2) + "\n");  // last: the flight is complete
   if (!quiet) {
@@ -88,8 +130,8 @@ void fly_command(FlyOptions o) {
     std::printf(
         "link: odometry age p50 %.2f ms p99 %.2f ms; odometry -> set-point p50 %.0f us p99 "
         "%.0f us; %llu CRC errors, %llu lost frames\n",
-        r.odometry_age_ms.p50, r.odometry_age_ms.p99, r.loop_latency_us.p50,
-        r.loop_latency_us.p99, static_cast<unsigned long long>(r.link.parser.crc_errors),
+        r.odometry_age_ms.p50, r.odometry_age_ms.p99, r.loop_latency_us.p50, r.loop_latency_us.p99,
+        static_cast<unsigned long long>(r.link.parser.crc_errors),
         static_cast<unsigned long long>(r.link.sequence_gaps));
     std::printf("wrote %s and %s\n", (out / "log.csv").c_str(), (out / "results.json").c_str());
   }
@@ -107,10 +149,13 @@ void add_fly_command(CLI::App& app) {
       "settings and the reference; its simulation, wind and sensor sections are ignored. The "
       "reference clock starts at the first odometry. Writes log.csv (the 'true' columns are the "
       "vehicle's own estimate) and results.json with link statistics. Exit: 0 done, 1 safety "
-      "limit, 2 bad input, 3 link (no heartbeat, no odometry, lost), 4 arming or mode refused, "
-      "130 interrupted");
+      "limit or too far from an absolute reference, 2 bad input, 3 link (no heartbeat, no "
+      "odometry, lost), 4 arming, mode or take-off refused or unanswered, 5 the vehicle does not "
+      "take the set-points (or a parameter says it would misread them), 6 the vehicle left the "
+      "offboard mode or disarmed on its own, 130 interrupted");
   fly->add_option("--scenario", o->scenario, "Scenario file (YAML)")->required();
-  fly->add_option("--controller", o->controller, cli::controller_option_help())->required();
+  fly->add_option("--controller", o->controller,
+                  cli::controller_option_help() + " (not with --setpoints position)");
   fly->add_option("--mavlink", o->url,
                   "Connection: udpin://HOST:PORT (listen), udpout://HOST:PORT (send to), "
                   "serial://DEVICE:BAUD (UART, 8N1)")
@@ -129,8 +174,42 @@ void add_fly_command(CLI::App& app) {
   fly->add_option("--shutdown-hover", o->settings.shutdown_hover_s,
                   "Level hover set-points sent before stopping (end or SIGINT/SIGTERM) [s]")
       ->default_val(1.0);
+  fly->add_option("--setpoints", o->setpoints,
+                  "attitude: the controller's SET_ATTITUDE_TARGET (default); position: the "
+                  "reference as SET_POSITION_TARGET_LOCAL_NED for the autopilot's own position "
+                  "controller (ArduPilot GUIDED, PX4 OFFBOARD), the baseline to compare against")
+      ->check(CLI::IsMember({"attitude", "position"}))
+      ->default_val("attitude");
+  fly->add_option("--reference", o->reference,
+                  "start: the reference moved to start where the vehicle is (default); "
+                  "absolute: as the scenario gives it, in the vehicle's local frame")
+      ->check(CLI::IsMember({"start", "absolute"}))
+      ->default_val("start");
+  fly->add_option("--max-start-distance", o->settings.max_start_distance_m,
+                  "With --reference absolute: refuse a vehicle farther than this from the "
+                  "reference's start [m]")
+      ->default_val(0.5);
+  fly->add_flag("!--no-parameter-check", o->settings.check_parameters,
+                "Do not read the autopilot parameters that change the set-points");
+  fly->add_flag("!--no-follow-check", o->settings.check_following,
+                "Do not end the flight when the vehicle does not take the set-points");
+  fly->add_option("--spool-up", o->settings.spool_up_s,
+                  "A take-off waits this long after arming (motor spool-up) [s]")
+      ->default_val(1.0);
+  fly->add_option("--arm-timeout", o->settings.arm_timeout_s,
+                  "A take-off ends the flight if not armed and in the offboard mode by then [s]")
+      ->default_val(15.0);
   fly->add_flag("--quiet", o->quiet, "Print nothing but errors");
-  fly->callback([o]() { fly_command(*o); });
+  add_realtime_options(fly, &o->realtime_setup);
+  fly->callback([o]() {
+    o->settings.setpoints = o->setpoints == "position"
+                                ? mavlink::OffboardSettings::Setpoints::kPosition
+                                : mavlink::OffboardSettings::Setpoints::kAttitude;
+    o->settings.reference_origin = o->reference == "absolute"
+                                       ? mavlink::OffboardSettings::ReferenceOrigin::kAbsolute
+                                       : mavlink::OffboardSettings::ReferenceOrigin::kStart;
+    fly_command(*o);
+  });
 }
 
 }  // namespace mavmpc::cli

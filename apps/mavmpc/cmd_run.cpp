@@ -81,6 +81,9 @@ void run_command(const RunOptions& o) {
   apply_overrides(o, &scenario);
   scenario.validate();
   std::unique_ptr<Controller> controller = make_controller(o.controller, scenario);
+  for (const std::string& w : run_warnings(scenario, o.controller)) {
+    std::fprintf(stderr, "mavmpc: warning: %s\n", w.c_str());
+  }
 
   // One run per directory: a second run into it is refused while this one holds the lock.
   const OutputDirectoryLock lock(o.out, "mavmpc run --scenario " + o.scenario + " --controller " +
@@ -92,21 +95,30 @@ void run_command(const RunOptions& o) {
   remove_outputs(out, {"results.json"});
 
   g_stop_requested.store(false);
-  RunResult run;
-  {
-    const StopOnSignal stop_on_signal;
-    run = run_closed_loop(scenario, *controller, &g_stop_requested);
-  }
+  // Over the run and the writing: a signal while the files are written (a second or more for a
+  // long run) lets them be finished first, and is said, instead of dropping the run unseen.
+  const StopOnSignal stop_on_signal;
+  RunResult run = run_closed_loop(scenario, *controller, &g_stop_requested);
   if (!run.summary.complete && g_stop_signal != 0) {
     run.summary.stop_reason = std::string(g_stop_signal == SIGTERM ? "SIGTERM" : "SIGINT") + ": " +
                               run.summary.stop_reason;
   }
+  const bool stopped_in_flight = g_stop_signal != 0;
   {
     AtomicFile log(out / "log.csv");
     write_log_csv(log.stream(), run);
     log.commit();
   }
   write_file_atomically(out / "results.json", results_json(run) + "\n");  // last: the mark
+  if (!stopped_in_flight && g_stop_signal != 0) {
+    const int sig = static_cast<int>(g_stop_signal);
+    std::fprintf(stderr,
+                 "mavmpc: %s received while writing the outputs: the run was complete and its "
+                 "log.csv and results.json were finished first (exit %d)\n",
+                 sig == SIGTERM ? "SIGTERM" : "SIGINT", 128 + sig);
+    set_exit_code(128 + sig);
+    return;
+  }
   if (!o.quiet || !run.summary.complete) {
     std::printf("%s", summary_table({&run}).c_str());
     std::printf("reference peak speed %.2f m/s, peak acceleration %.2f m/s^2\n",

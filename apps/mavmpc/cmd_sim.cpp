@@ -2,8 +2,8 @@
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +13,7 @@
 #include "mavmpc/core/output_files.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 #include "mavmpc/mavlink/simulated_autopilot.hpp"
+#include "realtime_options.hpp"
 
 namespace mavmpc::cli {
 namespace {
@@ -25,7 +26,9 @@ struct SimOptions {
   bool no_odometry = false;
   bool quiet = false;
   std::vector<std::string> outages;
+  std::vector<double> start_offset;
   mavlink::SimulatedAutopilotSettings settings;
+  RealtimeSettings realtime_setup;
 };
 
 mavlink::LinkOutage parse_outage(const std::string& text) {
@@ -56,12 +59,11 @@ void write_sim_log(const std::filesystem::path& path, const mavlink::SimulatedAu
   for (const auto& s : r.samples) {
     const EulerAngles e = euler_from_quaternion(s.truth.attitude);
     const VehicleState& x = s.truth;
-    f << s.time_s << ',' << x.position_m.x() << ',' << x.position_m.y() << ','
-      << x.position_m.z() << ',' << x.velocity_mps.x() << ',' << x.velocity_mps.y() << ','
-      << x.velocity_mps.z() << ',' << e.roll_rad << ',' << e.pitch_rad << ',' << e.yaw_rad << ','
-      << s.command.roll_rad << ',' << s.command.pitch_rad << ',' << s.command.yaw_rate_radps
-      << ',' << s.command.thrust_n << ',' << s.offboard << ',' << s.armed << ',' << s.failsafe
-      << ',' << s.in_outage << '\n';
+    f << s.time_s << ',' << x.position_m.x() << ',' << x.position_m.y() << ',' << x.position_m.z()
+      << ',' << x.velocity_mps.x() << ',' << x.velocity_mps.y() << ',' << x.velocity_mps.z() << ','
+      << e.roll_rad << ',' << e.pitch_rad << ',' << e.yaw_rad << ',' << s.command.roll_rad << ','
+      << s.command.pitch_rad << ',' << s.command.yaw_rate_radps << ',' << s.command.thrust_n << ','
+      << s.offboard << ',' << s.armed << ',' << s.failsafe << ',' << s.in_outage << '\n';
   }
   file.commit();
 }
@@ -71,7 +73,11 @@ void sim_command(SimOptions o) {
   scenario.validate();
   for (const std::string& text : o.outages) o.settings.outages.push_back(parse_outage(text));
   o.settings.offer_odometry = !o.no_odometry;
+  if (!o.start_offset.empty()) {
+    o.settings.start_offset_m = Vec3(o.start_offset[0], o.start_offset[1], o.start_offset[2]);
+  }
   o.settings.validate();
+  apply_realtime_options(o.realtime_setup, o.quiet);
   std::optional<OutputDirectoryLock> lock;
   if (!o.out.empty()) lock.emplace(o.out, "mavmpc sim --mavlink " + o.url);
   mavlink::MavlinkLink link(mavlink::open_transport(mavlink::parse_connection_url(o.url)), 1,
@@ -142,7 +148,12 @@ void add_sim_command(CLI::App& app) {
   sim->add_option("--exit-after-silence", o->settings.exit_after_silence_s,
                   "Exit this long after the last set-point [s]")
       ->default_val(3.0);
+  sim->add_option("--start-offset", o->start_offset,
+                  "Start this far from the reference's first point: X,Y,Z [m] (ENU)")
+      ->delimiter(',')
+      ->expected(3);
   sim->add_flag("--quiet", o->quiet, "Print nothing but errors");
+  add_realtime_options(sim, &o->realtime_setup);
   sim->callback([o]() { sim_command(*o); });
 }
 

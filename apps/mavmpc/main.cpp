@@ -40,7 +40,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message; its own exit codes (105, 106, ...) become the documented 2 for
+    // bad input, and --help stays 0.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const mavmpc::ConfigError& e) {
     std::fprintf(stderr, "mavmpc: error: %s\n", e.what());
     return 2;

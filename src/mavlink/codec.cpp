@@ -16,7 +16,8 @@ struct CrcTable {
   constexpr CrcTable() {
     for (int i = 0; i < 256; ++i) {
       std::uint16_t c = static_cast<std::uint16_t>(i);
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? static_cast<std::uint16_t>((c >> 1) ^ 0x8408) : c >> 1;
+      for (int k = 0; k < 8; ++k)
+        c = (c & 1) ? static_cast<std::uint16_t>((c >> 1) ^ 0x8408) : c >> 1;
       entry[static_cast<std::size_t>(i)] = c;
     }
   }
@@ -42,8 +43,8 @@ const MessageInfo* find_message_info(std::uint32_t id) {
 }
 
 std::size_t encode_frame(std::uint8_t sequence, std::uint8_t system_id, std::uint8_t component_id,
-                         std::uint32_t message_id, const std::uint8_t* payload,
-                         std::size_t length, std::uint8_t* out) {
+                         std::uint32_t message_id, const std::uint8_t* payload, std::size_t length,
+                         std::uint8_t* out) {
   const MessageInfo* info = find_message_info(message_id);
   if (info == nullptr || length > info->max_length) return 0;
   // v2 drops trailing zero bytes of the payload; at least one byte stays.
@@ -71,6 +72,7 @@ void FrameParser::reset() {
   size_ = 0;
   expected_ = 0;
   pending_count_ = 0;
+  skipped_ready_ = false;
 }
 
 void FrameParser::pending_push_back(std::uint8_t byte) {
@@ -163,6 +165,11 @@ bool FrameParser::step(std::uint8_t byte) {
   return false;
 }
 
+void FrameParser::note_skipped(std::uint32_t id) {
+  skipped_ = FrameHeader{buffer_[4], buffer_[5], buffer_[6], id};
+  skipped_ready_ = true;
+}
+
 bool FrameParser::finish_frame() {
   const std::size_t length = buffer_[1];
   const std::uint32_t id = static_cast<std::uint32_t>(buffer_[7]) |
@@ -172,6 +179,7 @@ bool FrameParser::finish_frame() {
   if (info == nullptr) {
     // Cannot be checked without its CRC_EXTRA: skipped whole, as MAVLink's parsers do.
     ++stats_.unknown_messages;
+    note_skipped(id);
     state_ = State::kIdle;
     size_ = 0;
     return false;
@@ -183,8 +191,8 @@ bool FrameParser::finish_frame() {
   }
   std::uint16_t crc = crc_calculate(buffer_.data() + 1, kHeaderLength - 1 + length);
   crc = crc_accumulate(info->crc_extra, crc);
-  const std::uint16_t wire = static_cast<std::uint16_t>(
-      buffer_[kHeaderLength + length] | (buffer_[kHeaderLength + length + 1] << 8));
+  const std::uint16_t wire = static_cast<std::uint16_t>(buffer_[kHeaderLength + length] |
+                                                        (buffer_[kHeaderLength + length + 1] << 8));
   if (crc != wire) {
     ++stats_.crc_errors;
     resync();
@@ -195,6 +203,7 @@ bool FrameParser::finish_frame() {
   if (buffer_[2] & kIncompatFlagSigned) {
     // A genuine signed frame; signing is not implemented, so it is refused (and counted).
     ++stats_.signed_rejected;
+    note_skipped(id);
     return false;
   }
   frame_.sequence = buffer_[4];

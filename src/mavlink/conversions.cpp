@@ -25,6 +25,9 @@ bool state_from_odometry(const Odometry& m, double time_s, VehicleState* state) 
   const bool body_velocity = m.child_frame_id == kFrameBodyFrd;
   const bool world_velocity = m.child_frame_id == m.frame_id;
   if (!local_frame || !(body_velocity || world_velocity)) return false;
+  // quality: -1 = the estimator failed, 0 = unset (what most senders send), 1..100 = worst to
+  // best (common.xml). A failed estimate, or a number outside the definition, is no state.
+  if (m.quality < kOdometryQualityUnset || m.quality > kOdometryQualityBest) return false;
   Quat q_ned_frd;
   if (!finite_quaternion(m.q, &q_ned_frd)) return false;
   VehicleState s;
@@ -84,8 +87,18 @@ bool state_from_position_attitude(const LocalPositionNed& p, const AttitudeQuate
   return true;
 }
 
+AttitudeSetpointStyle setpoint_style_for(std::uint8_t autopilot) {
+  return autopilot == kMavAutopilotArdupilotmega ? AttitudeSetpointStyle::kAllBodyRates
+                                                 : AttitudeSetpointStyle::kYawRateOnly;
+}
+
+const char* to_string(AttitudeSetpointStyle style) {
+  return style == AttitudeSetpointStyle::kAllBodyRates ? "all body rates (type_mask 0)"
+                                                       : "yaw rate only (type_mask 3)";
+}
+
 SetAttitudeTarget setpoint_from_command(const AttitudeCommand& command, double yaw_enu_rad,
-                                        const ThrottleMap& throttle) {
+                                        const ThrottleMap& throttle, AttitudeSetpointStyle style) {
   SetAttitudeTarget m;
   const Quat q = ned_frd_from_enu_flu(
       quaternion_from_euler({command.roll_rad, command.pitch_rad, yaw_enu_rad}));
@@ -95,7 +108,37 @@ SetAttitudeTarget setpoint_from_command(const AttitudeCommand& command, double y
   // tilt the body and heading rates differ by cos(roll)cos(pitch), which the loop absorbs.)
   m.body_yaw_rate = static_cast<float>(-command.yaw_rate_radps);
   m.thrust = static_cast<float>(throttle.throttle_from_thrust(command.thrust_n));
-  m.type_mask = kAttitudeYawRateThrustMask;
+  m.type_mask = style == AttitudeSetpointStyle::kAllBodyRates ? kAttitudeAllRatesThrustMask
+                                                              : kAttitudeYawRateThrustMask;
+  return m;
+}
+
+bool attitude_target_roll_pitch(const AttitudeTarget& m, double* roll_rad, double* pitch_rad) {
+  Quat q_ned_frd;
+  if (!finite_quaternion(m.q, &q_ned_frd)) return false;
+  const EulerAngles e = euler_from_quaternion(enu_flu_from_ned_frd(q_ned_frd));
+  *roll_rad = e.roll_rad;
+  *pitch_rad = e.pitch_rad;
+  return true;
+}
+
+SetPositionTargetLocalNed position_target_from_reference(const ReferencePoint& reference) {
+  SetPositionTargetLocalNed m;
+  const Vec3 p = ned_from_enu(reference.position_m);
+  const Vec3 v = ned_from_enu(reference.velocity_mps);
+  const Vec3 a = ned_from_enu(reference.acceleration_mps2);
+  m.x = static_cast<float>(p.x());
+  m.y = static_cast<float>(p.y());
+  m.z = static_cast<float>(p.z());
+  m.vx = static_cast<float>(v.x());
+  m.vy = static_cast<float>(v.y());
+  m.vz = static_cast<float>(v.z());
+  m.afx = static_cast<float>(a.x());
+  m.afy = static_cast<float>(a.y());
+  m.afz = static_cast<float>(a.z());
+  m.yaw = static_cast<float>(ned_yaw_from_enu(reference.yaw_rad));
+  m.type_mask = kPositionIgnoreYawRate;
+  m.coordinate_frame = kFrameLocalNed;
   return m;
 }
 

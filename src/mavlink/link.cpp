@@ -34,17 +34,27 @@ bool MavlinkLink::send_payload(std::uint32_t message_id, const std::uint8_t* pay
 void MavlinkLink::count_received(const Frame& f) {
   const int index = known_message_index(f.message_id);
   if (index >= 0) ++stats_.received[static_cast<std::size_t>(index)];
-  PeerSequence* slot = &peers_.back();
-  for (PeerSequence& p : peers_) {
-    if (!p.used || (p.system_id == f.system_id && p.component_id == f.component_id)) {
-      slot = &p;
-      break;
-    }
+}
+
+void MavlinkLink::count_sequence(std::uint8_t system_id, std::uint8_t component_id,
+                                 std::uint8_t sequence) {
+  for (std::size_t i = 0; i < stats_.sender_count; ++i) {
+    SenderSequence& s = stats_.senders[i];
+    if (s.system_id != system_id || s.component_id != component_id) continue;
+    // The sequence wraps at 256: the frames between the last one and this are lost (a repeated
+    // number, a duplicate or a sender's restart, counts as 255 lost: it cannot be told apart).
+    const auto lost = static_cast<std::uint8_t>(sequence - s.last_sequence - 1);
+    s.sequence_gaps += lost;
+    stats_.sequence_gaps += lost;
+    s.last_sequence = sequence;
+    ++s.frames;
+    return;
   }
-  if (slot->used && slot->system_id == f.system_id && slot->component_id == f.component_id) {
-    stats_.sequence_gaps += static_cast<std::uint8_t>(f.sequence - slot->last - 1);
+  if (stats_.sender_count == stats_.senders.size()) {
+    ++stats_.untracked_sender_frames;
+    return;
   }
-  *slot = PeerSequence{f.system_id, f.component_id, f.sequence, true};
+  stats_.senders[stats_.sender_count++] = SenderSequence{system_id, component_id, sequence, 1, 0};
 }
 
 LinkStats MavlinkLink::stats() const {

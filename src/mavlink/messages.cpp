@@ -42,8 +42,8 @@ class Reader {
 
 // Each message's fields, in wire order, once: the same list writes (Io = Writer, M const) and
 // reads (Io = Reader). The order is common.xml's wire order (see messages.hpp).
-#define MAVMPC_MESSAGE_FIELDS(Type) \
-  template <typename Io, typename M>  \
+#define MAVMPC_MESSAGE_FIELDS(Type)  \
+  template <typename Io, typename M> \
   std::enable_if_t<std::is_same_v<std::remove_const_t<M>, Type>> fields(Io& io, M& m)
 
 MAVMPC_MESSAGE_FIELDS(Heartbeat) {
@@ -142,17 +142,66 @@ MAVMPC_MESSAGE_FIELDS(Odometry) {
   io(m.quality);
 }
 
+MAVMPC_MESSAGE_FIELDS(AttitudeTarget) {
+  io(m.time_boot_ms);
+  io(m.q);
+  io(m.body_roll_rate);
+  io(m.body_pitch_rate);
+  io(m.body_yaw_rate);
+  io(m.thrust);
+  io(m.type_mask);
+}
+
+MAVMPC_MESSAGE_FIELDS(SetPositionTargetLocalNed) {
+  io(m.time_boot_ms);
+  io(m.x);
+  io(m.y);
+  io(m.z);
+  io(m.vx);
+  io(m.vy);
+  io(m.vz);
+  io(m.afx);
+  io(m.afy);
+  io(m.afz);
+  io(m.yaw);
+  io(m.yaw_rate);
+  io(m.type_mask);
+  io(m.target_system);
+  io(m.target_component);
+  io(m.coordinate_frame);
+}
+
+MAVMPC_MESSAGE_FIELDS(ParamRequestRead) {
+  io(m.param_index);
+  io(m.target_system);
+  io(m.target_component);
+  io(m.param_id);
+}
+
+MAVMPC_MESSAGE_FIELDS(ParamValue) {
+  io(m.param_value);
+  io(m.param_count);
+  io(m.param_index);
+  io(m.param_id);
+  io(m.param_type);
+}
+
+MAVMPC_MESSAGE_FIELDS(ExtendedSysState) {
+  io(m.vtol_state);
+  io(m.landed_state);
+}
+
 }  // namespace
 
-#define MAVMPC_MESSAGE_CODEC(Type)                           \
-  std::size_t encode(const Type& m, std::uint8_t* out) {     \
-    Writer w(out);                                           \
-    fields(w, m);                                            \
-    return w.size();                                         \
-  }                                                          \
-  void decode(const Frame& f, Type* m) {                     \
-    Reader r(f);                                             \
-    fields(r, *m);                                           \
+#define MAVMPC_MESSAGE_CODEC(Type)                       \
+  std::size_t encode(const Type& m, std::uint8_t* out) { \
+    Writer w(out);                                       \
+    fields(w, m);                                        \
+    return w.size();                                     \
+  }                                                      \
+  void decode(const Frame& f, Type* m) {                 \
+    Reader r(f);                                         \
+    fields(r, *m);                                       \
   }
 
 MAVMPC_MESSAGE_CODEC(Heartbeat)
@@ -164,5 +213,10 @@ MAVMPC_MESSAGE_CODEC(SetAttitudeTarget)
 MAVMPC_MESSAGE_CODEC(Timesync)
 MAVMPC_MESSAGE_CODEC(Statustext)
 MAVMPC_MESSAGE_CODEC(Odometry)
+MAVMPC_MESSAGE_CODEC(AttitudeTarget)
+MAVMPC_MESSAGE_CODEC(SetPositionTargetLocalNed)
+MAVMPC_MESSAGE_CODEC(ParamRequestRead)
+MAVMPC_MESSAGE_CODEC(ParamValue)
+MAVMPC_MESSAGE_CODEC(ExtendedSysState)
 
 }  // namespace mavmpc::mavlink

@@ -1,17 +1,20 @@
 #include "mavmpc/mavlink/offboard_session.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
+#include "mavmpc/control/land_detector.hpp"
 #include "mavmpc/core/config_error.hpp"
-#include "mavmpc/estimation/disturbance_observer.hpp"
-#include "mavmpc/experiment/outer_loop.hpp"
 #include "mavmpc/experiment/faults.hpp"
+#include "mavmpc/experiment/outer_loop.hpp"
 #include "mavmpc/mavlink/conversions.hpp"
+#include "mavmpc/mavlink/offboard_link.hpp"
+#include "mavmpc/mavlink/setpoint_follow_check.hpp"
 #include "mavmpc/mavlink/throttle_map.hpp"
 #include "mavmpc/model/command_limits.hpp"
+#include "mavmpc/trajectory/shifted_trajectory.hpp"
 
 namespace mavmpc::mavlink {
 
@@ -23,84 +26,54 @@ void OffboardSettings::validate() const {
   require_in_range(w, "--link-timeout", link_timeout_s, {0.05, 60.0, true, true});
   require_in_range(w, "--shutdown-hover", shutdown_hover_s, Range::closed(0.0, 10.0));
   require_in_range(w, "stream_before_mode_s", stream_before_mode_s, Range::closed(0.0, 10.0));
+  require_in_range(w, "--max-start-distance", max_start_distance_m, {0.0, 1000.0, false, true});
+  require_in_range(w, "--spool-up", spool_up_s, Range::closed(0.0, 10.0));
+  require_in_range(w, "--arm-timeout", arm_timeout_s, {0.0, 600.0, false, true});
+  require_in_range(w, "disarm_timeout_s", disarm_timeout_s, {0.0, 60.0, false, true});
 }
 
 const char* to_string(OffboardEnd e) {
   switch (e) {
-    case OffboardEnd::kDuration: return "duration";
-    case OffboardEnd::kInterrupted: return "interrupted";
-    case OffboardEnd::kLinkLost: return "link_lost";
-    case OffboardEnd::kNoHeartbeat: return "no_heartbeat";
-    case OffboardEnd::kNoOdometry: return "no_odometry";
-    case OffboardEnd::kCommandRefused: return "command_refused";
-    case OffboardEnd::kSafetyLimit: return "safety_limit";
+    case OffboardEnd::kDuration:
+      return "duration";
+    case OffboardEnd::kInterrupted:
+      return "interrupted";
+    case OffboardEnd::kLinkLost:
+      return "link_lost";
+    case OffboardEnd::kNoHeartbeat:
+      return "no_heartbeat";
+    case OffboardEnd::kNoOdometry:
+      return "no_odometry";
+    case OffboardEnd::kCommandRefused:
+      return "command_refused";
+    case OffboardEnd::kSafetyLimit:
+      return "safety_limit";
+    case OffboardEnd::kNotFollowing:
+      return "not_following";
+    case OffboardEnd::kVehicleTookOver:
+      return "vehicle_took_over";
+    case OffboardEnd::kLanded:
+      return "landed";
   }
   return "?";
 }
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-const char* result_name(std::uint8_t r) {
-  switch (r) {
-    case kResultAccepted: return "ACCEPTED";
-    case kResultTemporarilyRejected: return "TEMPORARILY_REJECTED";
-    case kResultDenied: return "DENIED";
-    case kResultUnsupported: return "UNSUPPORTED";
-    case kResultFailed: return "FAILED";
-    default: return "other";
-  }
-}
+/// How long a take-off may show the autopilot's throttle at 0 before that means "not following".
+constexpr double kSpoolGraceS = 2.5;
 
 double tilt_rad(const VehicleState& s) {
   return std::acos(std::clamp((s.attitude * Vec3::UnitZ()).z(), -1.0, 1.0));
 }
 
-/// Vehicle clock -> our clock. A TIMESYNC answer gives the offset to within half its round
-/// trip; the answer with the shortest round trip wins (its bound is the tightest), and the bound
-/// of the kept one grows slowly so a drifting clock is followed. Before any answer the first
-/// message's stamp is taken as "now" (ages are then relative to that message).
-class ClockOffset {
- public:
-  void on_timesync_answer(std::int64_t ours_sent_ns, std::int64_t theirs_ns, std::int64_t now_ns) {
-    const std::int64_t rtt = now_ns - ours_sent_ns;
-    if (rtt < 0 || rtt > 1'000'000'000) return;
-    best_rtt_ns_ = static_cast<std::int64_t>(static_cast<double>(best_rtt_ns_) * 1.1) + 1000;
-    if (!synced_ || rtt <= best_rtt_ns_) {
-      offset_ns_ = theirs_ns - (ours_sent_ns + rtt / 2);
-      best_rtt_ns_ = rtt;
-      synced_ = true;
-      have_offset_ = true;
-    }
+/// The first time the trajectory's mission (kFlight) starts, scanning in 10 ms steps.
+double mission_start_s(const Trajectory& t, double horizon_s) {
+  for (double s = 0.0; s < horizon_s; s += 0.01) {
+    if (t.phase(s) != TrajectoryPhase::kTakeoff) return s;
   }
-  /// Our time [ns] of a vehicle time stamp [ns].
-  std::int64_t ours(std::int64_t theirs_ns, std::int64_t now_ns) {
-    if (!have_offset_) {
-      offset_ns_ = theirs_ns - now_ns;
-      have_offset_ = true;
-    }
-    return theirs_ns - offset_ns_;
-  }
-  bool synced() const { return synced_; }
-
- private:
-  std::int64_t offset_ns_ = 0;  // vehicle minus ours
-  std::int64_t best_rtt_ns_ = 0;
-  bool synced_ = false;
-  bool have_offset_ = false;
-};
-
-/// A COMMAND_LONG that waits for its COMMAND_ACK, resent up to three times.
-struct PendingCommand {
-  CommandLong command;
-  const char* what = "";
-  bool active = false;
-  bool accepted = false;
-  bool failed = false;
-  int attempts = 0;
-  double last_sent_s = -1e9;
-};
+  return horizon_s;
+}
 
 class Session {
  public:
@@ -108,44 +81,41 @@ class Session {
           const OffboardSettings& settings, const std::atomic<bool>& stop,
           const std::function<void(const std::string&)>& on_event)
       : scenario_(scenario),
-        link_(link),
+        controller_(controller),
         settings_(settings),
         stop_(stop),
-        on_event_(on_event),
+        events_(on_event),
+        link_(link, events_, scenario.control_rate_hz),
         model_(model_vehicle(scenario.vehicle, scenario.faults)),
         throttle_(*scenario.vehicle.mavlink, model_.hover_thrust_n()),
-        loop_(scenario, model_, controller, 1.0 / scenario.control_rate_hz),
-        start_(Clock::now()) {
+        land_detector_(scenario.land_detector),
+        period_s_(1.0 / scenario.control_rate_hz),
+        position_(settings.setpoints == OffboardSettings::Setpoints::kPosition) {
     const double ticks = settings.duration_s * scenario.control_rate_hz;
     const std::size_t capacity = static_cast<std::size_t>(ticks * 1.6) + 1000;
     report_.run.ticks.reserve(capacity);
-    ages_ms_.reserve(capacity);
     latencies_us_.reserve(capacity);
-    report_.run.controller = controller.name();
+    report_.run.controller = position_ ? "autopilot_position" : controller.name();
     report_.run.scenario = scenario.name;
     report_.run.seed = scenario.seed;
+    takeoff_ = scenario.trajectory->phase(0.0) == TrajectoryPhase::kTakeoff ||
+               (scenario.initial_state && scenario.initial_state->on_ground);
   }
 
   OffboardReport run() {
-    if (wait_for_heartbeat() && wait_for_state()) control_loop();
+    if (wait_for_heartbeat() && check_parameters() && wait_for_state() && place_reference()) {
+      fly();
+    }
     finish();
     return std::move(report_);
   }
 
  private:
-  double now_s() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
-  std::int64_t now_ns() const {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start_).count();
-  }
-  /// Time on the reference clock (0 at the first odometry).
-  double flight_s() const { return now_s() - t0_s_; }
-
-  void event(const std::string& text) {
-    char stamp[32];
-    std::snprintf(stamp, sizeof(stamp), "[%8.3f s] ", now_s());
-    report_.events.push_back(stamp + text);
-    if (on_event_) on_event_(report_.events.back());
-  }
+  double now_s() const { return events_.now_s(); }
+  double flight_s() const { return now_s() - t_ref0_; }
+  void event(const std::string& text) { events_.add(text); }
+  const VehicleMonitor& vehicle() const { return link_.vehicle(); }
+  bool ardupilot() const { return vehicle().autopilot() == kMavAutopilotArdupilotmega; }
 
   void end(OffboardEnd why, const std::string& detail) {
     if (ended_) return;
@@ -155,386 +125,399 @@ class Session {
     event("end (" + std::string(to_string(why)) + "): " + detail);
   }
 
-  // --- periodic messages -------------------------------------------------------------------
-  void housekeeping() {
-    const double t = now_s();
-    if (t >= next_heartbeat_s_) {
-      Heartbeat hb;
-      hb.type = kMavTypeOnboardController;
-      hb.autopilot = kMavAutopilotInvalid;  // not a flight controller
-      hb.system_status = kMavStateActive;
-      link_.send(hb);
-      next_heartbeat_s_ = t + 1.0;
-    }
-    if (vehicle_known_ && t >= next_timesync_s_) {
-      Timesync ts;
-      ts.tc1 = 0;
-      ts.ts1 = now_ns();
-      ts.target_system = report_.vehicle_system_id;
-      ts.target_component = report_.vehicle_component_id;
-      link_.send(ts);
-      // Faster at first, so the clock is known before the flight starts.
-      next_timesync_s_ = t + (report_.clock_synchronised ? 1.0 : 0.2);
-    }
-    for (PendingCommand* c : {&interval_odometry_, &interval_attitude_, &interval_position_,
-                              &arm_command_, &mode_command_}) {
-      resend_if_due(c, t);
-    }
-  }
-
-  void start_command(PendingCommand* c, const char* what, std::uint16_t id,
-                     std::array<float, 7> params) {
-    c->command = CommandLong{};
-    c->command.command = id;
-    c->command.param = params;
-    c->command.target_system = report_.vehicle_system_id;
-    c->command.target_component = report_.vehicle_component_id;
-    c->what = what;
-    c->active = true;
-    c->accepted = false;
-    c->failed = false;
-    c->attempts = 0;
-    c->last_sent_s = -1e9;
-    resend_if_due(c, now_s());
-  }
-
-  void resend_if_due(PendingCommand* c, double t) {
-    if (!c->active || t - c->last_sent_s < 1.0) return;
-    if (c->attempts >= 3) {
-      c->active = false;
-      c->failed = true;
-      event(std::string(c->what) + ": no COMMAND_ACK after 3 attempts");
-      return;
-    }
-    c->command.confirmation = static_cast<std::uint8_t>(c->attempts);
-    link_.send(c->command);
-    ++c->attempts;
-    c->last_sent_s = t;
-  }
-
-  // --- incoming ------------------------------------------------------------------------------
-  void handle(const Frame& f) {
-    if (f.message_id == kIdHeartbeat) {
-      Heartbeat hb;
-      decode(f, &hb);
-      // The first heartbeat of a flight controller (not a GCS or another companion) is ours.
-      if (!vehicle_known_ && hb.autopilot != kMavAutopilotInvalid) {
-        vehicle_known_ = true;
-        report_.vehicle_system_id = f.system_id;
-        report_.vehicle_component_id = f.component_id;
-        report_.vehicle_autopilot = hb.autopilot;
-        // An on-board computer shares its vehicle's system id (component 191).
-        link_.set_system_id(f.system_id);
-        char text[160];
-        std::snprintf(text, sizeof(text),
-                      "vehicle heartbeat: system %u component %u, autopilot %u (%s), type %u, "
-                      "on %s",
-                      f.system_id, f.component_id, hb.autopilot,
-                      hb.autopilot == kMavAutopilotPx4             ? "PX4"
-                      : hb.autopilot == kMavAutopilotArdupilotmega ? "ArduPilot"
-                                                                   : "other",
-                      hb.type, link_.describe().c_str());
-        event(text);
-      }
-      if (!from_vehicle(f)) return;
-      last_heard_s_ = now_s();
-      const bool armed = (hb.base_mode & kMavModeFlagSafetyArmed) != 0;
-      const std::uint32_t mode = hb.custom_mode;
-      if (armed != vehicle_armed_ || mode != vehicle_mode_) {
-        char text[96];
-        std::snprintf(text, sizeof(text), "vehicle %s, custom mode 0x%08x%s",
-                      armed ? "armed" : "disarmed", static_cast<unsigned>(mode),
-                      in_offboard_mode(mode) ? " (offboard)" : "");
-        event(text);
-      }
-      vehicle_armed_ = armed;
-      vehicle_mode_ = mode;
-      return;
-    }
-    if (!from_vehicle(f)) return;
-    last_heard_s_ = now_s();
-    switch (f.message_id) {
-      case kIdOdometry: {
-        Odometry m;
-        decode(f, &m);
-        on_state_message(static_cast<std::int64_t>(m.time_usec) * 1000, [&](double t, VehicleState* s) {
-          return state_from_odometry(m, t, s);
-        });
-        uses_odometry_ = true;
-        break;
-      }
-      case kIdAttitudeQuaternion:
-        decode(f, &attitude_);
-        have_attitude_ = true;
-        break;
-      case kIdLocalPositionNed: {
-        if (uses_odometry_ || !have_attitude_) break;
-        LocalPositionNed p;
-        decode(f, &p);
-        on_state_message(static_cast<std::int64_t>(p.time_boot_ms) * 1'000'000,
-                         [&](double t, VehicleState* s) {
-                           return state_from_position_attitude(p, attitude_, t, s);
-                         });
-        break;
-      }
-      case kIdCommandAck: {
-        CommandAck ack;
-        decode(f, &ack);
-        on_ack(ack);
-        break;
-      }
-      case kIdTimesync: {
-        Timesync ts;
-        decode(f, &ts);
-        if (ts.tc1 == 0) {
-          // The vehicle asks for our clock: answer (PX4 does this to sync with us).
-          link_.send(timesync_answer(ts, now_ns(), f.system_id, f.component_id));
-        } else {
-          clock_.on_timesync_answer(ts.ts1, ts.tc1, now_ns());
-          if (clock_.synced() && !report_.clock_synchronised) event("clock synchronised (TIMESYNC)");
-          report_.clock_synchronised = clock_.synced();
-        }
-        break;
-      }
-      case kIdStatustext: {
-        Statustext st;
-        decode(f, &st);
-        std::string text(st.text.data(), std::find(st.text.begin(), st.text.end(), '\0'));
-        event("autopilot says (severity " + std::to_string(st.severity) + "): " + text);
-        break;
-      }
-      default:
-        break;
-    }
-  }
-
-  bool from_vehicle(const Frame& f) const {
-    return vehicle_known_ && f.system_id == report_.vehicle_system_id &&
-           f.component_id == report_.vehicle_component_id;
-  }
-
-  template <typename Convert>
-  void on_state_message(std::int64_t vehicle_ns, Convert&& convert) {
-    const std::int64_t arrival_ns = now_ns();
-    const double state_local_s = static_cast<double>(clock_.ours(vehicle_ns, arrival_ns)) * 1e-9;
-    VehicleState s;
-    if (!convert(state_local_s - t0_s_, &s)) {
-      ++bad_states_;
-      return;
-    }
-    if (!have_state_) {
-      t0_s_ = static_cast<double>(arrival_ns) * 1e-9;
-      s.time_s = state_local_s - t0_s_;
-      have_state_ = true;
-    }
-    latest_ = s;
-    fresh_ = true;
-    arrival_s_ = static_cast<double>(arrival_ns) * 1e-9;
-    if (ages_ms_.size() < ages_ms_.capacity()) {
-      ages_ms_.push_back((arrival_s_ - state_local_s) * 1e3);
-    }
-  }
-
-  void on_ack(const CommandAck& ack) {
-    for (PendingCommand* c : {&interval_odometry_, &interval_attitude_, &interval_position_,
-                              &arm_command_, &mode_command_}) {
-      if (!c->active || c->command.command != ack.command) continue;
-      // SET_MESSAGE_INTERVAL acks do not say which message: the oldest waiting one is meant.
-      c->active = false;
-      c->accepted = ack.result == kResultAccepted;
-      c->failed = !c->accepted;
-      event(std::string(c->what) + ": " + result_name(ack.result));
-      return;
-    }
-  }
-
-  bool in_offboard_mode(std::uint32_t mode) const {
-    if (report_.vehicle_autopilot == kMavAutopilotArdupilotmega) {
-      return mode == kArduCopterGuidedNoGps;
-    }
-    return ((mode >> kPx4MainModeShift) & 0xFF) == kPx4MainModeOffboard;
-  }
-
-  /// Polls the link for up to timeout_s, then does the periodic sends.
-  void pump(double timeout_s) {
-    const auto us = static_cast<std::int64_t>(std::max(0.0, timeout_s) * 1e6);
-    link_.poll(us, [this](const Frame& f) { handle(f); });
-    // Drain whatever else is already waiting, without blocking.
-    for (int i = 0; i < 64 && link_.poll(0, [this](const Frame& f) { handle(f); }) > 0; ++i) {
-    }
-    housekeeping();
-  }
-
-  // --- phases --------------------------------------------------------------------------------
+  // --- before the flight ----------------------------------------------------------------------
   bool wait_for_heartbeat() {
-    event("waiting for a vehicle heartbeat on " + link_.describe());
+    event("waiting for a vehicle heartbeat on " + link_.link().describe());
     const double deadline = now_s() + settings_.heartbeat_timeout_s;
-    while (!vehicle_known_) {
+    while (!vehicle().known()) {
       if (stop_) return end(OffboardEnd::kInterrupted, "interrupted while waiting"), false;
       if (now_s() > deadline) {
         char text[200];
         std::snprintf(text, sizeof(text),
                       "no heartbeat from a flight controller within %.1f s on %s: is the "
                       "autopilot connected and sending to this address?",
-                      settings_.heartbeat_timeout_s, link_.describe().c_str());
+                      settings_.heartbeat_timeout_s, link_.link().describe().c_str());
         return end(OffboardEnd::kNoHeartbeat, text), false;
       }
-      pump(0.05);
+      link_.pump(0.05);
     }
-    last_heard_s_ = now_s();
-    // Ask for the state at the control rate (MAV_CMD_SET_MESSAGE_INTERVAL, interval in us).
-    const float interval_us = static_cast<float>(1e6 / scenario_.control_rate_hz);
-    start_command(&interval_odometry_, "stream ODOMETRY (SET_MESSAGE_INTERVAL)",
-                  kCmdSetMessageInterval, {static_cast<float>(kIdOdometry), interval_us, 0, 0, 0, 0, 0});
+    style_ = setpoint_style_for(vehicle().autopilot());
+    report_.setpoint_style =
+        position_ ? "position (SET_POSITION_TARGET_LOCAL_NED)" : to_string(style_);
+    link_.request_streams();
+    return true;
+  }
+
+  /// Reads the parameters that change our set-points; refuses the flight if one would make the
+  /// vehicle misread them (exit 5), warns for the others, and flies on when none is answered.
+  bool check_parameters() {
+    if (!settings_.check_parameters) return true;
+    parameters_.emplace(vehicle().autopilot(), scenario_.vehicle.mavlink, position_);
+    ParameterCheck& check = *parameters_;  // the link keeps a pointer to it
+    if (check.names().empty()) return true;
+    link_.request_parameters(&check);
+    while (!link_.parameters_done() && !check.complete()) {
+      if (stop_) return end(OffboardEnd::kInterrupted, "interrupted while waiting"), false;
+      link_.pump(0.01);
+    }
+    std::string refusals;
+    for (const ParameterFinding& f : check.findings()) {
+      event("parameter " + f.name + " = " + format_number(f.value) +
+            (f.text.empty() ? "" : (f.refuse ? ": refused: " : ": warning: ") + f.text));
+      if (f.refuse) refusals += (refusals.empty() ? "" : "; ") + f.text;
+    }
+    report_.parameters = check.findings();
+    for (const std::string& n : check.missing()) {
+      event("parameter " + n + " not answered: not checked");
+    }
+    if (!refusals.empty()) {
+      end(OffboardEnd::kNotFollowing,
+          autopilot_name(vehicle().autopilot()) + " would misread the set-points: " + refusals);
+      return false;
+    }
     return true;
   }
 
   bool wait_for_state() {
     const double deadline = now_s() + settings_.odometry_timeout_s;
-    bool asked_fallback = false;
-    while (!have_state_) {
+    while (!link_.state()) {
       if (stop_) return end(OffboardEnd::kInterrupted, "interrupted while waiting"), false;
       if (now_s() > deadline) {
         return end(OffboardEnd::kNoOdometry,
                    "no usable ODOMETRY or LOCAL_POSITION_NED + ATTITUDE_QUATERNION from the "
-                   "vehicle within " + std::to_string(settings_.odometry_timeout_s) +
-                       " s (frames in LOCAL_NED/LOCAL_FRD, velocity in BODY_FRD or the same frame)"),
+                   "vehicle within " +
+                       format_number(settings_.odometry_timeout_s) +
+                       " s (frames in LOCAL_NED/LOCAL_FRD, velocity in BODY_FRD or the same "
+                       "frame, quality not -1)"),
                false;
       }
-      // ODOMETRY refused, or not arriving after a second: ask for the two older messages.
-      const bool odometry_refused = interval_odometry_.failed;
-      if (!asked_fallback && (odometry_refused || now_s() > deadline - settings_.odometry_timeout_s + 1.0) &&
-          !interval_odometry_.active) {
-        asked_fallback = true;
-        const float interval_us = static_cast<float>(1e6 / scenario_.control_rate_hz);
-        start_command(&interval_attitude_, "stream ATTITUDE_QUATERNION (SET_MESSAGE_INTERVAL)",
-                      kCmdSetMessageInterval,
-                      {static_cast<float>(kIdAttitudeQuaternion), interval_us, 0, 0, 0, 0, 0});
-        start_command(&interval_position_, "stream LOCAL_POSITION_NED (SET_MESSAGE_INTERVAL)",
-                      kCmdSetMessageInterval,
-                      {static_cast<float>(kIdLocalPositionNed), interval_us, 0, 0, 0, 0, 0});
-      }
-      pump(0.01);
+      link_.pump(0.01);
     }
-    event(std::string("first state (") + (uses_odometry_ ? "ODOMETRY" : "LOCAL_POSITION_NED + ATTITUDE_QUATERNION") +
-          "): the reference clock starts");
-    last_tick_s_ = now_s() - 1.0;
+    event(std::string("first state (") +
+          (link_.uses_odometry() ? "ODOMETRY" : "LOCAL_POSITION_NED + ATTITUDE_QUATERNION") + ")");
     return true;
   }
 
-  void control_loop() {
-    const double period = 1.0 / scenario_.control_rate_hz;
-    // On the ground (a take-off first, or the scenario says so) the ramp alone admits the
-    // observer's force: the ground's reaction must not pass as a disturbance.
-    const bool on_ground = scenario_.trajectory->phase(0.0) == TrajectoryPhase::kTakeoff ||
-                           (scenario_.initial_state && scenario_.initial_state->on_ground);
-    loop_.reset(hover_command(), latest_, on_ground);
+  /// The reference where the vehicle is (ReferenceOrigin::kStart), or a refusal when an
+  /// absolute reference starts too far away.
+  bool place_reference() {
+    const Vec3 here = link_.state()->state.position_m;
+    const Vec3 start = scenario_.trajectory->sample(0.0).position_m;
+    if (settings_.reference_origin == OffboardSettings::ReferenceOrigin::kStart) {
+      report_.reference_offset_m = here - start;
+      scenario_.trajectory =
+          std::make_shared<ShiftedTrajectory>(scenario_.trajectory, report_.reference_offset_m);
+      if (scenario_.step) {  // the step's metrics on the moved reference
+        scenario_.step->from_m += report_.reference_offset_m(scenario_.step->axis);
+        scenario_.step->to_m += report_.reference_offset_m(scenario_.step->axis);
+      }
+      char text[160];
+      std::snprintf(text, sizeof(text),
+                    "reference starts where the vehicle is: moved by (%.2f, "
+                    "%.2f, %.2f) m",
+                    report_.reference_offset_m.x(), report_.reference_offset_m.y(),
+                    report_.reference_offset_m.z());
+      event(text);
+    } else if ((here - start).norm() > settings_.max_start_distance_m) {
+      char text[300];
+      std::snprintf(text, sizeof(text),
+                    "the vehicle is %.2f m from the reference's start (%.2f, %.2f, %.2f) m (at "
+                    "%.2f, %.2f, %.2f) m, more than --max-start-distance %.2f m: fly with "
+                    "--reference start, or move the vehicle",
+                    (here - start).norm(), start.x(), start.y(), start.z(), here.x(), here.y(),
+                    here.z(), settings_.max_start_distance_m);
+      end(OffboardEnd::kSafetyLimit, text);
+      return false;
+    }
+    start_height_m_ = here.z();
+    // Where the mission (after the take-off) starts, once: the take-off wait asks every pump.
+    mission_start_s_ = mission_start_s(*scenario_.trajectory, settings_.duration_s);
+    mission_height_m_ = scenario_.trajectory->sample(mission_start_s_).position_m.z();
+    loop_.emplace(scenario_, model_, controller_, period_s_);
+    return true;
+  }
+
+  // --- the flight -----------------------------------------------------------------------------
+  void fly() {
+    if (!takeoff_) start_reference();
     bool stale = false;
     while (!ended_) {
       if (stop_) {
+        if (!reference_started_ || landed_) return stop_on_the_ground();
         event("interrupted: hover set-points, then stop");
-        hover_then_stop(OffboardEnd::kInterrupted, "SIGINT/SIGTERM");
-        return;
+        return hover_then_stop(OffboardEnd::kInterrupted, "SIGINT/SIGTERM");
       }
-      if (flight_s() >= settings_.duration_s) {
-        hover_then_stop(OffboardEnd::kDuration, "flew the scenario's duration");
-        return;
-      }
-      if (now_s() - last_heard_s_ > settings_.link_timeout_s) {
+      if (now_s() - link_.last_heard_s() > settings_.link_timeout_s) {
         char text[300];
         std::snprintf(text, sizeof(text),
                       "nothing from the vehicle for %.2f s: stopped commanding; the autopilot's "
                       "offboard-loss failsafe takes over (PX4: COM_OF_LOSS_T, COM_OBL_RC_ACT; "
                       "ArduPilot: GUID_TIMEOUT)",
-                      now_s() - last_heard_s_);
-        end(OffboardEnd::kLinkLost, text);
-        return;
+                      now_s() - link_.last_heard_s());
+        return end(OffboardEnd::kLinkLost, text);
+      }
+      manage_mode();
+      if (ended_) return;
+      watch_vehicle();
+      if (ended_) return;
+      if (!reference_started_) {
+        wait_for_takeoff();
+        continue;
+      }
+      if (landed_) {
+        after_landing();
+        continue;
+      }
+      if (flight_s() >= settings_.duration_s) {
+        return hover_then_stop(OffboardEnd::kDuration, "flew the scenario's duration");
       }
       // Tick on each new state (at most at the control rate), or on our own clock when the
       // state is half a period late, so the watchdog still runs through a gap.
+      const bool fresh = link_.state()->fresh;
       const double since = now_s() - last_tick_s_;
-      if ((fresh_ && since >= 0.5 * period) || since >= 1.5 * period) {
-        const bool was_fresh = fresh_;
+      if ((fresh && since >= 0.5 * period_s_) || since >= 1.5 * period_s_) {
         tick();
         const bool now_stale = report_.run.ticks.back().status == ControllerStatus::kStaleState;
         if (now_stale && !stale) {
           event("state stale (no valid odometry for " +
-                std::to_string(scenario_.watchdog.timeout_s) + " s): hover");
+                format_number(scenario_.watchdog.timeout_s) + " s): hover");
         }
         if (!now_stale && stale) {
           ++report_.odometry_gaps;
           event("state fresh again: tracking resumes");
         }
         stale = now_stale;
-        (void)was_fresh;
         continue;
       }
-      const double wait = fresh_ ? 0.5 * period - since : 1.5 * period - since;
-      pump(std::max(0.0, std::min(wait, 0.002)));
+      link_.pump(std::clamp(fresh ? 0.5 * period_s_ - since : 1.5 * period_s_ - since, 0.0, 0.002));
     }
   }
 
-  AttitudeCommand hover_command() const { return mavmpc::hover_command(model_); }
+  /// The reference clock starts now; the outer loop starts afresh.
+  void start_reference() {
+    reference_started_ = true;
+    t_ref0_ = now_s();
+    report_.reference_start_s = t_ref0_;
+    loop_->reset(takeoff_ ? AttitudeCommand{} : hover_command(model_), state_now(), takeoff_);
+    follow_.reset();
+    last_tick_s_ = now_s() - 1.0;
+    if (position_ && takeoff_ && ardupilot()) {
+      // ArduPilot's GUIDED takes off only by command; our take-off reference is skipped.
+      t_ref0_ = now_s() - mission_start_s_;
+    }
+    event(takeoff_ ? "the take-off reference starts" : "the reference clock starts");
+  }
+
+  /// Before a take-off: idle set-points while the vehicle is armed, switched to the offboard
+  /// mode and spooled up; then the reference starts. (ArduPilot's GUIDED, for position
+  /// set-points, takes off by its own command first.)
+  void wait_for_takeoff() {
+    const bool ready =
+        climb_start_s_ >= 0.0 || (vehicle().armed() && in_offboard() &&
+                                  now_s() - vehicle().armed_since_s() >= settings_.spool_up_s);
+    if (!ready && now_s() - first_wait_s_ > settings_.arm_timeout_s) {
+      return end(OffboardEnd::kCommandRefused,
+                 "the vehicle was not armed, in " + offboard_mode_name() + " and spooled up (" +
+                     format_number(settings_.spool_up_s) + " s) within " +
+                     format_number(settings_.arm_timeout_s) + " s (--arm-timeout)");
+    }
+    if (ready && position_ && ardupilot()) {
+      if (climb_start_s_ < 0.0) climb_start_s_ = now_s();
+      if (!link_.commands().active(CommandSlot::kTakeoff) &&
+          link_.commands().outcome(CommandSlot::kTakeoff) == CommandOutcome::kIdle) {
+        const float height = static_cast<float>(mission_height_m_ - start_height_m_);
+        link_.command(CommandSlot::kTakeoff, "take off (NAV_TAKEOFF)", kCmdNavTakeoff,
+                      {0, 0, 0, 0, 0, 0, height});
+      }
+      if (link_.commands().outcome(CommandSlot::kTakeoff) == CommandOutcome::kRefused ||
+          link_.commands().outcome(CommandSlot::kTakeoff) == CommandOutcome::kUnanswered) {
+        return end(OffboardEnd::kCommandRefused,
+                   "take off: " + link_.commands().describe(CommandSlot::kTakeoff));
+      }
+      if (link_.state()->state.position_m.z() <
+          start_height_m_ + 0.95 * (mission_height_m_ - start_height_m_)) {
+        // ArduPilot climbs at WPNAV_SPEED_UP (2.5 m/s by default): the same bound again.
+        if (now_s() - climb_start_s_ > settings_.arm_timeout_s) {
+          return end(OffboardEnd::kCommandRefused,
+                     "the take-off (NAV_TAKEOFF) did not reach 95 % of its " +
+                         format_number(mission_height_m_ - start_height_m_) + " m within " +
+                         format_number(settings_.arm_timeout_s) +
+                         " s (--arm-timeout); ArduPilot holds in GUIDED where it is");
+        }
+        return link_.pump(0.01);
+      }
+      start_reference();
+      return;
+    }
+    if (ready) return start_reference();
+    if (!position_) send_attitude(AttitudeCommand{});  // idle: level, no thrust
+    link_.pump(period_s_);
+  }
+
+  std::string offboard_mode_name() const {
+    return mode_name(vehicle().autopilot(),
+                     ardupilot() ? (position_ ? kArduCopterGuided : kArduCopterGuidedNoGps)
+                                 : (kPx4MainModeOffboard << kPx4MainModeShift));
+  }
+  bool in_offboard() const {
+    return is_offboard_mode(vehicle().autopilot(), vehicle().mode(), position_);
+  }
+
+  /// The state on the reference clock.
+  VehicleState state_now() const {
+    VehicleState s = link_.state()->state;
+    s.time_s -= t_ref0_;
+    return s;
+  }
 
   void tick() {
     const double t = flight_s();
-    const bool fresh = fresh_;
-    fresh_ = false;
+    const bool fresh = link_.state()->fresh;
+    const VehicleState state = state_now();
+    link_.mark_state_used();
     TickRecord rec;
     rec.time_s = t;
     rec.odometry_fresh = fresh;
-    // The runner's tick (experiment/outer_loop.hpp): observer, F_ext ramp, integral action, the
-    // predictor from the message's TIMESYNC-corrected stamp to t + delay, and the controller.
-    const ControllerOutput out = loop_.tick(t, fresh ? &latest_ : nullptr, true, &rec);
-    rec.truth = loop_.accepted();  // no ground truth on a vehicle: its own estimate
-    send_setpoint(out.command);
-    if (fresh && latencies_us_.size() < latencies_us_.capacity()) {
-      latencies_us_.push_back((now_s() - arrival_s_) * 1e6);
+    rec.landed = landed_;
+    if (position_) {
+      rec.reference = scenario_.trajectory->sample(t);
+      rec.estimate = state;
+      if (!landing_requested_) link_.link().send(position_target(rec.reference));
+    } else {
+      if (takeoff_ && std::isnan(report_.liftoff_s)) {
+        if (state.position_m.z() - start_height_m_ > 0.05) {
+          report_.liftoff_s = t;
+          loop_->lift_off();
+          event("lift-off: the observer's force starts afresh");
+        } else {
+          loop_->hold_on_ground();
+        }
+      }
+      // The runner's tick (experiment/outer_loop.hpp): observer, F_ext ramp, integral action, the
+      // predictor from the message's TIMESYNC-corrected stamp to t + delay, and the controller.
+      const ControllerOutput out = loop_->tick(t, fresh ? &state : nullptr, !landed_, &rec);
+      send_attitude(out.command);
+      loop_->command_sent(t, out.command);
+      check_following(fresh ? &state : nullptr);
     }
-    loop_.command_sent(t, out.command);
+    rec.truth = position_ ? state : loop_->accepted();  // no ground truth: its own estimate
+    if (fresh && latencies_us_.size() < latencies_us_.capacity()) {
+      latencies_us_.push_back((now_s() - link_.state()->arrival_s) * 1e6);
+    }
     last_tick_s_ = now_s();
     if (report_.run.ticks.size() < report_.run.ticks.capacity()) report_.run.ticks.push_back(rec);
-    ++setpoints_sent_;
-    manage_mode(t);
     check_safety(rec);
+    check_landing(rec);
   }
 
-  void send_setpoint(const AttitudeCommand& command) {
-    const double yaw = euler_from_quaternion(loop_.accepted().attitude).yaw_rad;
+  SetPositionTargetLocalNed position_target(const ReferencePoint& r) const {
+    SetPositionTargetLocalNed m = position_target_from_reference(r);
+    m.time_boot_ms = static_cast<std::uint32_t>(now_s() * 1e3);
+    m.target_system = vehicle().system_id();
+    m.target_component = vehicle().component_id();
+    return m;
+  }
+
+  void send_attitude(const AttitudeCommand& command) {
+    const double yaw = euler_from_quaternion(link_.state()->state.attitude).yaw_rad;
     // The heading set-point moves with the commanded rate, from the current heading.
-    SetAttitudeTarget sp =
-        setpoint_from_command(command, wrap_angle(yaw + command.yaw_rate_radps / scenario_.control_rate_hz), throttle_);
+    SetAttitudeTarget sp = setpoint_from_command(
+        command, wrap_angle(yaw + command.yaw_rate_radps * period_s_), throttle_, style_);
     sp.time_boot_ms = static_cast<std::uint32_t>(now_s() * 1e3);
-    sp.target_system = report_.vehicle_system_id;
-    sp.target_component = report_.vehicle_component_id;
-    link_.send(sp);
+    sp.target_system = vehicle().system_id();
+    sp.target_component = vehicle().component_id();
+    link_.link().send(sp);
+    follow_.on_sent(now_s(), command.roll_rad, command.pitch_rad, sp.thrust);
   }
 
-  /// Arming and the mode switch, once set-points have streamed for a while (PX4 refuses
-  /// offboard otherwise).
-  void manage_mode(double t) {
-    if (t < settings_.stream_before_mode_s) return;
-    if (settings_.arm && !vehicle_armed_ && !arm_command_.active && !arm_command_.accepted) {
-      if (arm_command_.failed) {
-        return end(OffboardEnd::kCommandRefused, "the vehicle refused to arm");
-      }
-      start_command(&arm_command_, "arm (COMPONENT_ARM_DISARM)", kCmdComponentArmDisarm,
-                    {1, 0, 0, 0, 0, 0, 0});
+  /// The vehicle takes our set-points: its attitude target and its attitude follow them
+  /// (judged only while it is armed in the offboard mode, where it should).
+  void check_following(const VehicleState* fresh_state) {
+    if (!settings_.check_following) return;
+    // On the ground before a lift-off ArduPilot holds the throttle at 0 while it spools up
+    // (measured on SITL: up to 1.4 s after the first positive thrust), so the throttle witness
+    // waits kSpoolGraceS before it may count that as not following.
+    const bool spooling = takeoff_ && std::isnan(report_.liftoff_s) && flight_s() < kSpoolGraceS;
+    if (!(vehicle().armed() && in_offboard()) || spooling) {
+      follow_.reset();
       return;
     }
-    if (settings_.arm && !vehicle_armed_) return;
-    if (settings_.offboard && !in_offboard_mode(vehicle_mode_) && !mode_command_.active &&
-        !mode_command_.accepted) {
-      if (mode_command_.failed) {
-        return end(OffboardEnd::kCommandRefused, "the vehicle refused the offboard mode");
+    if (link_.attitude_target_fresh()) {
+      const auto& [target, at_s] = *link_.attitude_target();
+      link_.mark_attitude_target_used();
+      double roll = 0.0, pitch = 0.0;
+      if (attitude_target_roll_pitch(target, &roll, &pitch)) {
+        follow_.on_target(at_s, roll, pitch, target.thrust);
       }
-      const bool ardupilot = report_.vehicle_autopilot == kMavAutopilotArdupilotmega;
-      const float custom = ardupilot ? static_cast<float>(kArduCopterGuidedNoGps)
-                                     : static_cast<float>(kPx4MainModeOffboard);
-      start_command(&mode_command_,
-                    ardupilot ? "GUIDED_NOGPS mode (DO_SET_MODE)" : "OFFBOARD mode (DO_SET_MODE)",
-                    kCmdDoSetMode,
-                    {static_cast<float>(kMavModeFlagCustomModeEnabled), custom, 0, 0, 0, 0, 0});
+    }
+    if (fresh_state != nullptr && !std::isnan(report_.liftoff_s)) {
+      const EulerAngles e = euler_from_quaternion(fresh_state->attitude);
+      follow_.on_attitude(now_s(), e.roll_rad, e.pitch_rad);
+    }
+    report_.attitude_targets = follow_.targets();
+    report_.attitude_targets_matched = follow_.matched();
+    if (follow_.verdict() == FollowVerdict::kNotFollowing) {
+      const std::string hint =
+          ardupilot() ? "check GUID_OPTIONS (bit 3, 8) and that the vehicle is in GUIDED_NOGPS"
+                      : "check that the vehicle is in OFFBOARD and takes attitude set-points";
+      end(OffboardEnd::kNotFollowing, autopilot_name(vehicle().autopilot()) +
+                                          " ignores the set-points: " + follow_.detail() + "; " +
+                                          hint);
+      disarm_if_ours_on_ground();
+    }
+  }
+
+  /// Arming and the mode switch once set-points have streamed for a while (PX4 refuses
+  /// offboard otherwise): the mode first, then arming.
+  void manage_mode() {
+    if (first_wait_s_ < 0.0) first_wait_s_ = now_s();
+    if (now_s() - first_wait_s_ < settings_.stream_before_mode_s || landed_) return;
+    const CommandSender& c = link_.commands();
+    if (settings_.offboard && !in_offboard() && !landing_requested_) {
+      const CommandOutcome o = c.outcome(CommandSlot::kMode);
+      if (o == CommandOutcome::kRefused || o == CommandOutcome::kUnanswered) {
+        return end(OffboardEnd::kCommandRefused,
+                   offboard_mode_name() + " mode (DO_SET_MODE): " + c.describe(CommandSlot::kMode));
+      }
+      if (o == CommandOutcome::kIdle) {
+        const std::uint32_t custom = ardupilot()
+                                         ? (position_ ? kArduCopterGuided : kArduCopterGuidedNoGps)
+                                         : kPx4MainModeOffboard;
+        mode_what_ = offboard_mode_name() + " mode (DO_SET_MODE)";
+        link_.command(CommandSlot::kMode, mode_what_.c_str(), kCmdDoSetMode,
+                      {static_cast<float>(kMavModeFlagCustomModeEnabled),
+                       static_cast<float>(custom), 0, 0, 0, 0, 0});
+      }
+      return;
+    }
+    if (settings_.arm && !vehicle().armed() && !was_armed_) {
+      const CommandOutcome o = c.outcome(CommandSlot::kArm);
+      if (o == CommandOutcome::kRefused || o == CommandOutcome::kUnanswered) {
+        return end(OffboardEnd::kCommandRefused,
+                   "arm (COMPONENT_ARM_DISARM): " + c.describe(CommandSlot::kArm));
+      }
+      if (o == CommandOutcome::kIdle) {
+        link_.command(CommandSlot::kArm, "arm (COMPONENT_ARM_DISARM)", kCmdComponentArmDisarm,
+                      {1, 0, 0, 0, 0, 0, 0});
+      }
+    }
+  }
+
+  /// Leaving the offboard mode, or a disarm we did not ask for, hands the vehicle back to its
+  /// autopilot: we stop commanding (exit 6).
+  void watch_vehicle() {
+    if (vehicle().armed()) was_armed_ = true;
+    if (in_offboard()) was_in_offboard_ = true;
+    if (landed_ || landing_requested_) return;
+    if (was_in_offboard_ && !in_offboard()) {
+      return end(OffboardEnd::kVehicleTookOver,
+                 autopilot_name(vehicle().autopilot()) + " left " + offboard_mode_name() + " for " +
+                     mode_name(vehicle().autopilot(), vehicle().mode()) + ": stopped commanding");
+    }
+    if (was_armed_ && !vehicle().armed()) {
+      return end(OffboardEnd::kVehicleTookOver,
+                 autopilot_name(vehicle().autopilot()) +
+                     " disarmed the vehicle on its own: stopped commanding");
     }
   }
 
@@ -544,8 +527,9 @@ class Session {
     if (tilt_rad(rec.truth) > lim.max_tilt_rad) {
       std::snprintf(text, sizeof(text), "estimated tilt %.0f deg beyond %.0f deg",
                     tilt_rad(rec.truth) * 180 / kPi, lim.max_tilt_rad * 180 / kPi);
-    } else if ((rec.truth.position_m - rec.reference.position_m).norm() >
-               lim.max_position_error_m) {
+    } else if (!landed_ && !landing_requested_ &&
+               (rec.truth.position_m - rec.reference.position_m).norm() >
+                   lim.max_position_error_m) {
       std::snprintf(text, sizeof(text), "estimate %.2f m from the reference (limit %.2f m)",
                     (rec.truth.position_m - rec.reference.position_m).norm(),
                     lim.max_position_error_m);
@@ -557,14 +541,170 @@ class Session {
     }
   }
 
-  void hover_then_stop(OffboardEnd why, const std::string& detail) {
-    const double until = now_s() + settings_.shutdown_hover_s;
-    const double period = 1.0 / scenario_.control_rate_hz;
-    while (now_s() < until) {
-      send_setpoint(hover_command());
-      pump(period);
+  /// The same land detector as `mavmpc run` during the landing phase; the autopilot's own LAND
+  /// for position set-points on ArduPilot.
+  void check_landing(const TickRecord& rec) {
+    if (ended_ || landed_ || scenario_.trajectory->phase(rec.time_s) != TrajectoryPhase::kLanding) {
+      return;
     }
+    if (position_ && ardupilot()) {
+      // The autopilot's own LAND from where the descent starts; landed when it says so.
+      if (!landing_requested_ && rec.reference.velocity_mps.z() < -1e-3) {
+        request_land_mode();
+      } else if (land_mode_refused()) {
+        return end(OffboardEnd::kCommandRefused,
+                   "LAND mode (DO_SET_MODE): " + link_.commands().describe(CommandSlot::kMode) +
+                       "; no more targets are sent: ArduPilot holds in GUIDED where it is");
+      } else if (landing_requested_ &&
+                 (vehicle().landed_state() == kLandedStateOnGround || !vehicle().armed())) {
+        touch_down(rec.time_s, "the vehicle reports landed");
+      }
+      return;
+    }
+    if (position_) return;
+    if (land_detector_.update(rec.estimate, rec.reference.position_m.z(), period_s_)) {
+      touch_down(rec.time_s, "touchdown: idle thrust" +
+                                 std::string(settings_.arm ? ", then disarm" : " until the end"));
+      // ArduPilot's land detector does not trigger in GUIDED_NOGPS on thrust set-points (its
+      // throttle mix stays at max there): its LAND mode confirms the landing and disarms.
+      if (ardupilot() && settings_.offboard) request_land_mode();
+    }
+  }
+
+  void touch_down(double t, const std::string& what) {
+    landed_ = true;
+    touchdown_session_s_ = now_s();
+    report_.touchdown_s = t;
+    event(what);
+  }
+
+  /// The LAND mode we asked for (in the mode command's slot) was refused or never answered.
+  bool land_mode_refused() const {
+    const CommandOutcome o = link_.commands().outcome(CommandSlot::kMode);
+    return landing_requested_ &&
+           (o == CommandOutcome::kRefused || o == CommandOutcome::kUnanswered);
+  }
+
+  void request_land_mode() {
+    landing_requested_ = true;
+    link_.command(CommandSlot::kMode, "LAND mode (DO_SET_MODE)", kCmdDoSetMode,
+                  {static_cast<float>(kMavModeFlagCustomModeEnabled),
+                   static_cast<float>(kArduCopterLand), 0, 0, 0, 0, 0});
+  }
+
+  /// After our touchdown: idle set-points; with --arm a disarm after 0.5 s; the flight ends once
+  /// the vehicle reports disarmed (or at the duration without --arm).
+  void after_landing() {
+    const double since = now_s() - touchdown_session_s_;
+    if (std::isnan(report_.vehicle_landed_after_s) &&
+        vehicle().landed_state() == kLandedStateOnGround) {
+      report_.vehicle_landed_after_s = since;
+      event("the vehicle reports landed (EXTENDED_SYS_STATE)");
+    }
+    if (std::isnan(report_.vehicle_disarmed_after_s) && !vehicle().armed()) {
+      report_.vehicle_disarmed_after_s = since;
+      event("the vehicle reports disarmed");
+    }
+    if (!position_ && vehicle().armed()) {
+      send_attitude(AttitudeCommand{});
+    }
+    // ArduPilot refuses a disarm until its own land detector agrees (about 1 s after ours):
+    // ask once the vehicle reports on the ground (or after 1 s if it never says), and again
+    // when a refusal came before that.
+    // Without LAND, ArduPilot's land detector never confirms in GUIDED_NOGPS: disarm on ours.
+    const bool land_refused = land_mode_refused();
+    if (land_refused && !land_refusal_reported_) {
+      land_refusal_reported_ = true;
+      event("LAND mode (DO_SET_MODE): " + link_.commands().describe(CommandSlot::kMode) +
+            ": disarm on our own land detector");
+    }
+    const bool vehicle_down = vehicle().landed_state() == kLandedStateOnGround ||
+                              (vehicle().landed_state() == kLandedStateUndefined && since >= 1.0) ||
+                              (land_refused && since >= 1.0);
+    const CommandOutcome disarm = link_.commands().outcome(CommandSlot::kDisarm);
+    const bool retry =
+        (disarm == CommandOutcome::kRefused || disarm == CommandOutcome::kUnanswered) &&
+        disarm_attempts_ < 3 && now_s() - last_disarm_s_ >= 1.0;
+    if (settings_.arm && since >= 0.5 && vehicle().armed() && vehicle_down &&
+        (disarm == CommandOutcome::kIdle || retry)) {
+      ++disarm_attempts_;
+      last_disarm_s_ = now_s();
+      link_.command(CommandSlot::kDisarm, "disarm (COMPONENT_ARM_DISARM)", kCmdComponentArmDisarm,
+                    {0, 0, 0, 0, 0, 0, 0});
+    }
+    const bool disarmed = !vehicle().armed();
+    if (disarmed && (!std::isnan(report_.vehicle_landed_after_s) ||
+                     vehicle().landed_state() == kLandedStateUndefined || since > 1.0)) {
+      return end(OffboardEnd::kLanded, "landed and disarmed");
+    }
+    if (settings_.arm && since > settings_.disarm_timeout_s + 0.5) {
+      // Still armed on the ground is not a finished flight (exit 4, not 0).
+      return end(OffboardEnd::kCommandRefused,
+                 "landed, but the vehicle did not disarm within " +
+                     format_number(settings_.disarm_timeout_s) + " s: it is still armed (disarm: " +
+                     link_.commands().describe(CommandSlot::kDisarm) + ")");
+    }
+    if (flight_s() >= settings_.duration_s) return end(OffboardEnd::kLanded, "landed");
+    link_.pump(period_s_);
+  }
+
+  void disarm_if_ours_on_ground() {
+    if (settings_.arm && vehicle().armed() && std::isnan(report_.liftoff_s) && takeoff_) {
+      link_.command(CommandSlot::kDisarm, "disarm (COMPONENT_ARM_DISARM)", kCmdComponentArmDisarm,
+                    {0, 0, 0, 0, 0, 0, 0});
+      const double until = now_s() + 1.0;
+      while (now_s() < until && vehicle().armed()) link_.pump(0.01);
+    }
+  }
+
+  /// Level hover set-points at the control rate for shutdown_hover_s, then the end.
+  void hover_then_stop(OffboardEnd why, const std::string& detail) {
+    const ReferencePoint hold = scenario_.trajectory->sample(std::max(0.0, flight_s()));
+    at_control_rate_for(settings_.shutdown_hover_s, [&] {
+      if (position_) {
+        link_.link().send(position_target(hold));
+      } else {
+        send_attitude(hover_command(model_));
+      }
+    });
     end(why, detail);
+  }
+
+  /// Calls send() at the control rate for duration_s, pumping the link in between.
+  template <typename Send>
+  void at_control_rate_for(double duration_s, Send&& send) {
+    const double until = now_s() + duration_s;
+    double next = now_s();
+    while (now_s() < until) {
+      if (now_s() >= next) {
+        send();
+        next += period_s_;
+      }
+      link_.pump(std::max(0.0, std::min(next - now_s(), 0.002)));
+    }
+  }
+
+  /// An interrupt while the vehicle is on the ground (before the reference starts, or after the
+  /// touchdown): hover thrust would lift it off. Idle set-points for shutdown_hover_s and, with
+  /// --arm, a disarm. During ArduPilot's own take-off climb (position set-points) nothing is
+  /// sent: ArduPilot ends its take-off and holds in GUIDED.
+  void stop_on_the_ground() {
+    if (climb_start_s_ >= 0.0 && !reference_started_) {
+      event(
+          "interrupted during ArduPilot's take-off (NAV_TAKEOFF): it ends the take-off and "
+          "holds in GUIDED");
+      return end(OffboardEnd::kInterrupted, "SIGINT/SIGTERM");
+    }
+    event(std::string("interrupted on the ground: idle set-points") +
+          (settings_.arm && vehicle().armed() ? ", disarm" : "") + ", then stop");
+    if (settings_.arm && vehicle().armed()) {
+      link_.command(CommandSlot::kDisarm, "disarm (COMPONENT_ARM_DISARM)", kCmdComponentArmDisarm,
+                    {0, 0, 0, 0, 0, 0, 0});
+    }
+    at_control_rate_for(settings_.shutdown_hover_s, [&] {
+      if (!position_) send_attitude(AttitudeCommand{});  // level, no thrust
+    });
+    end(OffboardEnd::kInterrupted, "SIGINT/SIGTERM");
   }
 
   void finish() {
@@ -574,46 +714,58 @@ class Session {
     run.summary = summarize(scenario_, run.ticks);
     run.summary.crashed = crashed;
     run.summary.crash_reason = reason;
-    report_.link = link_.stats();
-    report_.odometry_age_ms = timing_stats(ages_ms_);
+    run.summary.landed = landed_;
+    if (landed_) run.summary.landed_time_s = report_.touchdown_s;
+    report_.link = link_.link().stats();
+    report_.vehicle_system_id = vehicle().system_id();
+    report_.vehicle_component_id = vehicle().component_id();
+    report_.vehicle_autopilot = vehicle().autopilot();
+    report_.clock_synchronised = link_.clock_synchronised();
+    report_.odometry_age_ms = timing_stats(link_.state_ages_ms());
     report_.loop_latency_us = timing_stats(latencies_us_);
-    if (bad_states_ > 0) event(std::to_string(bad_states_) + " state messages could not be used");
+    if (link_.unusable_states() > 0) {
+      event(std::to_string(link_.unusable_states()) + " state messages could not be used");
+    }
+    report_.events = events_.lines();
   }
 
-  const Scenario& scenario_;
-  MavlinkLink& link_;
+  Scenario scenario_;  // a copy: the reference may be moved (ReferenceOrigin)
+  Controller& controller_;
   const OffboardSettings& settings_;
   const std::atomic<bool>& stop_;
-  const std::function<void(const std::string&)>& on_event_;
+  SessionEvents events_;
+  OffboardLink link_;
   VehicleParams model_;
   ThrottleMap throttle_;
-  OuterLoop loop_;
-  Clock::time_point start_;
+  std::optional<OuterLoop> loop_;
+  LandDetector land_detector_;
+  SetpointFollowCheck follow_;
+  std::optional<ParameterCheck> parameters_;
   OffboardReport report_;
-  ClockOffset clock_;
+  double period_s_;
+  bool position_;
+  AttitudeSetpointStyle style_ = AttitudeSetpointStyle::kYawRateOnly;
+  std::string mode_what_;
 
   bool ended_ = false;
-  bool vehicle_known_ = false;
-  bool vehicle_armed_ = false;
-  std::uint32_t vehicle_mode_ = 0;
-  double last_heard_s_ = 0.0;
-  double next_heartbeat_s_ = 0.0;
-  double next_timesync_s_ = 0.0;
-  PendingCommand interval_odometry_, interval_attitude_, interval_position_, arm_command_,
-      mode_command_;
-
-  bool uses_odometry_ = false;
-  AttitudeQuaternion attitude_;
-  bool have_attitude_ = false;
-  bool have_state_ = false;
-  bool fresh_ = false;
-  double t0_s_ = 0.0;
-  double arrival_s_ = 0.0;
+  bool takeoff_ = false;
+  bool reference_started_ = false;
+  bool was_armed_ = false;
+  bool was_in_offboard_ = false;
+  bool landed_ = false;
+  bool landing_requested_ = false;
+  double first_wait_s_ = -1.0;
+  double climb_start_s_ = -1.0;
+  bool land_refusal_reported_ =
+      false;  // ArduPilot's NAV_TAKEOFF climb started (position set-points)
+  double t_ref0_ = 0.0;
+  double start_height_m_ = 0.0;
+  double mission_start_s_ = 0.0;
+  double mission_height_m_ = 0.0;
+  double touchdown_session_s_ = 0.0;
+  double last_disarm_s_ = 0.0;
+  int disarm_attempts_ = 0;
   double last_tick_s_ = 0.0;
-  VehicleState latest_;
-  long setpoints_sent_ = 0;
-  long bad_states_ = 0;
-  std::vector<double> ages_ms_;
   std::vector<double> latencies_us_;
 };
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/mavlink/conversions.hpp"
@@ -52,7 +53,7 @@ class SimulatedVehicle {
         throttle_(*scenario.vehicle.mavlink, scenario.vehicle.hover_thrust_n()) {
     VehicleState initial;
     const ReferencePoint start = scenario.trajectory->sample(0.0);
-    initial.position_m = start.position_m;
+    initial.position_m = start.position_m + settings.start_offset_m;
     initial.attitude = quaternion_from_euler({0.0, 0.0, start.yaw_rad});
     plant_.reset(initial);
     plant_.set_external_force(scenario.external_force_n);
@@ -64,8 +65,8 @@ class SimulatedVehicle {
 
   SimulatedAutopilotReport run() {
     const double dt = plant_.step_s();
-    const int log_every = std::max(1, static_cast<int>(std::lround(scenario_.sim.rate_hz /
-                                                                   scenario_.control_rate_hz)));
+    const int log_every = std::max(
+        1, static_cast<int>(std::lround(scenario_.sim.rate_hz / scenario_.control_rate_hz)));
     const auto wall0 = Clock::now();
     event("simulated " + scenario_.vehicle.name + " (PX4-like autopilot, system 1) on " +
           link_.describe() + ": hovering, armed, position-hold mode");
@@ -102,7 +103,8 @@ class SimulatedVehicle {
         report_.crash_reason = text;
         return finish(std::string("crashed: ") + text);
       }
-      if (scenario_.safety.min_altitude_m && truth.position_m.z() < *scenario_.safety.min_altitude_m) {
+      if (scenario_.safety.min_altitude_m &&
+          truth.position_m.z() < *scenario_.safety.min_altitude_m) {
         report_.crashed = true;
         char text[120];
         std::snprintf(text, sizeof(text), "hit the ground (z = %.3f m) at t = %.2f s",
@@ -123,8 +125,8 @@ class SimulatedVehicle {
         next_heartbeat_s_ = plant_.time_s() + 1.0;
       }
       if ((k + 1) % log_every == 0 && report_.samples.size() < report_.samples.capacity()) {
-        report_.samples.push_back({plant_.time_s(), truth, applied_, offboard_, armed_,
-                                   failsafe_, silent});
+        report_.samples.push_back(
+            {plant_.time_s(), truth, applied_, offboard_, armed_, failsafe_, silent});
       }
     }
   }
@@ -137,6 +139,20 @@ class SimulatedVehicle {
     std::snprintf(stamp, sizeof(stamp), "[sim %8.3f s] ", plant_.time_s());
     report_.events.push_back(stamp + text);
     if (on_event_) on_event_(report_.events.back());
+  }
+
+  /// Everything the vehicle sends goes through here: an outage sends nothing, not even the
+  /// failsafe's heartbeat or an answer.
+  template <typename Message>
+  void send(const Message& m) {
+    if (!in_outage(plant_.time_s())) link_.send(m);
+  }
+
+  /// Addressed to us: our system and component, 0 in either being a broadcast (as PX4's
+  /// receiver checks target_system/target_component).
+  bool addressed_to_us(std::uint8_t target_system, std::uint8_t target_component) const {
+    return (target_system == 0 || target_system == link_.system_id()) &&
+           (target_component == 0 || target_component == link_.component_id());
   }
 
   bool in_outage(double t) const {
@@ -157,18 +173,20 @@ class SimulatedVehicle {
     hb.autopilot = kMavAutopilotPx4;
     hb.base_mode = kMavModeFlagCustomModeEnabled | (armed_ ? kMavModeFlagSafetyArmed : 0);
     hb.system_status = armed_ ? kMavStateActive : kMavStateStandby;
-    link_.send(hb);
+    send(hb);
   }
 
   void stream_state(const VehicleState& m) {
     const double t = plant_.time_s();
     // The message's own time stamp is the time the estimate refers to (latency included).
     const auto stamp_us = static_cast<std::uint64_t>(std::max(0.0, m.time_s) * 1e6);
-    if (odometry_interval_s_ > 0 && t - last_odometry_s_ >= odometry_interval_s_ - 0.5 * plant_.step_s()) {
-      link_.send(odometry_from_state(m, stamp_us));
+    if (odometry_interval_s_ > 0 &&
+        t - last_odometry_s_ >= odometry_interval_s_ - 0.5 * plant_.step_s()) {
+      send(odometry_from_state(m, stamp_us));
       last_odometry_s_ = t;
     }
-    if (attitude_interval_s_ > 0 && t - last_attitude_s_ >= attitude_interval_s_ - 0.5 * plant_.step_s()) {
+    if (attitude_interval_s_ > 0 &&
+        t - last_attitude_s_ >= attitude_interval_s_ - 0.5 * plant_.step_s()) {
       const Odometry o = odometry_from_state(m, stamp_us);
       AttitudeQuaternion a;
       a.time_boot_ms = static_cast<std::uint32_t>(stamp_us / 1000);
@@ -179,10 +197,11 @@ class SimulatedVehicle {
       a.rollspeed = o.rollspeed;
       a.pitchspeed = o.pitchspeed;
       a.yawspeed = o.yawspeed;
-      link_.send(a);
+      send(a);
       last_attitude_s_ = t;
     }
-    if (position_interval_s_ > 0 && t - last_position_s_ >= position_interval_s_ - 0.5 * plant_.step_s()) {
+    if (position_interval_s_ > 0 &&
+        t - last_position_s_ >= position_interval_s_ - 0.5 * plant_.step_s()) {
       LocalPositionNed p;
       p.time_boot_ms = static_cast<std::uint32_t>(stamp_us / 1000);
       const Vec3 pos = ned_from_enu(m.position_m);
@@ -193,7 +212,7 @@ class SimulatedVehicle {
       p.vx = static_cast<float>(vel.x());
       p.vy = static_cast<float>(vel.y());
       p.vz = static_cast<float>(vel.z());
-      link_.send(p);
+      send(p);
       last_position_s_ = t;
     }
   }
@@ -225,7 +244,7 @@ class SimulatedVehicle {
     a.result = result;
     a.target_system = to_system;
     a.target_component = to_component;
-    link_.send(a);
+    send(a);
   }
 
   void handle(const Frame& f) {
@@ -234,6 +253,7 @@ class SimulatedVehicle {
       case kIdSetAttitudeTarget: {
         SetAttitudeTarget m;
         decode(f, &m);
+        if (!addressed_to_us(m.target_system, m.target_component)) return;
         AttitudeCommand c;
         double yaw = 0.0;
         if (!command_from_setpoint(m, throttle_, &c, &yaw)) {
@@ -249,15 +269,32 @@ class SimulatedVehicle {
       case kIdCommandLong: {
         CommandLong c;
         decode(f, &c);
+        if (!addressed_to_us(c.target_system, c.target_component)) return;  // and no ACK
         on_command(c, f.system_id, f.component_id);
+        break;
+      }
+      case kIdParamRequestRead: {
+        // Like PX4: the learnt hover throttle is a parameter; unknown names get no answer.
+        ParamRequestRead r;
+        decode(f, &r);
+        if (!addressed_to_us(r.target_system, r.target_component)) return;
+        const std::string name(r.param_id.data(), strnlen(r.param_id.data(), r.param_id.size()));
+        if (name == "MPC_THR_HOVER") {
+          ParamValue v;
+          v.param_id = r.param_id;
+          v.param_value = static_cast<float>(scenario_.vehicle.mavlink->hover_throttle);
+          v.param_type = 9;  // MAV_PARAM_TYPE_REAL32
+          v.param_count = 1;
+          send(v);
+        }
         break;
       }
       case kIdTimesync: {
         Timesync ts;
         decode(f, &ts);
-        if (ts.tc1 == 0) {
+        if (ts.tc1 == 0 && addressed_to_us(ts.target_system, ts.target_component)) {
           const auto now_ns = static_cast<std::int64_t>(plant_.time_s() * 1e9);
-          link_.send(timesync_answer(ts, now_ns, f.system_id, f.component_id));
+          send(timesync_answer(ts, now_ns, f.system_id, f.component_id));
         }
         break;
       }
@@ -278,8 +315,8 @@ class SimulatedVehicle {
                                                                      : nullptr;
         if (slot == nullptr) return ack(c, kResultUnsupported, from_system, from_component);
         *slot = c.param[1] < 0 ? 0.0 : std::max(interval_s, sensor_.period_s());
-        event("streams message " + std::to_string(id) + " every " +
-              std::to_string(*slot * 1e3) + " ms");
+        event("streams message " + std::to_string(id) + " every " + std::to_string(*slot * 1e3) +
+              " ms");
         return ack(c, kResultAccepted, from_system, from_component);
       }
       case kCmdComponentArmDisarm:

@@ -27,39 +27,52 @@ const char* kAllowedUrls =
 
 long parse_whole_number(const std::string& url, const std::string& text, long lo, long hi,
                         const char* what) {
-  if (text.empty() || text.size() > 9 || text.find_first_not_of("0123456789") != std::string::npos) {
+  if (text.empty() || text.size() > 9 ||
+      text.find_first_not_of("0123456789") != std::string::npos) {
     bad_url(url, std::string(what) + " '" + text + "' is not a whole number");
   }
   const long v = std::stol(text);
   if (v < lo || v > hi) {
-    bad_url(url, std::string(what) + " " + text + " is out of range [" + std::to_string(lo) +
-                     ", " + std::to_string(hi) + "]");
+    bad_url(url, std::string(what) + " " + text + " is out of range [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
   }
   return v;
 }
 
 speed_t baud_constant(int baud) {
   switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 500000: return B500000;
-    case 921600: return B921600;
-    case 1000000: return B1000000;
-    case 1500000: return B1500000;
-    case 2000000: return B2000000;
-    case 3000000: return B3000000;
-    default: return 0;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 500000:
+      return B500000;
+    case 921600:
+      return B921600;
+    case 1000000:
+      return B1000000;
+    case 1500000:
+      return B1500000;
+    case 2000000:
+      return B2000000;
+    case 3000000:
+      return B3000000;
+    default:
+      return 0;
   }
 }
 
-std::string system_error(const std::string& what) {
-  return what + ": " + std::strerror(errno);
-}
+std::string system_error(const std::string& what) { return what + ": " + std::strerror(errno); }
 
 /// Waits for input on fd for up to timeout_us; true when readable.
 enum class Readiness { kReadable, kTimeout, kHungUp };

@@ -10,6 +10,7 @@ bounded in time (a hung process is killed and the case fails) and checks what th
   fallback_messages:CTRL  the vehicle refuses ODOMETRY: fly flies on LOCAL_POSITION_NED +
                         ATTITUDE_QUATERNION
   sigint:CTRL           SIGINT mid-flight: hover set-points, outputs written, exit 130
+  sigint_on_ground:CTRL SIGINT while waiting on the ground: idle set-points, a disarm, exit 130
 """
 import argparse
 import json
@@ -123,17 +124,28 @@ def case_tracking(args, scenario_name, controller, work):
 
 def case_link_loss(args, controller, work):
     scenario = os.path.join(args.source, "config", "scenarios", "hover_no_wind.yaml")
-    # A 0.5 s outage mid-flight: the watchdog holds hover, then tracking resumes.
+    # A 0.35 s outage mid-flight (shorter than the vehicle's 0.5 s offboard-loss timeout): the
+    # watchdog holds hover, then tracking resumes.
     short = os.path.join(work, "short")
     fly_rc, sim_rc = fly_with_sim(args, scenario, controller, short, fly_extra=["--duration", "7"],
-                                  sim_extra=["--outage", "4:0.5"])
+                                  sim_extra=["--outage", "4:0.35"])
     res = load(short, "fly", "results.json")
-    check(fly_rc == 0 and sim_rc == 0, f"0.5 s outage: both exit 0 (fly {fly_rc}, sim {sim_rc})")
-    check(res["end"] == "duration", "0.5 s outage: fly recovers and flies the whole duration")
-    check(res["stale_state_ticks"] > 10, f"0.5 s outage: reported as stale ({res['stale_state_ticks']} ticks)")
-    check(res["link"]["odometry_gaps"] >= 1, "0.5 s outage: state fresh again afterwards")
-    check(any("state fresh again" in e for e in res["events"]), "0.5 s outage: the event is logged")
-    check(res["max_error_m"] < 0.3, f"0.5 s outage: stays within 0.3 m ({res['max_error_m']:.3f} m)")
+    check(fly_rc == 0 and sim_rc == 0, f"0.35 s outage: both exit 0 (fly {fly_rc}, sim {sim_rc})")
+    check(res["end"] == "duration", "0.35 s outage: fly recovers and flies the whole duration")
+    check(res["stale_state_ticks"] > 5, f"0.35 s outage: reported as stale ({res['stale_state_ticks']} ticks)")
+    check(res["link"]["odometry_gaps"] >= 1, "0.35 s outage: state fresh again afterwards")
+    check(any("state fresh again" in e for e in res["events"]), "0.35 s outage: the event is logged")
+    check(res["max_error_m"] < 0.3, f"0.35 s outage: stays within 0.3 m ({res['max_error_m']:.3f} m)")
+    # A 0.8 s outage: the vehicle's offboard-loss failsafe (0.5 s) puts it back in its own hold
+    # mode; fly sees the mode change in the next heartbeat, stops commanding and says so (exit 6),
+    # where it used to fly on, report tracking and exit 0.
+    mid = os.path.join(work, "mid")
+    fly_rc, sim_rc = fly_with_sim(args, scenario, controller, mid, fly_extra=["--duration", "9"],
+                                  sim_extra=["--outage", "4:0.8"])
+    res = load(mid, "fly", "results.json")
+    check(fly_rc == 6, f"0.8 s outage: fly exits 6 (the vehicle took over), got {fly_rc}")
+    check(res["end"] == "vehicle_took_over" and "left OFFBOARD for POSCTL" in res["end_detail"],
+          f"0.8 s outage: the end names the mode change ({res['end']}: {res['end_detail']})")
     # A 3 s outage: fly stops commanding, the vehicle's failsafe levels it and holds.
     long = os.path.join(work, "long")
     fly_rc, sim_rc = fly_with_sim(args, scenario, controller, long, fly_extra=["--duration", "20"],
@@ -166,6 +178,48 @@ def case_fallback(args, controller, work):
     check(res["rmse_m"]["xyz"] < 0.05, f"hovers (RMSE {res['rmse_m']['xyz'] * 100:.2f} cm)")
 
 
+def short_scenario(args, name, duration_s, work):
+    """A copy of a shipped scenario lasting duration_s (so the simulated vehicle, which flies the
+    scenario's duration, does not outlive a flight that is refused)."""
+    with open(os.path.join(args.source, "config", "scenarios", name)) as f:
+        text = f.read()
+    vehicles = os.path.join(args.source, "config", "vehicles") + "/"
+    lines = []
+    for line in text.splitlines():
+        if line.startswith("duration_s:"):
+            line = f"duration_s: {duration_s}"
+        if line.strip().startswith("start_s:"):  # metrics.start_s: from the start
+            line = line.split("start_s:")[0] + "start_s: 0"
+        lines.append(line.replace("../vehicles/", vehicles))
+    path = os.path.join(work, name)
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return path
+
+
+def case_reference_origin(args, controller, work):
+    # The vehicle starts 3 m from the scenario's first point (its EKF origin elsewhere).
+    scenario = short_scenario(args, "hover_no_wind.yaml", 4, work)
+    start = os.path.join(work, "start")
+    fly_rc, sim_rc = fly_with_sim(args, scenario, controller, start, fly_extra=["--duration", "4"],
+                                  sim_extra=["--start-offset", "3,-1,0.5"])
+    res = load(start, "fly", "results.json")
+    check(fly_rc == 0, f"--reference start (the default): flies where the vehicle is (exit {fly_rc})")
+    off = res["reference_offset_m"]
+    check(abs(off[0] - 3) < 0.05 and abs(off[1] + 1) < 0.05 and abs(off[2] - 0.5) < 0.05,
+          f"the reference moved by the vehicle's offset ({off})")
+    check(res["rmse_m"]["xyz"] < 0.05, f"and hovers there (RMSE {res['rmse_m']['xyz'] * 100:.2f} cm)")
+    absolute = os.path.join(work, "absolute")
+    fly_rc, sim_rc = fly_with_sim(args, scenario, controller, absolute,
+                                  fly_extra=["--duration", "4", "--reference", "absolute"],
+                                  sim_extra=["--start-offset", "3,-1,0.5", "--exit-after-silence", "2"])
+    res = load(absolute, "fly", "results.json")
+    check(fly_rc == 1 and "from the reference's start" in res["end_detail"],
+          f"--reference absolute 3.2 m away: refused before commanding (exit {fly_rc}: "
+          f"{res['end_detail']})")
+    check(res["link"]["messages_out"]["SET_ATTITUDE_TARGET"] == 0, "no set-point was sent")
+
+
 def case_sigint(args, controller, work):
     scenario = os.path.join(args.source, "config", "scenarios", "step_x.yaml")
     fly_rc, sim_rc = fly_with_sim(args, scenario, controller, work, interrupt_after_s=4.0)
@@ -175,6 +229,31 @@ def case_sigint(args, controller, work):
     check(res["end"] == "interrupted", "results.json says interrupted")
     check(sim_rc == 0 and not sim["crashed"], "the vehicle does not crash")
     check(res["duration_s"] < 5.0, f"stopped early ({res['duration_s']:.2f} s flown)")
+    # The shutdown hover (1 s) goes out at the control rate (100 Hz), not at the rate of whatever
+    # comes in (it used to follow the incoming traffic: 310-342 set-points a second).
+    with open(os.path.join(work, "fly", "log.csv")) as f:
+        ticks = sum(1 for _ in f) - 1
+    extra = res["link"]["messages_out"]["SET_ATTITUDE_TARGET"] - ticks
+    check(80 <= extra <= 110, f"shutdown hover at the control rate ({extra} set-points in 1 s)")
+
+
+def case_sigint_on_ground(args, controller, work):
+    # Interrupted while it waits on the ground for the spool-up: a hover thrust would lift it off.
+    scenario = short_scenario(args, "takeoff_mission_land.yaml", 12, work)
+    fly_rc, sim_rc = fly_with_sim(args, scenario, controller, work,
+                                  fly_extra=["--spool-up", "8"], interrupt_after_s=3.0)
+    res = load(work, "fly", "results.json")
+    check(fly_rc == 130, f"fly exits 130 after SIGINT (got {fly_rc})")
+    check(res["end"] == "interrupted", "results.json says interrupted")
+    check(any("interrupted on the ground" in e for e in res["events"]),
+          "it says it was interrupted on the ground")
+    rows = sim_log(work)
+    check(rows and max(r["z"] for r in rows) < 0.02,
+          f"the vehicle never left the ground (max z {max(r['z'] for r in rows):.3f} m)")
+    offboard = [r for r in rows if r["offboard"] > 0.5]
+    check(offboard and max(r["cmd_thrust"] for r in offboard) < 1e-9,
+          f"fly commanded no thrust ({len(offboard)} samples in offboard)")
+    check(rows[0]["armed"] > 0.5 and rows[-1]["armed"] < 0.5, "fly disarmed the vehicle")
 
 
 def main():
@@ -193,6 +272,10 @@ def main():
         case_fallback(args, controller, work)
     elif name == "sigint":
         case_sigint(args, controller, work)
+    elif name == "sigint_on_ground":
+        case_sigint_on_ground(args, controller, work)
+    elif name == "reference_origin":
+        case_reference_origin(args, controller, work)
     else:
         case_tracking(args, name, controller, work)
     print("PASS " + args.case)

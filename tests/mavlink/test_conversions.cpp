@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/mavlink/conversions.hpp"
@@ -22,9 +23,9 @@ TEST(NedFrames, WorldAndBodyAxes) {
 }
 
 TEST(NedFrames, HeadingFromEastBecomesHeadingFromNorth) {
-  EXPECT_NEAR(ned_yaw_from_enu(0.0), kPi / 2, 1e-12);       // facing east
-  EXPECT_NEAR(ned_yaw_from_enu(kPi / 2), 0.0, 1e-12);       // facing north
-  EXPECT_NEAR(ned_yaw_from_enu(kPi), -kPi / 2, 1e-12);      // facing west
+  EXPECT_NEAR(ned_yaw_from_enu(0.0), kPi / 2, 1e-12);   // facing east
+  EXPECT_NEAR(ned_yaw_from_enu(kPi / 2), 0.0, 1e-12);   // facing north
+  EXPECT_NEAR(ned_yaw_from_enu(kPi), -kPi / 2, 1e-12);  // facing west
   EXPECT_NEAR(enu_yaw_from_ned(ned_yaw_from_enu(0.3)), 0.3, 1e-12);
 }
 
@@ -104,12 +105,11 @@ TEST(ThrottleMap, RefusesHoverThrottleOutsideItsRange) {
 }
 
 TEST(VehicleFile, ReadsTheMavlinkSectionStrictly) {
-  const VehicleParams neo = load_vehicle_file(std::string(MAVMPC_SOURCE_DIR) +
-                                              "/config/vehicles/neo.yaml");
+  const VehicleParams neo =
+      load_vehicle_file(std::string(MAVMPC_SOURCE_DIR) + "/config/vehicles/neo.yaml");
   ASSERT_TRUE(neo.mavlink.has_value());
   // The shipped map is the simulator's physics: hover throttle^2 x full thrust = m g.
-  EXPECT_NEAR(neo.mavlink->hover_throttle * neo.mavlink->hover_throttle *
-                  neo.max_rotor_thrust_n(),
+  EXPECT_NEAR(neo.mavlink->hover_throttle * neo.mavlink->hover_throttle * neo.max_rotor_thrust_n(),
               neo.hover_thrust_n(), 0.01 * neo.hover_thrust_n());
   EXPECT_EQ(neo.mavlink->thrust_model_factor, 1.0);
 }
@@ -157,6 +157,28 @@ TEST(StateMessages, RefusesUnknownFramesAndBadNumbers) {
   EXPECT_FALSE(state_from_odometry(m, 0.0, &out));
 }
 
+TEST(StateMessages, RefusesOdometryItsEstimatorMarksAsFailed) {
+  // common.xml, ODOMETRY.quality: -1 = odometry has failed, 0 = unknown/unset, 1 = worst,
+  // 100 = best. A failed estimate is not a state; an unset quality (PX4 and older senders send
+  // 0) and any quality from 1 to 100 are taken; a number outside the definition is refused.
+  VehicleState s;
+  s.position_m = Vec3(1.0, -2.0, 3.5);
+  Odometry m = odometry_from_state(s, 0);
+  VehicleState out;
+  for (const int quality : {0, 1, 50, 100}) {
+    m.quality = static_cast<std::int8_t>(quality);
+    out = VehicleState{};
+    EXPECT_TRUE(state_from_odometry(m, 1.0, &out)) << quality;
+    EXPECT_TRUE(out.position_m.isApprox(s.position_m, 1e-6)) << quality;
+  }
+  for (const int quality : {-1, -2, -128, 101, 127}) {
+    m.quality = static_cast<std::int8_t>(quality);
+    out = VehicleState{};
+    EXPECT_FALSE(state_from_odometry(m, 1.0, &out)) << quality;
+    EXPECT_TRUE(out.position_m.isZero()) << "a refused message leaves the state alone";
+  }
+}
+
 TEST(StateMessages, PositionAndAttitudeMessagesGiveTheSameState) {
   VehicleState s;
   s.position_m = Vec3(4, 5, 6);
@@ -188,7 +210,8 @@ TEST(Setpoints, CommandRoundTripsAndTiltsTheThrustTheSameWay) {
   const ThrottleMap map(settings(0.634, 1.0), 33.55);
   const AttitudeCommand c{0.2, -0.35, 0.4, 30.0};
   const double yaw = 0.7;
-  const SetAttitudeTarget m = setpoint_from_command(c, yaw, map);
+  const SetAttitudeTarget m =
+      setpoint_from_command(c, yaw, map, AttitudeSetpointStyle::kYawRateOnly);
   EXPECT_EQ(m.type_mask, kIgnoreBodyRollRate | kIgnoreBodyPitchRate);
   EXPECT_NEAR(m.body_yaw_rate, -0.4, 1e-6);  // FRD z is down
   EXPECT_GT(m.thrust, 0.0f);
@@ -209,17 +232,97 @@ TEST(Setpoints, CommandRoundTripsAndTiltsTheThrustTheSameWay) {
 
 TEST(Setpoints, AnAutopilotRefusesMasksAndNumbersItCannotUse) {
   const ThrottleMap map(settings(0.5, 0.0), 30.0);
-  SetAttitudeTarget m = setpoint_from_command(AttitudeCommand{0, 0, 0, 30}, 0.0, map);
+  SetAttitudeTarget m = setpoint_from_command(AttitudeCommand{0, 0, 0, 30}, 0.0, map,
+                                              AttitudeSetpointStyle::kYawRateOnly);
   AttitudeCommand c;
   double yaw = 0.0;
   m.type_mask |= kIgnoreAttitude;
   EXPECT_FALSE(command_from_setpoint(m, map, &c, &yaw));
-  m = setpoint_from_command(AttitudeCommand{0, 0, 0, 30}, 0.0, map);
+  m = setpoint_from_command(AttitudeCommand{0, 0, 0, 30}, 0.0, map,
+                            AttitudeSetpointStyle::kYawRateOnly);
   m.thrust = std::nanf("");
   EXPECT_FALSE(command_from_setpoint(m, map, &c, &yaw));
-  m = setpoint_from_command(AttitudeCommand{0, 0, 0, 30}, 0.0, map);
+  m = setpoint_from_command(AttitudeCommand{0, 0, 0, 30}, 0.0, map,
+                            AttitudeSetpointStyle::kYawRateOnly);
   m.q = {0, 0, 0, 0};
   EXPECT_FALSE(command_from_setpoint(m, map, &c, &yaw));
+}
+
+// ArduCopter's handle_message_set_attitude_target (GCS_MAVLink_Copter.cpp) takes all three body
+// rates or none and drops anything else; PX4 takes the attitude with any rate mask. The bytes of
+// each variant, as the autopilot's decoder sees them.
+TEST(Setpoints, EachAutopilotGetsTheBodyRateMaskItAccepts) {
+  const ThrottleMap map(settings(0.634, 1.0), 33.55);
+  const AttitudeCommand c{0.2, -0.35, 0.4, 30.0};
+  EXPECT_EQ(setpoint_style_for(kMavAutopilotArdupilotmega), AttitudeSetpointStyle::kAllBodyRates);
+  EXPECT_EQ(setpoint_style_for(kMavAutopilotPx4), AttitudeSetpointStyle::kYawRateOnly);
+  EXPECT_EQ(setpoint_style_for(kMavAutopilotGeneric), AttitudeSetpointStyle::kYawRateOnly);
+  for (const AttitudeSetpointStyle style :
+       {AttitudeSetpointStyle::kAllBodyRates, AttitudeSetpointStyle::kYawRateOnly}) {
+    const SetAttitudeTarget m = setpoint_from_command(c, 0.7, map, style);
+    std::uint8_t payload[kMaxPayloadLength];
+    ASSERT_EQ(encode(m, payload), 51u);
+    // Wire order: time_boot_ms, q[4], roll, pitch, yaw rate, thrust, target sys/comp, type_mask.
+    float rates[3];
+    std::memcpy(rates, payload + 20, sizeof(rates));
+    const std::uint8_t mask = payload[38];
+    const bool all =
+        (mask & (kIgnoreBodyRollRate | kIgnoreBodyPitchRate | kIgnoreBodyYawRate)) == 0;
+    const bool none = (mask & (kIgnoreBodyRollRate | kIgnoreBodyPitchRate | kIgnoreBodyYawRate)) ==
+                      (kIgnoreBodyRollRate | kIgnoreBodyPitchRate | kIgnoreBodyYawRate);
+    EXPECT_EQ(mask & (kIgnoreAttitude | kIgnoreThrottle | kThrustBodySet), 0);
+    EXPECT_FLOAT_EQ(rates[2], -0.4f);  // the yaw rate, FRD
+    if (style == AttitudeSetpointStyle::kAllBodyRates) {
+      EXPECT_EQ(mask, 0);
+      EXPECT_TRUE(all || none) << "ArduCopter would drop this message";
+      EXPECT_EQ(rates[0], 0.0f);  // roll and pitch rates are used: they must be 0
+      EXPECT_EQ(rates[1], 0.0f);
+    } else {
+      EXPECT_EQ(mask, kIgnoreBodyRollRate | kIgnoreBodyPitchRate);
+      EXPECT_FALSE(all || none) << "the yaw rate alone is used";
+    }
+    // Either way our own decoder (the simulated autopilot's) reads the same command back.
+    AttitudeCommand back;
+    double yaw_back = 0.0;
+    ASSERT_TRUE(command_from_setpoint(m, map, &back, &yaw_back));
+    EXPECT_NEAR(back.yaw_rate_radps, 0.4, 1e-6);
+    EXPECT_NEAR(back.roll_rad, c.roll_rad, 1e-6);
+  }
+}
+
+TEST(Setpoints, APositionTargetCarriesTheReferenceInNed) {
+  ReferencePoint r;
+  r.position_m = Vec3(1.0, 2.0, 3.0);  // ENU
+  r.velocity_mps = Vec3(0.5, -0.25, 0.125);
+  r.acceleration_mps2 = Vec3(-1.0, 0.5, 2.0);
+  r.yaw_rad = 0.3;  // from east, counter-clockwise
+  const SetPositionTargetLocalNed m = position_target_from_reference(r);
+  EXPECT_FLOAT_EQ(m.x, 2.0f);  // north = ENU y
+  EXPECT_FLOAT_EQ(m.y, 1.0f);  // east = ENU x
+  EXPECT_FLOAT_EQ(m.z, -3.0f);
+  EXPECT_FLOAT_EQ(m.vx, -0.25f);
+  EXPECT_FLOAT_EQ(m.vy, 0.5f);
+  EXPECT_FLOAT_EQ(m.vz, -0.125f);
+  EXPECT_FLOAT_EQ(m.afx, 0.5f);
+  EXPECT_FLOAT_EQ(m.afy, -1.0f);
+  EXPECT_FLOAT_EQ(m.afz, -2.0f);
+  EXPECT_NEAR(m.yaw, kPi / 2 - 0.3, 1e-6);         // from north, clockwise
+  EXPECT_EQ(m.type_mask, kPositionIgnoreYawRate);  // position, velocity, acceleration and yaw
+  EXPECT_EQ(m.coordinate_frame, kFrameLocalNed);
+}
+
+TEST(Setpoints, TheAttitudeTargetReadsBackAsRollAndPitch) {
+  const ThrottleMap map(settings(0.634, 1.0), 33.55);
+  const SetAttitudeTarget sp = setpoint_from_command(AttitudeCommand{0.2, -0.1, 0.0, 30.0}, 1.1,
+                                                     map, AttitudeSetpointStyle::kAllBodyRates);
+  AttitudeTarget t;
+  t.q = sp.q;
+  double roll = 0.0, pitch = 0.0;
+  ASSERT_TRUE(attitude_target_roll_pitch(t, &roll, &pitch));
+  EXPECT_NEAR(roll, 0.2, 1e-6);
+  EXPECT_NEAR(pitch, -0.1, 1e-6);
+  t.q = {0, 0, 0, 0};
+  EXPECT_FALSE(attitude_target_roll_pitch(t, &roll, &pitch));
 }
 
 }  // namespace

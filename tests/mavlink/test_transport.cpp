@@ -9,7 +9,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mavmpc/core/config_error.hpp"
@@ -116,14 +119,110 @@ TEST(MavlinkLinkTest, SequenceGapsCountLostFrames) {
   std::uint8_t frame[kMaxFrameLength];
   const std::size_t n = encode(Heartbeat{}, payload);
   for (int seq : {0, 1, 5, 4}) {
-    const std::size_t len = encode_frame(static_cast<std::uint8_t>(seq), 1, 1, kIdHeartbeat,
-                                         payload, n, frame);
+    const std::size_t len =
+        encode_frame(static_cast<std::uint8_t>(seq), 1, 1, kIdHeartbeat, payload, n, frame);
     ASSERT_TRUE(transport->send(frame, len));
   }
   int got = 0;
   for (int i = 0; i < 40 && got < 4; ++i) listener.poll(50000, [&](const Frame&) { ++got; });
   ASSERT_EQ(got, 4);
   EXPECT_EQ(listener.stats().sequence_gaps, 3u + 254u);
+}
+
+/// Hands the bytes it is given to the link in one read, as one UDP datagram would arrive.
+class ScriptedTransport : public Transport {
+ public:
+  explicit ScriptedTransport(std::vector<std::uint8_t> bytes) : bytes_(std::move(bytes)) {}
+  bool send(const std::uint8_t*, std::size_t) override { return true; }
+  long receive(std::uint8_t* buffer, std::size_t capacity, std::int64_t) override {
+    const std::size_t n = std::min(capacity, bytes_.size());
+    std::copy(bytes_.begin(), bytes_.begin() + static_cast<std::ptrdiff_t>(n), buffer);
+    bytes_.erase(bytes_.begin(), bytes_.begin() + static_cast<std::ptrdiff_t>(n));
+    return static_cast<long>(n);
+  }
+  std::string describe() const override { return "scripted"; }
+
+ private:
+  std::vector<std::uint8_t> bytes_;
+};
+
+/// A well-formed frame of an id mavmpc does not decode (SYS_STATUS, 1): header, payload and a
+/// checksum nobody can check without the id's CRC_EXTRA.
+void append_unknown_frame(std::uint8_t seq, std::uint8_t sys, std::uint8_t comp,
+                          std::vector<std::uint8_t>* out) {
+  const std::vector<std::uint8_t> f = {kStxV2, 3, 0, 0, seq, sys,  comp, 1,
+                                       0,      0, 7, 8, 9,   0x12, 0x34};
+  out->insert(out->end(), f.begin(), f.end());
+}
+
+void append_heartbeat(std::uint8_t seq, std::uint8_t sys, std::uint8_t comp,
+                      std::vector<std::uint8_t>* out) {
+  std::uint8_t payload[kMaxPayloadLength];
+  std::uint8_t frame[kMaxFrameLength];
+  const std::size_t n = encode(Heartbeat{}, payload);
+  const std::size_t len = encode_frame(seq, sys, comp, kIdHeartbeat, payload, n, frame);
+  out->insert(out->end(), frame, frame + len);
+}
+
+TEST(MavlinkLinkTest, SequenceGapsArePerSenderOverAllItsFramesDecodedOrNot) {
+  // The autopilot (1, 1) numbers every frame it sends: decoded ones (HEARTBEAT) and ones we skip
+  // (SYS_STATUS) share one sequence. A camera (1, 100) and a second vehicle (2, 1) interleave
+  // their own sequences. Only the autopilot's frame 6 and the camera's frames 1 and 2 are lost.
+  std::vector<std::uint8_t> bytes;
+  append_heartbeat(0, 1, 1, &bytes);
+  append_unknown_frame(1, 1, 1, &bytes);
+  append_unknown_frame(0, 1, 100, &bytes);
+  append_unknown_frame(2, 1, 1, &bytes);
+  append_heartbeat(40, 2, 1, &bytes);
+  append_heartbeat(3, 1, 1, &bytes);
+  append_unknown_frame(3, 1, 100, &bytes);
+  append_unknown_frame(4, 1, 1, &bytes);
+  append_heartbeat(41, 2, 1, &bytes);
+  append_heartbeat(5, 1, 1, &bytes);
+  append_heartbeat(7, 1, 1, &bytes);
+  // A corrupt heartbeat (bad checksum) has no trustworthy header: it neither counts nor resets.
+  std::vector<std::uint8_t> corrupt;
+  append_heartbeat(200, 1, 1, &corrupt);
+  corrupt[kHeaderLength] ^= 0xFF;
+  bytes.insert(bytes.end(), corrupt.begin(), corrupt.end());
+  append_heartbeat(8, 1, 1, &bytes);
+  MavlinkLink link(std::make_unique<ScriptedTransport>(bytes), 1, kCompIdOnboardComputer);
+  int decoded = 0;
+  link.poll(0, [&](const Frame&) { ++decoded; });
+  EXPECT_EQ(decoded, 7);
+  const LinkStats s = link.stats();
+  EXPECT_EQ(s.parser.unknown_messages, 5u);
+  EXPECT_EQ(s.parser.crc_errors, 1u);
+  EXPECT_EQ(s.sequence_gaps, 3u);
+  ASSERT_EQ(s.sender_count, 3u);
+  EXPECT_EQ(s.senders[0].system_id, 1);
+  EXPECT_EQ(s.senders[0].component_id, 1);
+  EXPECT_EQ(s.senders[0].frames, 8u);
+  EXPECT_EQ(s.senders[0].sequence_gaps, 1u);
+  EXPECT_EQ(s.senders[1].component_id, 100);
+  EXPECT_EQ(s.senders[1].frames, 2u);
+  EXPECT_EQ(s.senders[1].sequence_gaps, 2u);
+  EXPECT_EQ(s.senders[2].system_id, 2);
+  EXPECT_EQ(s.senders[2].frames, 2u);
+  EXPECT_EQ(s.senders[2].sequence_gaps, 0u);
+  EXPECT_EQ(s.untracked_sender_frames, 0u);
+}
+
+TEST(MavlinkLinkTest, SendersBeyondTheTableAreCountedNotMistakenForGaps) {
+  std::vector<std::uint8_t> bytes;
+  // One more sender than the table holds, each sending two consecutive frames, interleaved.
+  for (int round = 0; round < 2; ++round) {
+    for (std::size_t k = 0; k <= kMaxTrackedSenders; ++k) {
+      append_heartbeat(static_cast<std::uint8_t>(10 * k + round), static_cast<std::uint8_t>(k + 1),
+                       1, &bytes);
+    }
+  }
+  MavlinkLink link(std::make_unique<ScriptedTransport>(bytes), 1, kCompIdOnboardComputer);
+  link.poll(0, [](const Frame&) {});
+  const LinkStats s = link.stats();
+  EXPECT_EQ(s.sender_count, kMaxTrackedSenders);
+  EXPECT_EQ(s.untracked_sender_frames, 2u);
+  EXPECT_EQ(s.sequence_gaps, 0u);
 }
 
 /// A pseudo-terminal pair: the transport opens the slave's path as its serial device, the test

@@ -10,11 +10,11 @@
 
 namespace mavmpc::mavlink {
 
-constexpr std::uint8_t kStxV2 = 0xFD;          ///< MAVLink v2 start-of-frame marker
-constexpr std::uint8_t kStxV1 = 0xFE;          ///< MAVLink v1 marker (skipped, counted)
-constexpr std::size_t kHeaderLength = 10;      ///< STX .. msgid (3 bytes)
+constexpr std::uint8_t kStxV2 = 0xFD;      ///< MAVLink v2 start-of-frame marker
+constexpr std::uint8_t kStxV1 = 0xFE;      ///< MAVLink v1 marker (skipped, counted)
+constexpr std::size_t kHeaderLength = 10;  ///< STX .. msgid (3 bytes)
 constexpr std::size_t kChecksumLength = 2;
-constexpr std::size_t kSignatureLength = 13;   ///< link id, 6-byte time stamp, 6-byte signature
+constexpr std::size_t kSignatureLength = 13;  ///< link id, 6-byte time stamp, 6-byte signature
 constexpr std::size_t kMaxPayloadLength = 255;
 /// Largest v2 frame: header, payload, checksum and signature.
 constexpr std::size_t kMaxFrameLength =
@@ -52,13 +52,23 @@ struct Frame {
   std::array<std::uint8_t, kMaxPayloadLength> payload{};
 };
 
+/// The header of a well-formed frame the parser does not hand on as a Frame: an id we do not
+/// decode (skipped whole, it cannot be checked) or a signed frame (refused). Its sequence number
+/// is still the sender's: the sequence counts every message a sender sends.
+struct FrameHeader {
+  std::uint8_t sequence = 0;
+  std::uint8_t system_id = 0;
+  std::uint8_t component_id = 0;
+  std::uint32_t message_id = 0;
+};
+
 /// Writes a complete v2 frame of a known message into out (at least kMaxFrameLength bytes):
 /// trailing zero bytes of the payload are dropped (at least one byte stays), the checksum covers
 /// header and payload and then CRC_EXTRA. Returns the frame length, or 0 when the message id is
 /// unknown or length exceeds its max_length.
 std::size_t encode_frame(std::uint8_t sequence, std::uint8_t system_id, std::uint8_t component_id,
-                         std::uint32_t message_id, const std::uint8_t* payload,
-                         std::size_t length, std::uint8_t* out);
+                         std::uint32_t message_id, const std::uint8_t* payload, std::size_t length,
+                         std::uint8_t* out);
 
 /// Parser statistics (what `mavmpc fly` reports as link statistics).
 struct ParserStats {
@@ -79,15 +89,25 @@ struct ParserStats {
 /// (no CRC_EXTRA) and is skipped whole, as MAVLink's own parsers do. No allocation.
 class FrameParser {
  public:
-  /// Consumes data; calls on_frame(const Frame&) for each complete, checked frame.
-  template <typename OnFrame>
-  void parse(const std::uint8_t* data, std::size_t length, OnFrame&& on_frame) {
+  /// Consumes data; calls on_frame(const Frame&) for each complete, checked frame and
+  /// on_skipped(const FrameHeader&) for each well-formed frame skipped (unknown id, signed).
+  template <typename OnFrame, typename OnSkipped>
+  void parse(const std::uint8_t* data, std::size_t length, OnFrame&& on_frame,
+             OnSkipped&& on_skipped) {
     std::size_t at = 0;
     while (at < length || pending_count_ > 0) {
       bool ready = false;
       at += consume(data + at, length - at, &ready);
       if (ready) on_frame(static_cast<const Frame&>(frame_));
+      if (skipped_ready_) {
+        skipped_ready_ = false;
+        on_skipped(static_cast<const FrameHeader&>(skipped_));
+      }
     }
+  }
+  template <typename OnFrame>
+  void parse(const std::uint8_t* data, std::size_t length, OnFrame&& on_frame) {
+    parse(data, length, on_frame, [](const FrameHeader&) {});
   }
   const ParserStats& stats() const { return stats_; }
   /// Forgets a partial frame (the statistics stay).
@@ -102,6 +122,8 @@ class FrameParser {
   /// One byte through the state machine; true when frame_ holds a new good frame.
   bool step(std::uint8_t byte);
   bool finish_frame();
+  /// The frame in buffer_ is well-formed but not handed on: keep its header for on_skipped.
+  void note_skipped(std::uint32_t id);
   /// The current frame is bad: its bytes after the first go back to the front of the queue.
   void resync();
   void pending_push_back(std::uint8_t byte);
@@ -118,6 +140,8 @@ class FrameParser {
   std::size_t pending_head_ = 0;
   std::size_t pending_count_ = 0;
   Frame frame_;
+  FrameHeader skipped_;
+  bool skipped_ready_ = false;
   ParserStats stats_;
 };
 

@@ -1,13 +1,15 @@
 #pragma once
-/// \file `mavmpc fly`: the outer loop on an on-board computer, talking MAVLink v2 to the
-/// vehicle's autopilot (PX4 or ArduPilot). State in (ODOMETRY, else LOCAL_POSITION_NED +
-/// ATTITUDE_QUATERNION), the scenario's controller behind its watchdog and governor, the
-/// disturbance observer, and SET_ATTITUDE_TARGET out; heartbeats, stream requests, clock sync
-/// (TIMESYNC), optional arming and mode switch, and the link failsafes.
+/// \file `mavmpc fly`: the flight on an on-board computer, over MAVLink v2 to the vehicle's
+/// autopilot (PX4 or ArduPilot): the scenario's controller behind its watchdog and governor in
+/// the outer loop (OuterLoop), SET_ATTITUDE_TARGET out in the form the autopilot accepts; the
+/// checks that the vehicle takes them (its parameters, its ATTITUDE_TARGET, its attitude, its
+/// mode and armed state), take-off from the ground and landing, and the link failsafes. The
+/// link itself (state in, commands, clock) is OffboardLink's (offboard_link.hpp).
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,14 +17,15 @@
 #include "mavmpc/experiment/closed_loop.hpp"
 #include "mavmpc/experiment/metrics.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/mavlink/autopilot_parameters.hpp"
 #include "mavmpc/mavlink/link.hpp"
 
 namespace mavmpc::mavlink {
 
 struct OffboardSettings {
-  double duration_s = 10.0;  ///< reference time flown, from the first odometry [s]
-  bool arm = false;          ///< arm the vehicle once set-points stream
-  bool offboard = false;     ///< ask for offboard (PX4) / GUIDED_NOGPS (ArduPilot) mode
+  double duration_s = 10.0;           ///< reference time flown, from the first odometry [s]
+  bool arm = false;                   ///< arm the vehicle once set-points stream
+  bool offboard = false;              ///< ask for offboard (PX4) / GUIDED_NOGPS (ArduPilot) mode
   double heartbeat_timeout_s = 10.0;  ///< wait this long for the vehicle's heartbeat [s]
   double odometry_timeout_s = 5.0;    ///< and then this long for its first state [s]
   /// Nothing heard from the vehicle for this long: stop commanding (the autopilot's own
@@ -32,18 +35,44 @@ struct OffboardSettings {
   /// Set-points streamed before arming and the mode switch [s]: PX4 needs a live stream (> 2 Hz)
   /// to accept offboard; until then the vehicle is in its own hold mode, so keep this short.
   double stream_before_mode_s = 0.1;
+  /// What we send: attitude set-points from the controller (the default), or the reference as
+  /// position set-points for the autopilot's own position controller (the baseline to compare
+  /// against; ArduPilot GUIDED, PX4 OFFBOARD).
+  enum class Setpoints { kAttitude, kPosition } setpoints = Setpoints::kAttitude;
+  /// Where the reference is: moved so that it starts where the vehicle is at the first state
+  /// (kStart, the default: a mission flown from wherever the vehicle stands, as an autopilot's
+  /// mission relative to home), or as the scenario gives it in the vehicle's local frame.
+  enum class ReferenceOrigin { kStart, kAbsolute } reference_origin = ReferenceOrigin::kStart;
+  /// With kAbsolute: farther than this from the reference's start refuses the flight [m].
+  double max_start_distance_m = 0.5;
+  /// Read the autopilot parameters that change our set-points, and refuse the flight when one
+  /// would make the vehicle misread them (docs/mavlink.md, "Autopilot parameters").
+  bool check_parameters = true;
+  /// End the flight when the vehicle does not take our set-points (ATTITUDE_TARGET, attitude).
+  bool check_following = true;
+  /// A take-off waits this long after the vehicle is armed (its motors spool up) [s].
+  double spool_up_s = 1.0;
+  /// A take-off that is not armed and in the offboard mode by then ends the flight [s].
+  double arm_timeout_s = 15.0;
+  /// After a landing with --arm: how long to wait for the vehicle to report disarmed [s].
+  double disarm_timeout_s = 5.0;
   void validate() const;
 };
 
 /// Why the session ended; the CLI maps it to an exit code.
 enum class OffboardEnd {
-  kDuration,        ///< flew the whole duration (exit 0)
-  kInterrupted,     ///< SIGINT/SIGTERM (exit 130)
-  kLinkLost,        ///< nothing from the vehicle for link_timeout_s (exit 3)
-  kNoHeartbeat,     ///< no vehicle heartbeat in time (exit 3)
-  kNoOdometry,      ///< no state from the vehicle in time (exit 3)
-  kCommandRefused,  ///< arming or the mode switch was refused or not acknowledged (exit 4)
-  kSafetyLimit,     ///< the estimate left the scenario's safety limits (exit 1)
+  kDuration,         ///< flew the whole duration (exit 0)
+  kInterrupted,      ///< SIGINT/SIGTERM (exit 130)
+  kLinkLost,         ///< nothing from the vehicle for link_timeout_s (exit 3)
+  kNoHeartbeat,      ///< no vehicle heartbeat in time (exit 3)
+  kNoOdometry,       ///< no state from the vehicle in time (exit 3)
+  kCommandRefused,   ///< arming or the mode switch was refused or not acknowledged (exit 4)
+  kSafetyLimit,      ///< the estimate left the scenario's safety limits, or the vehicle is too
+                     ///< far from an absolute reference's start (exit 1)
+  kNotFollowing,     ///< the vehicle does not take our set-points, or a parameter says it would
+                     ///< misread them (exit 5)
+  kVehicleTookOver,  ///< the vehicle left the offboard mode or disarmed on its own (exit 6)
+  kLanded,           ///< landed (and, with --arm, disarmed) (exit 0)
 };
 const char* to_string(OffboardEnd e);
 
@@ -55,11 +84,23 @@ struct OffboardReport {
   std::uint8_t vehicle_system_id = 0;
   std::uint8_t vehicle_component_id = 0;
   std::uint8_t vehicle_autopilot = 0;
-  bool clock_synchronised = false;  ///< a TIMESYNC answer gave the vehicle's clock offset
-  TimingStats odometry_age_ms;      ///< age of each odometry message on arrival [ms]
-  TimingStats loop_latency_us;      ///< odometry arrival -> set-point sent [us]
-  int odometry_gaps = 0;            ///< times the state went stale (watchdog) and came back
-  std::vector<std::string> events;  ///< what happened, time-stamped, in order
+  bool clock_synchronised = false;         ///< a TIMESYNC answer gave the vehicle's clock offset
+  TimingStats odometry_age_ms;             ///< age of each odometry message on arrival [ms]
+  TimingStats loop_latency_us;             ///< odometry arrival -> set-point sent [us]
+  int odometry_gaps = 0;                   ///< times the state went stale (watchdog) and came back
+  std::vector<std::string> events;         ///< what happened, time-stamped, in order
+  std::string setpoint_style;              ///< the SET_ATTITUDE_TARGET form sent (or "position")
+  Vec3 reference_offset_m = Vec3::Zero();  ///< the shift of the reference (ReferenceOrigin)
+  std::vector<ParameterFinding> parameters;  ///< the autopilot parameters read, with verdicts
+  long attitude_targets = 0;                 ///< ATTITUDE_TARGET messages seen in the offboard mode
+  long attitude_targets_matched = 0;         ///< of them, matching what we sent
+  /// Take-off and landing, on the reference clock [s] (NaN when it did not happen).
+  double reference_start_s = 0.0;  ///< session time when the reference clock started
+  double liftoff_s = std::numeric_limits<double>::quiet_NaN();
+  double touchdown_s = std::numeric_limits<double>::quiet_NaN();
+  /// After our touchdown: when the vehicle reported on the ground and disarmed [s after it].
+  double vehicle_landed_after_s = std::numeric_limits<double>::quiet_NaN();
+  double vehicle_disarmed_after_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Runs the session until its end. The controller should be make_controller()'s (watchdog and

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "mavmpc/core/types.hpp"
 #include "mavmpc/experiment/metrics.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 #include "mavmpc/mavlink/link.hpp"
@@ -34,6 +35,9 @@ struct SimulatedAutopilotSettings {
   /// Exit at the scenario's duration plus this (the flight starts after the link is up) [s].
   double margin_s = 15.0;
   std::vector<LinkOutage> outages;
+  /// Start this far from the reference's first point [m] (ENU), like a vehicle that is not
+  /// where the mission starts (`--start-offset X,Y,Z`).
+  Vec3 start_offset_m = Vec3::Zero();
   void validate() const;
 };
 
@@ -44,7 +48,7 @@ struct SimulatedAutopilotSample {
   AttitudeCommand command;  ///< what the attitude controller was given
   bool offboard = false;
   bool armed = false;
-  bool failsafe = false;     ///< levelled after lost set-points
+  bool failsafe = false;  ///< levelled after lost set-points
   bool in_outage = false;
 };
 

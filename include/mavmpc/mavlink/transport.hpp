@@ -2,7 +2,8 @@
 /// \file Byte transports for MAVLink, named by the connection strings MAVSDK users know:
 ///   udpin://HOST:PORT    listen on HOST:PORT; replies go to the last peer heard from
 ///   udpout://HOST:PORT   send to HOST:PORT (from an ephemeral local port) and hear replies
-///   serial://DEVICE:BAUD a UART to the flight controller, raw 8N1, e.g. serial:///dev/ttyUSB0:921600
+///   serial://DEVICE:BAUD a UART to the flight controller, raw 8N1, e.g.
+///   serial:///dev/ttyUSB0:921600
 /// Sending and receiving never throw and never allocate; opening throws ConfigError.
 
 #include <cstddef>

@@ -20,7 +20,8 @@ try {
                 '(scripts/test.sh does)');
   process.exit(1);
 }
-const { MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser, minimal, common } = mavlink;
+const { MavLinkProtocolV1, MavLinkProtocolV2, MavLinkPacketSplitter, MavLinkPacketParser, minimal,
+  common } = mavlink;
 
 const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) =>
   (a.startsWith('--') ? [...acc, [a.slice(2), all[i + 1]]] : acc), []));
@@ -38,7 +39,8 @@ function check(cond, msg) {
 // The messages mavmpc speaks (ids from common.xml / minimal.xml).
 const CLASSES = [minimal.Heartbeat, common.AttitudeQuaternion, common.LocalPositionNed,
   common.CommandLong, common.CommandAck, common.SetAttitudeTarget, common.TimeSync,
-  common.StatusText, common.Odometry];
+  common.StatusText, common.Odometry, common.ParamRequestRead, common.ParamValue,
+  common.AttitudeTarget, common.SetPositionTargetLocalNed, common.ExtendedSysState];
 
 // A deterministic pseudo-random source (xorshift32), so failures reproduce.
 let seed = 0x1234567;
@@ -197,6 +199,14 @@ async function vehicleAgainstFly() {
   let seq = 0;
   let peer = null;
   const send = (m) => { if (peer) sock.send(proto.serialize(m, (seq++) & 255), peer.port, peer.address); };
+  // A vehicle numbers every message it sends, also those fly does not decode (SYS_STATUS here);
+  // now and then a number is skipped, as a frame lost on the way would be. A v1-only ground
+  // station (system 2) is heard too.
+  let skipped = 0;
+  let v1Sent = 0;
+  const v1 = new MavLinkProtocolV1(2, 190);
+  const sendV1 = (m) => { if (peer) { sock.send(v1.serialize(m, v1Sent & 255), peer.port, peer.address); v1Sent += 1; } };
+  let odometryTicks = 0;
   const hoverNed = { x: 0, y: 0, z: -1 };  // hover_no_wind.yaml: 1 m up, at the origin
   let streaming = 0;
   const got = { setpoints: [], heartbeats: [], commands: [], timesyncs: 0, crc: 0 };
@@ -249,6 +259,9 @@ async function vehicleAgainstFly() {
     hb.type = 13; hb.autopilot = 12; hb.baseMode = 1 | 128; hb.customMode = 3 << 16;
     hb.systemStatus = 4; hb.mavlinkVersion = 3;
     send(hb);
+    const gcs = new minimal.Heartbeat();
+    gcs.type = 6; gcs.autopilot = 8; gcs.mavlinkVersion = 3;
+    sendV1(gcs);
   }, 1000);
   const odometry = setInterval(() => {
     if (!streaming) return;
@@ -263,6 +276,13 @@ async function vehicleAgainstFly() {
     o.velocityCovariance = [NaN, ...Array(20).fill(0)];
     o.resetCounter = 0; o.estimatorType = 0; o.quality = 0;
     send(o);
+    odometryTicks += 1;
+    if (odometryTicks % 5 === 0) {
+      const status = new common.SysStatus();
+      status.voltageBattery = 16000; status.batteryRemaining = 80;
+      send(status);
+    }
+    if (odometryTicks % 50 === 0) { seq += 1; skipped += 1; }
   }, 10);
   const timeout = setTimeout(() => fly.kill('SIGKILL'), 30000);
   const code = await exited;
@@ -302,6 +322,13 @@ async function vehicleAgainstFly() {
   const results = JSON.parse(fs.readFileSync(path.join(out, 'results.json'), 'utf8'));
   check(results.saturation_fraction === 0 && results.link.messages_in.ODOMETRY > 250,
     `no command saturated, odometry used (${results.saturation_fraction}, ${results.link.messages_in.ODOMETRY})`);
+  const link = results.link;
+  check(link.unknown_messages > 40, `SYS_STATUS frames were heard and skipped (${link.unknown_messages})`);
+  check(link.sequence_gaps === skipped && link.senders.length === 1 && link.senders[0].system_id === 1 &&
+    link.senders[0].sequence_gaps === skipped,
+    `lost frames are the skipped numbers only, also over frames fly does not decode (${link.sequence_gaps} ` +
+    `of ${skipped}; senders ${JSON.stringify(link.senders)})`);
+  check(v1Sent > 0 && link.v1_markers >= v1Sent, `v1 frames counted in results.json (${link.v1_markers} of ${v1Sent})`);
   check(Math.min(...thr) > 0.6 && Math.max(...thr) < 0.67, `hover throttle near 0.634 (${Math.min(...thr).toFixed(3)}..${Math.max(...thr).toFixed(3)})`);
 }
 

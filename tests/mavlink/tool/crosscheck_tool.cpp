@@ -6,11 +6,11 @@
 //   mavlink_crosscheck decode IN.bin  OUT.json
 #include <cstdio>
 #include <cstring>
-#include <type_traits>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "mavmpc/mavlink/codec.hpp"
@@ -21,12 +21,17 @@ namespace ml = mavmpc::mavlink;
 
 namespace {
 
+template <typename T>
+struct is_char_array : std::false_type {};
+template <std::size_t N>
+struct is_char_array<std::array<char, N>> : std::true_type {};
+
 // One table of (name, member) per message, used both ways.
 template <typename T>
 void field(json& j, const char* name, const T& v) {
   if constexpr (sizeof(T) == 8 && std::is_integral_v<T>) {
     j[name] = std::to_string(v);
-  } else if constexpr (std::is_same_v<T, std::array<char, 50>>) {
+  } else if constexpr (is_char_array<T>::value) {
     j[name] = std::string(v.data(), strnlen(v.data(), v.size()));
   } else {
     j[name] = v;
@@ -40,7 +45,7 @@ void field(const json& j, const char* name, T& v) {
     } else {
       v = std::stoll(j.at(name).get<std::string>());
     }
-  } else if constexpr (std::is_same_v<T, std::array<char, 50>>) {
+  } else if constexpr (is_char_array<T>::value) {
     const std::string s = j.at(name).get<std::string>();
     v.fill('\0');
     std::copy_n(s.begin(), std::min(s.size(), v.size()), v.begin());
@@ -52,14 +57,14 @@ void field(const json& j, const char* name, T& v) {
 }  // namespace
 
 // The field table of one message, written once and used for both directions.
-#define MAVMPC_FIELDS_OF(Type, BODY)                                  \
-  void to_json_fields(json& j, const ml::Type& m) {                   \
-    auto f = [&](const char* n, const auto& v) { field(j, n, v); };   \
-    BODY                                                              \
-  }                                                                   \
-  void from_json_fields(const json& j, ml::Type& m) {                 \
-    auto f = [&](const char* n, auto& v) { field(j, n, v); };         \
-    BODY                                                              \
+#define MAVMPC_FIELDS_OF(Type, BODY)                                \
+  void to_json_fields(json& j, const ml::Type& m) {                 \
+    auto f = [&](const char* n, const auto& v) { field(j, n, v); }; \
+    BODY                                                            \
+  }                                                                 \
+  void from_json_fields(const json& j, ml::Type& m) {               \
+    auto f = [&](const char* n, auto& v) { field(j, n, v); };       \
+    BODY                                                            \
   }
 
 MAVMPC_FIELDS_OF(Heartbeat, f("custom_mode", m.custom_mode); f("type", m.type);
@@ -88,6 +93,24 @@ MAVMPC_FIELDS_OF(Timesync, f("tc1", m.tc1); f("ts1", m.ts1); f("target_system", 
                  f("target_component", m.target_component);)
 MAVMPC_FIELDS_OF(Statustext, f("severity", m.severity); f("text", m.text); f("id", m.id);
                  f("chunk_seq", m.chunk_seq);)
+MAVMPC_FIELDS_OF(ParamRequestRead, f("param_index", m.param_index);
+                 f("target_system", m.target_system); f("target_component", m.target_component);
+                 f("param_id", m.param_id);)
+MAVMPC_FIELDS_OF(ParamValue, f("param_value", m.param_value); f("param_count", m.param_count);
+                 f("param_index", m.param_index); f("param_id", m.param_id);
+                 f("param_type", m.param_type);)
+MAVMPC_FIELDS_OF(AttitudeTarget, f("time_boot_ms", m.time_boot_ms); f("q", m.q);
+                 f("body_roll_rate", m.body_roll_rate); f("body_pitch_rate", m.body_pitch_rate);
+                 f("body_yaw_rate", m.body_yaw_rate); f("thrust", m.thrust);
+                 f("type_mask", m.type_mask);)
+MAVMPC_FIELDS_OF(SetPositionTargetLocalNed, f("time_boot_ms", m.time_boot_ms); f("x", m.x);
+                 f("y", m.y); f("z", m.z); f("vx", m.vx); f("vy", m.vy); f("vz", m.vz);
+                 f("afx", m.afx); f("afy", m.afy); f("afz", m.afz); f("yaw", m.yaw);
+                 f("yaw_rate", m.yaw_rate); f("type_mask", m.type_mask);
+                 f("target_system", m.target_system); f("target_component", m.target_component);
+                 f("coordinate_frame", m.coordinate_frame);)
+MAVMPC_FIELDS_OF(ExtendedSysState, f("vtol_state", m.vtol_state);
+                 f("landed_state", m.landed_state);)
 MAVMPC_FIELDS_OF(Odometry, f("time_usec", m.time_usec); f("x", m.x); f("y", m.y); f("z", m.z);
                  f("q", m.q); f("vx", m.vx); f("vy", m.vy); f("vz", m.vz);
                  f("rollspeed", m.rollspeed); f("pitchspeed", m.pitchspeed);
@@ -116,31 +139,71 @@ json decode_json(const ml::Frame& f) {
 
 std::size_t encode_any(std::uint32_t id, const json& j, std::uint8_t* payload) {
   switch (id) {
-    case ml::kIdHeartbeat: return encode_json<ml::Heartbeat>(j, payload);
-    case ml::kIdAttitudeQuaternion: return encode_json<ml::AttitudeQuaternion>(j, payload);
-    case ml::kIdLocalPositionNed: return encode_json<ml::LocalPositionNed>(j, payload);
-    case ml::kIdCommandLong: return encode_json<ml::CommandLong>(j, payload);
-    case ml::kIdCommandAck: return encode_json<ml::CommandAck>(j, payload);
-    case ml::kIdSetAttitudeTarget: return encode_json<ml::SetAttitudeTarget>(j, payload);
-    case ml::kIdTimesync: return encode_json<ml::Timesync>(j, payload);
-    case ml::kIdStatustext: return encode_json<ml::Statustext>(j, payload);
-    case ml::kIdOdometry: return encode_json<ml::Odometry>(j, payload);
-    default: return 0;
+    case ml::kIdHeartbeat:
+      return encode_json<ml::Heartbeat>(j, payload);
+    case ml::kIdAttitudeQuaternion:
+      return encode_json<ml::AttitudeQuaternion>(j, payload);
+    case ml::kIdLocalPositionNed:
+      return encode_json<ml::LocalPositionNed>(j, payload);
+    case ml::kIdCommandLong:
+      return encode_json<ml::CommandLong>(j, payload);
+    case ml::kIdCommandAck:
+      return encode_json<ml::CommandAck>(j, payload);
+    case ml::kIdSetAttitudeTarget:
+      return encode_json<ml::SetAttitudeTarget>(j, payload);
+    case ml::kIdTimesync:
+      return encode_json<ml::Timesync>(j, payload);
+    case ml::kIdStatustext:
+      return encode_json<ml::Statustext>(j, payload);
+    case ml::kIdOdometry:
+      return encode_json<ml::Odometry>(j, payload);
+    case ml::kIdExtendedSysState:
+      return encode_json<ml::ExtendedSysState>(j, payload);
+    case ml::kIdSetPositionTargetLocalNed:
+      return encode_json<ml::SetPositionTargetLocalNed>(j, payload);
+    case ml::kIdAttitudeTarget:
+      return encode_json<ml::AttitudeTarget>(j, payload);
+    case ml::kIdParamValue:
+      return encode_json<ml::ParamValue>(j, payload);
+    case ml::kIdParamRequestRead:
+      return encode_json<ml::ParamRequestRead>(j, payload);
+    default:
+      return 0;
   }
 }
 
 json decode_any(const ml::Frame& f) {
   switch (f.message_id) {
-    case ml::kIdHeartbeat: return decode_json<ml::Heartbeat>(f);
-    case ml::kIdAttitudeQuaternion: return decode_json<ml::AttitudeQuaternion>(f);
-    case ml::kIdLocalPositionNed: return decode_json<ml::LocalPositionNed>(f);
-    case ml::kIdCommandLong: return decode_json<ml::CommandLong>(f);
-    case ml::kIdCommandAck: return decode_json<ml::CommandAck>(f);
-    case ml::kIdSetAttitudeTarget: return decode_json<ml::SetAttitudeTarget>(f);
-    case ml::kIdTimesync: return decode_json<ml::Timesync>(f);
-    case ml::kIdStatustext: return decode_json<ml::Statustext>(f);
-    case ml::kIdOdometry: return decode_json<ml::Odometry>(f);
-    default: return json();
+    case ml::kIdHeartbeat:
+      return decode_json<ml::Heartbeat>(f);
+    case ml::kIdAttitudeQuaternion:
+      return decode_json<ml::AttitudeQuaternion>(f);
+    case ml::kIdLocalPositionNed:
+      return decode_json<ml::LocalPositionNed>(f);
+    case ml::kIdCommandLong:
+      return decode_json<ml::CommandLong>(f);
+    case ml::kIdCommandAck:
+      return decode_json<ml::CommandAck>(f);
+    case ml::kIdSetAttitudeTarget:
+      return decode_json<ml::SetAttitudeTarget>(f);
+    case ml::kIdTimesync:
+      return decode_json<ml::Timesync>(f);
+    case ml::kIdStatustext:
+      return decode_json<ml::Statustext>(f);
+    case ml::kIdOdometry:
+      return decode_json<ml::Odometry>(f);
+    case ml::kIdExtendedSysState:
+      return decode_json<ml::ExtendedSysState>(f);
+    case ml::kIdSetPositionTargetLocalNed:
+      return decode_json<ml::SetPositionTargetLocalNed>(f);
+    case ml::kIdAttitudeTarget:
+      return decode_json<ml::AttitudeTarget>(f);
+    case ml::kIdParamValue:
+      return decode_json<ml::ParamValue>(f);
+    case ml::kIdParamRequestRead:
+      return decode_json<ml::ParamRequestRead>(f);
+    default:
+      return json();
   }
 }
 
@@ -153,10 +216,9 @@ int encode_file(const std::string& in, const std::string& out) {
     std::uint8_t frame[ml::kMaxFrameLength];
     const auto id = m.at("id").get<std::uint32_t>();
     const std::size_t n = encode_any(id, m.at("fields"), payload);
-    const std::size_t len = ml::encode_frame(m.at("sequence").get<std::uint8_t>(),
-                                             m.at("system_id").get<std::uint8_t>(),
-                                             m.at("component_id").get<std::uint8_t>(), id,
-                                             payload, n, frame);
+    const std::size_t len = ml::encode_frame(
+        m.at("sequence").get<std::uint8_t>(), m.at("system_id").get<std::uint8_t>(),
+        m.at("component_id").get<std::uint8_t>(), id, payload, n, frame);
     if (len == 0) {
       std::fprintf(stderr, "cannot encode message id %u\n", id);
       return 1;

@@ -14,8 +14,10 @@ target_link_libraries(mavmpc_python PRIVATE mavmpc::mavmpc)
 target_include_directories(mavmpc_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(mavmpc_python PRIVATE ${MAVMPC_WARNINGS})
 
-# The pure-Python files, copied next to the extension on every build.
-file(GLOB MAVMPC_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mavmpc/*.py)
+# The pure-Python files, the extension's type stubs and the PEP 561 marker, copied next to the
+# extension on every build.
+file(GLOB MAVMPC_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mavmpc/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/mavmpc/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/mavmpc/py.typed)
 foreach(f IN LISTS MAVMPC_PYTHON_FILES)
   get_filename_component(name ${f} NAME)
   add_custom_command(OUTPUT ${MAVMPC_PYTHON_PACKAGE_DIR}/${name}
@@ -26,6 +28,13 @@ foreach(f IN LISTS MAVMPC_PYTHON_FILES)
 endforeach()
 add_custom_target(mavmpc_python_files ALL DEPENDS ${MAVMPC_PYTHON_COPIES})
 add_dependencies(mavmpc_python mavmpc_python_files)
+
+# The package data: mavmpc.data_path() looks in mavmpc/data/, which in the build tree is a link to
+# the source's config/ (installed, a copy of its scenarios, vehicles and faults). The scenarios
+# name their vehicle as ../vehicles/<name>.yaml, so both layouts keep config/'s folders.
+set(MAVMPC_PYTHON_DATA_DIRS ardupilot scenarios vehicles faults)
+file(MAKE_DIRECTORY ${MAVMPC_PYTHON_PACKAGE_DIR})
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/config ${MAVMPC_PYTHON_PACKAGE_DIR}/data SYMBOLIC)
 
 # Install destination, relative to the install prefix. Default: the interpreter's platform
 # site-packages (sysconfig 'platlib') when it lies under CMAKE_INSTALL_PREFIX (Debian's python3
@@ -47,6 +56,10 @@ install(TARGETS mavmpc_python LIBRARY DESTINATION ${MAVMPC_PYTHON_INSTALL_DIR}/m
         COMPONENT python)
 install(FILES ${MAVMPC_PYTHON_FILES} DESTINATION ${MAVMPC_PYTHON_INSTALL_DIR}/mavmpc
         COMPONENT python)
+list(TRANSFORM MAVMPC_PYTHON_DATA_DIRS PREPEND ${PROJECT_SOURCE_DIR}/config/
+     OUTPUT_VARIABLE mavmpc_data_sources)
+install(DIRECTORY ${mavmpc_data_sources} DESTINATION ${MAVMPC_PYTHON_INSTALL_DIR}/mavmpc/data
+        COMPONENT python)
 
 # pytest, one CTest test per file (python/tests/test_*.py), against the build tree's package.
 if(MAVMPC_BUILD_TESTS)
@@ -57,7 +70,8 @@ if(MAVMPC_BUILD_TESTS)
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set(env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "MAVMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-            "MAVMPC_BINARY_DIR=${PROJECT_BINARY_DIR}" "PYTHONDONTWRITEBYTECODE=1")
+            "MAVMPC_BINARY_DIR=${PROJECT_BINARY_DIR}" "PYTHONDONTWRITEBYTECODE=1"
+            "MYPY_CACHE_DIR=${PROJECT_BINARY_DIR}/mypy_cache")
     if(TARGET mavmpc_cli)
       list(APPEND env "MAVMPC_CLI=$<TARGET_FILE:mavmpc_cli>")
     endif()

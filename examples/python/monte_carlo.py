@@ -11,12 +11,11 @@ Each sample draws a model error and a wind, and flies one scenario with every co
 
 The runs go to a dask.distributed cluster: a LocalCluster on this machine by default (one
 single-threaded worker process per core), or an existing cluster with --scheduler ADDRESS
-(every worker needs `import mavmpc` to work, e.g. the package installed by `cmake --install`).
+(every worker needs `import mavmpc` to work: the package installed with pip, see the README).
 Samples are drawn from numpy's generator seeded with (--seed, sample index), so a sweep is
 reproducible whatever the cluster and the batch size.
 
-  PYTHONPATH=build/release/python python3 examples/python/monte_carlo.py --samples 2000 \\
-      --out out/monte_carlo
+  python examples/python/monte_carlo.py --samples 2000 --out out/monte_carlo
   python3 examples/python/monte_carlo.py --scheduler tcp://10.0.0.5:8786 --samples 5000
 
 prints a table per controller (runs, crashes, RMSE and max-error percentiles) and, with --out,
@@ -31,11 +30,11 @@ import math
 import os
 import sys
 import time
+from typing import Any, Dict
 
 import numpy as np
 
-REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-DEFAULT_SCENARIO = os.path.join(REPO, "config", "scenarios", "step_x.yaml")
+DEFAULT_SCENARIO = "scenarios/step_x.yaml"  # shipped with the package: mavmpc.data_path()
 
 # Ranges of the uniform draws (the fault keys allow [0.5, 2]).
 MASS_SCALE = (0.8, 1.2)
@@ -79,7 +78,7 @@ def make_scenario(path, sample, duration_s=None):
     s.faults.model_mass_scale = sample["mass_scale"]
     s.faults.model_time_constant_scale = sample["time_constant_scale"]
     s.faults.model_gain_scale = sample["gain_scale"]
-    s.wind.mean_mps = [sample["wind_x_mps"], sample["wind_y_mps"], 0.0]
+    s.wind.mean_mps = np.array([sample["wind_x_mps"], sample["wind_y_mps"], 0.0])
     s.wind.turbulence_intensity_mps = sample["turbulence_mps"]
     if duration_s is not None:
         s.duration_s = duration_s
@@ -120,7 +119,7 @@ def summarise(rows, controllers):
     for name in controllers:
         mine = [r for r in rows if r["controller"] == name]
         flown = [r for r in mine if not r["crashed"]]
-        entry = {"runs": len(mine), "crashed": len(mine) - len(flown)}
+        entry: Dict[str, Any] = {"runs": len(mine), "crashed": len(mine) - len(flown)}
         for key in ("rmse_m", "max_error_m", "max_altitude_error_m", "rise_time_s",
                     "overshoot_pct"):
             values = np.array([r[key] for r in flown if r[key] is not None], dtype=float)
@@ -149,7 +148,8 @@ def print_summary(summary):
 
 def parse_args(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--scenario", default=DEFAULT_SCENARIO, help="base scenario file")
+    p.add_argument("--scenario", default=None,
+                   help=f"base scenario file (default: the package's {DEFAULT_SCENARIO})")
     p.add_argument("--controllers", default="pid,lmpc,nmpc", help="comma-separated names")
     p.add_argument("--samples", type=int, default=1000, help="number of samples (default 1000)")
     p.add_argument("--seed", type=int, default=2026, help="seed of the sample draws")
@@ -185,6 +185,8 @@ def sweep(args, client):
 def main(argv=None):
     args = parse_args(sys.argv[1:] if argv is None else argv)
     import mavmpc  # fail here, not on a worker, when the module is missing
+    if args.scenario is None:
+        args.scenario = str(mavmpc.data_path(DEFAULT_SCENARIO))
     unknown = set(args.controllers) - set(mavmpc.controller_names())
     if unknown:
         raise SystemExit(f"unknown controller(s) {sorted(unknown)}; "

@@ -18,13 +18,12 @@ namespace mavmpc::python {
 namespace {
 
 void bind_vehicle(py::module_& m) {
-  py::enum_<FrameLayout>(m, "FrameLayout", "Rotor layout of the airframe.")
-      .value("quad_x", FrameLayout::kQuadX)
+  py::enum_<FrameLayout> layout(m, "FrameLayout", "Rotor layout of the airframe.");
+  layout.value("quad_x", FrameLayout::kQuadX)
       .value("quad_plus", FrameLayout::kQuadPlus)
       .value("hexa_x", FrameLayout::kHexaX)
-      .value("hexa_plus", FrameLayout::kHexaPlus)
-      .def(
-          "__str__", [](FrameLayout l) { return to_string(l); }, py::prepend());
+      .value("hexa_plus", FrameLayout::kHexaPlus);
+  set_enum_str(layout);
 
   SettingsClass<AttitudeLoopModel>(m, "AttitudeLoopModel",
                                    "Identified first-order closed-loop attitude response (eq. 5, "
@@ -239,6 +238,12 @@ void bind_controller_settings(py::module_& m) {
              "[-]")
       .field("calibration_duration_s", &DisturbanceObserverSettings::calibration_duration_s, "[s]")
       .field("force_offset_n", &DisturbanceObserverSettings::force_offset_n, "world [N]")
+      .field("estimate_velocity_bias", &DisturbanceObserverSettings::estimate_velocity_bias, "")
+      .field("velocity_bias_random_walk_mps",
+             &DisturbanceObserverSettings::velocity_bias_random_walk_mps, "[m/s/sqrt(s)]")
+      .field("initial_velocity_bias_std_mps",
+             &DisturbanceObserverSettings::initial_velocity_bias_std_mps, "[m/s]")
+      .field("max_velocity_bias_mps", &DisturbanceObserverSettings::max_velocity_bias_mps, "[m/s]")
       .finish();
 
   SettingsClass<IntegralActionSettings>(m, "IntegralActionSettings",
@@ -292,6 +297,11 @@ void bind_scenario(py::module_& m) {
       .def_readwrite("name", &Scenario::name)
       .def_readwrite("description", &Scenario::description)
       .def_readonly("source", &Scenario::source, "the file it came from")
+      .def_readonly("yaml_text", &Scenario::yaml_text,
+                    "the YAML it was parsed from (a pickled Scenario is parsed from it again, "
+                    "then the changed fields are set)")
+      .def_readonly("base_dir", &Scenario::base_dir,
+                    "the absolute folder its relative paths (vehicle, CSV) resolve against")
       .def_readwrite("vehicle", &Scenario::vehicle, "the airframe (plant and controllers)")
       .def_property_readonly(
           "trajectory",

@@ -58,16 +58,16 @@ std::vector<double> time_update_loop(Controller& c, const VehicleState& state,
 }  // namespace
 
 void bind_control(py::module_& m) {
-  py::enum_<ControllerStatus>(m, "ControllerStatus", "What happened in one controller update.")
-      .value("ok", ControllerStatus::kOk)
+  py::enum_<ControllerStatus> status(m, "ControllerStatus",
+                                     "What happened in one controller update.");
+  status.value("ok", ControllerStatus::kOk)
       .value("iteration_limit", ControllerStatus::kIterationLimit)
       .value("solver_failed", ControllerStatus::kSolverFailed)
       .value("invalid_input", ControllerStatus::kInvalidInput)
       .value("stale_state", ControllerStatus::kStaleState)
       .value("deadline", ControllerStatus::kDeadline)
-      .value("reference_limited", ControllerStatus::kReferenceLimited)
-      .def(
-          "__str__", [](ControllerStatus s) { return to_string(s); }, py::prepend());
+      .value("reference_limited", ControllerStatus::kReferenceLimited);
+  set_enum_str(status);
 
   py::class_<SolverInfo>(m, "SolverInfo", "Solver statistics of one update.")
       .def(py::init<>())
@@ -235,16 +235,16 @@ void bind_control(py::module_& m) {
       .def_property_readonly("integral", &PidController::integral,
                              "velocity-loop integrator [m/s^2], world frame");
 
-  py::enum_<ObserverStatus>(m, "ObserverStatus", "What happened to one odometry message.")
-      .value("ok", ObserverStatus::kOk)
+  py::enum_<ObserverStatus> observer_status(m, "ObserverStatus",
+                                            "What happened to one odometry message.");
+  observer_status.value("ok", ObserverStatus::kOk)
       .value("initialised", ObserverStatus::kInitialised)
       .value("restarted_after_gap", ObserverStatus::kRestartedAfterGap)
       .value("rejected_non_finite", ObserverStatus::kRejectedNonFinite)
       .value("rejected_out_of_order", ObserverStatus::kRejectedOutOfOrder)
       .value("rejected_outlier", ObserverStatus::kRejectedOutlier)
-      .value("covariance_repaired", ObserverStatus::kCovarianceRepaired)
-      .def(
-          "__str__", [](ObserverStatus s) { return to_string(s); }, py::prepend());
+      .value("covariance_repaired", ObserverStatus::kCovarianceRepaired);
+  set_enum_str(observer_status);
 
   py::class_<DisturbanceObserver>(m, "DisturbanceObserver",
                                   "The EKF of §6 on the controllers' model with the external "
@@ -264,21 +264,24 @@ void bind_control(py::module_& m) {
                              "estimated F_ext, world frame [N], shape (3,)")
       .def_property_readonly("raw_force_n", &DisturbanceObserver::raw_force_n,
                              "the filter's force state before the offset [N]")
+      .def_property_readonly("velocity_bias_mps", &DisturbanceObserver::velocity_bias_mps,
+                             "estimated velocity bias of the odometry, world frame [m/s], "
+                             "shape (3,)")
       .def_property_readonly(
           "state",
           [](const py::object& self) {
             const auto& z = py::cast<const DisturbanceObserver&>(self).state();
             return matrix_view(z.data(), z.rows(), 1, self).attr("reshape")(z.rows());
           },
-          "z, shape (12,): p, v (world), roll, pitch, yaw, F_ext (world, N); a live read-only "
-          "view")
+          "z, shape (15,): p, v (world), roll, pitch, yaw, F_ext (world, N), the odometry's "
+          "velocity bias b_v (world, m/s); a live read-only view")
       .def_property_readonly(
           "covariance",
           [](const py::object& self) {
             const auto& p = py::cast<const DisturbanceObserver&>(self).covariance();
             return matrix_view(p.data(), p.rows(), p.cols(), self);
           },
-          "P of z, shape (12, 12); a live read-only view")
+          "P of z, shape (15, 15); a live read-only view")
       .def_property_readonly("time_s", &DisturbanceObserver::time_s)
       .def_property_readonly("repairs", &DisturbanceObserver::repairs)
       .def_property_readonly("outliers_rejected", &DisturbanceObserver::outliers_rejected);

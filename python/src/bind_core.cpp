@@ -1,6 +1,10 @@
 // Basic types: state, command, reference points and horizons, trajectories.
 
+#include <chrono>
 #include <cmath>
+#include <exception>
+#include <future>
+#include <thread>
 
 #include "bindings.hpp"
 #include "mavmpc/core/types.hpp"
@@ -56,6 +60,37 @@ void require_rows(const char* what, py::ssize_t rows, std::size_t points) {
 }
 
 }  // namespace
+
+void run_interruptibly(const std::function<void()>& work, std::atomic<bool>* stop) {
+  std::exception_ptr failure;
+  std::promise<void> finished;
+  std::future<void> done = finished.get_future();
+  std::thread worker([&] {
+    try {
+      work();
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    finished.set_value();
+  });
+  bool interrupted = false;
+  for (;;) {
+    {
+      py::gil_scoped_release release;
+      if (done.wait_for(std::chrono::milliseconds(50)) == std::future_status::ready) break;
+    }
+    if (PyErr_CheckSignals() != 0) {
+      interrupted = true;
+      stop->store(true);
+      py::gil_scoped_release release;
+      done.wait();
+      break;
+    }
+  }
+  worker.join();
+  if (interrupted) throw py::error_already_set();
+  if (failure) std::rethrow_exception(failure);
+}
 
 void bind_core(py::module_& m) {
   py::class_<VehicleState>(

@@ -179,10 +179,9 @@ py::tuple run(const Scenario& scenario, const py::object& controller, bool guard
   scenario.validate();
   RunController c = resolve_controller(scenario, controller, guarded);
   RunResult result;
-  {
-    py::gil_scoped_release release;
-    result = run_closed_loop(scenario, *c.controller);
-  }
+  std::atomic<bool> stop{false};
+  // Ctrl-C stops the run after the tick in flight and raises KeyboardInterrupt here.
+  run_interruptibly([&] { result = run_closed_loop(scenario, *c.controller, &stop); }, &stop);
   if (c.python != nullptr) c.python->rethrow_if_failed();
   if (out) write_run(fs::path(*out), result);
   return py::make_tuple(parse_json(results_json(result)), log_dict(result));
@@ -224,7 +223,7 @@ py::tuple compare(const std::vector<Scenario>& scenarios,
 }  // namespace
 
 void bind_experiment(py::module_& m) {
-  m.def("run", &run, py::arg("scenario"), py::arg("controller"), py::arg("guarded") = true,
+  m.def("_run", &run, py::arg("scenario"), py::arg("controller"), py::arg("guarded") = true,
         py::arg("out") = py::none(),
         "Flies one closed-loop run of the scenario (validated first) and returns (results, "
         "log): results is the results.json dict of `mavmpc run` (same keys, same numbers, None "
@@ -241,7 +240,7 @@ void bind_experiment(py::module_& m) {
         "every controller in the CLI (default). out: a folder to write log.csv and results.json "
         "into, as `mavmpc run --out`; nothing is written when None. The C++ loop runs with the "
         "GIL released.");
-  m.def("compare", &compare, py::arg("scenarios"), py::arg("controllers") = controller_names(),
+  m.def("_compare", &compare, py::arg("scenarios"), py::arg("controllers") = controller_names(),
         py::arg("seeds") = 1, py::arg("threads") = 1, py::arg("out") = py::none(),
         "Every scenario for every controller (names) over seeds 1..seeds, on `threads` C++ "
         "threads with the GIL released (each seed replaces the scenario's). Returns (results, "

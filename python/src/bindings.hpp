@@ -7,6 +7,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -17,6 +19,14 @@
 namespace mavmpc::python {
 
 namespace py = pybind11;
+
+/// Runs work() (which may take long and must not touch Python objects without the GIL) on a
+/// worker thread while this thread, the caller's, checks for signals every 50 ms with the GIL
+/// (PyErr_CheckSignals: Python runs its handlers only in the main thread, and only when C++
+/// returns to it). On a signal whose handler raises (Ctrl-C: KeyboardInterrupt) it sets *stop,
+/// waits for work() to return (it must poll *stop) and raises that exception; an exception of
+/// work() is rethrown here.
+void run_interruptibly(const std::function<void()>& work, std::atomic<bool>* stop);
 
 void bind_core(py::module_& m);
 void bind_config(py::module_& m);
@@ -119,6 +129,15 @@ inline py::array matrix_view(const double* data, py::ssize_t rows, py::ssize_t c
       data, owner);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;
+}
+
+// str() of an enum value: its name in the files (to_string). Assigned in place of pybind11's
+// __str__ rather than added in front of it with py::prepend(), which in pybind11 2.10 turns the
+// enum's `name` property into a method.
+template <class Enum>
+void set_enum_str(py::enum_<Enum>& e) {
+  e.attr("__str__") =
+      py::cpp_function([](Enum v) { return to_string(v); }, py::name("__str__"), py::is_method(e));
 }
 
 }  // namespace mavmpc::python

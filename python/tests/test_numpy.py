@@ -171,7 +171,8 @@ def test_observer_state_and_covariance(neo):
     o = mavmpc.DisturbanceObserver(neo)
     s = mavmpc.VehicleState(position_m=[1.0, 2.0, 3.0], time_s=0.0)
     assert str(o.update(s)) == "initialised"
-    assert o.state.shape == (12,) and o.covariance.shape == (12, 12)
+    assert o.state.shape == (15,) and o.covariance.shape == (15, 15)
+    np.testing.assert_array_equal(o.velocity_bias_mps, o.state[12:15])
     np.testing.assert_array_equal(o.state[0:3], [1.0, 2.0, 3.0])
     np.testing.assert_allclose(o.covariance, o.covariance.T)
     o.set_command(mavmpc.AttitudeCommand(thrust_n=neo.mass_kg * G))

@@ -127,3 +127,19 @@ def test_input_reference_is_bound_for_both_mpcs_with_the_papers_default():
         assert s.input_reference == mavmpc.InputReference.trajectory
         with pytest.raises(TypeError):
             cls(input_reference="dynamic")
+
+
+@pytest.mark.parametrize("enum, value, text, printed", [
+    (mavmpc.ControllerStatus, mavmpc.ControllerStatus.stale_state, "stale_state", "stale_state"),
+    (mavmpc.ObserverStatus, mavmpc.ObserverStatus.rejected_outlier, "rejected_outlier",
+     "rejected_outlier"),
+    (mavmpc.FrameLayout, mavmpc.FrameLayout.hexa_x, "hexa_x", "hexa_x"),
+    (mavmpc.InputReference, mavmpc.InputReference.steady_state, "steady_state",
+     "InputReference.steady_state"),
+])
+def test_enum_name_is_a_string_and_str_is_the_files_spelling(enum, value, text, printed):
+    # A value's name is a str property, as for every pybind11 enum (it was a method when
+    # __str__ was added with py::prepend()); str() is the spelling in the YAML files.
+    assert value.name == text
+    assert enum.__members__[text] == value
+    assert str(value) == printed

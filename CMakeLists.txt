@@ -17,6 +17,8 @@ option(MAVMPC_WERROR "Treat compiler warnings as errors" OFF)
 option(MAVMPC_FUZZ "Build the libFuzzer targets of the file loaders (clang only; see fuzz/)" OFF)
 option(MAVMPC_BUILD_PYTHON
        "Build the Python module (python/) when Python 3 and pybind11 are found" ON)
+option(MAVMPC_PYTHON_REQUIRED
+       "Fail the configure when the Python module cannot be built (the pip build sets it)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -75,6 +77,13 @@ if(MAVMPC_BUILD_PYTHON)
   endif()
   if(Python3_FOUND AND pybind11_FOUND)
     add_subdirectory(python)
+  elseif(MAVMPC_PYTHON_REQUIRED)
+    if(NOT Python3_FOUND)
+      message(FATAL_ERROR "mavmpc: no C headers for ${Python3_EXECUTABLE} (on Debian: apt "
+                          "install python3-dev)")
+    endif()
+    message(FATAL_ERROR "mavmpc: pybind11 >= 2.6 not found (on Debian: apt install "
+                        "pybind11-dev; or give -Dpybind11_DIR=<folder of pybind11Config.cmake>)")
   else()
     message(STATUS "mavmpc: Python module not built (needs python3-dev and pybind11-dev)")
   endif()

@@ -4,7 +4,8 @@
 #
 #   scripts/fuzz.sh [seconds-per-target] [target ...]     (default: 60 s, every target)
 #
-# Targets: vehicle_yaml scenario_yaml trajectory_csv sysid_log mavlink_stream (see
+# Targets: vehicle_yaml scenario_yaml trajectory_csv sysid_log mavlink_stream dataflash_log
+# ulog_log (see
 # fuzz/fuzz_entry.hpp).
 # Each run starts from the seeds (fuzz/seeds/<target>/, the shipped config files and test data)
 # and the regression corpus (tests/data/fuzz/<target>/), and grows a working corpus under
@@ -18,7 +19,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(vehicle_yaml scenario_yaml trajectory_csv sysid_log mavlink_stream)
+[ ${#targets[@]} -gt 0 ] || targets=(vehicle_yaml scenario_yaml trajectory_csv sysid_log mavlink_stream dataflash_log ulog_log)
 case "$seconds" in '' | *[!0-9]*) echo "fuzz.sh: seconds must be a whole number" >&2; exit 2 ;; esac
 
 ./scripts/install_deps.sh
@@ -42,7 +43,13 @@ seeds_of() {
 }
 
 dict_of() {
-  case "$1" in *_yaml) echo fuzz/yaml.dict ;; mavlink_*) echo fuzz/mavlink.dict ;; *) echo fuzz/csv.dict ;; esac
+  case "$1" in
+    *_yaml) echo fuzz/yaml.dict ;;
+    mavlink_*) echo fuzz/mavlink.dict ;;
+    dataflash_log) echo fuzz/dataflash.dict ;;
+    ulog_log) echo fuzz/ulog.dict ;;
+    *) echo fuzz/csv.dict ;;
+  esac
 }
 
 failed=()

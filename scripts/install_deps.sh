@@ -15,9 +15,12 @@ packages=(
   coinor-libipopt-dev    # test-only oracle for the optimal-control problems
   clang libclang-rt-14-dev  # fuzzers (scripts/fuzz.sh): clang 14 with libFuzzer, ASan and UBSan
   llvm                   # llvm-symbolizer: file and line in sanitizer reports
+  clang-format           # the format check of test.sh (.clang-format)
   python3 python3-matplotlib  # plots (optional at run time; the report says when skipped)
   python3-dev pybind11-dev python3-numpy  # the Python module (python/)
   python3-pytest python3-distributed      # its tests and the Monte Carlo example on dask
+  python3-pip python3-venv python3-mypy  # pip install of the package (pyproject.toml), type checks
+  ccache                 # compiler cache: the wheel build reuses the ci build's objects
 )
 # Node.js and npm: only for the MAVLink cross-check against node-mavlink (tests/mavlink/node/),
 # never in the library. A machine that already has node and npm (e.g. from another packager)

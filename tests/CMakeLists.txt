@@ -84,7 +84,8 @@ if(TARGET mavmpc_cli)
   # `mavmpc sim` and `mavmpc fly` as two processes on loopback UDP (real time, bounded).
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   foreach(flight IN ITEMS step_x:lmpc step_x:nmpc aggressive_wind:lmpc aggressive_wind:nmpc
-                          link_loss:lmpc fallback_messages:pid sigint:nmpc)
+                          link_loss:lmpc fallback_messages:pid sigint:nmpc reference_origin:pid
+                          sigint_on_ground:pid)
     string(REPLACE ":" "." name ${flight})
     add_test(NAME mavlink.e2e.${name}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mavlink/e2e_flight.py
@@ -93,4 +94,24 @@ if(TARGET mavmpc_cli)
     # Real time: alone, so a busy core does not add latency to the flight being judged.
     set_tests_properties(mavlink.e2e.${name} PROPERTIES LABELS mavlink TIMEOUT 180 RUN_SERIAL TRUE)
   endforeach()
+
+  # ArduPilot's ArduCopter SITL (../shared/sitl/arducopter beside the checkout) flown by every
+  # controller and by its own position controller, in parallel on separate instances (about 4
+  # minutes, real time). Skipped (exit 77) with a message where the binary is absent;
+  # scripts/test.sh fails when the binary is there and this did not run and pass.
+  add_test(NAME sitl.arducopter
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sitl/arducopter_suite.py
+                   --mavmpc $<TARGET_FILE:mavmpc_cli> --source ${PROJECT_SOURCE_DIR}
+                   --work ${PROJECT_BINARY_DIR}/sitl)
+  set_tests_properties(sitl.arducopter PROPERTIES LABELS sitl TIMEOUT 600 RUN_SERIAL TRUE
+                                                  SKIP_RETURN_CODE 77)
+
+  # `mavmpc sysid` on a DataFlash log of ArduCopter SITL flying the excitation (real time, about
+  # 90 s; skipped, exit 77, without ../shared/sitl/arducopter).
+  add_test(NAME sitl.sysid_arducopter
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sitl/sysid_arducopter.py
+                   --mavmpc $<TARGET_FILE:mavmpc_cli> --source ${PROJECT_SOURCE_DIR}
+                   --work ${PROJECT_BINARY_DIR}/sitl_sysid)
+  set_tests_properties(sitl.sysid_arducopter PROPERTIES LABELS sitl TIMEOUT 300 RUN_SERIAL TRUE
+                       SKIP_RETURN_CODE 77)
 endif()

@@ -82,6 +82,32 @@ ls -A "$WORK/killed" | grep -q '\.tmp\.' || true  # a temporary may remain; the 
 "$MAVMPC" run --scenario $STEP --controller pid --out "$WORK/killed" --quiet || fail "rerun failed"
 ls -A "$WORK/killed" | grep -q '\.tmp\.' && fail "the next run left the killed run's temporary"
 
+# SIGTERM while the files are written (the temporary log.csv is there): they are finished first,
+# the run is whole, and the program says so (exit 143). A write too fast to catch skips this.
+"$MAVMPC" run --scenario config/scenarios/hover_no_wind.yaml --controller pid --duration 300 \
+  --out "$WORK/term_write" --quiet >"$WORK/term_write.txt" 2>&1 &
+writer=$!
+caught=0
+while kill -0 $writer 2>/dev/null; do
+  if compgen -G "$WORK/term_write/.log.csv.tmp.*" >/dev/null; then
+    kill -TERM $writer
+    caught=1
+    break
+  fi
+done
+wait $writer
+rc=$?
+if [ $caught = 1 ]; then
+  [ $rc = 143 ] || fail "SIGTERM while writing: exit $rc, expected 143"
+  grep -q "SIGTERM received while writing the outputs: the run was complete" \
+    "$WORK/term_write.txt" || fail "SIGTERM while writing: not said"$'\n'"$(cat "$WORK/term_write.txt")"
+  grep -q '"complete": true' "$WORK/term_write/results.json" ||
+    fail "SIGTERM while writing: results.json missing or incomplete"
+  [ "$(wc -l <"$WORK/term_write/log.csv")" = 30001 ] || fail "SIGTERM while writing: log.csv cut"
+else
+  echo "note: the write phase was too short to signal; SIGTERM-while-writing not checked"
+fi
+
 # 7. Command-line values are checked like the YAML keys.
 for bad in "--seed -1" "--seed 4294967296" "--seed 99999999999999999999" "--seed 1.5"; do
   # shellcheck disable=SC2086
@@ -98,6 +124,13 @@ expect 2 "--duration = '1e-9': must be at least one control tick (0.01 s at 100 
   "$MAVMPC" run --scenario $STEP --controller pid --out "$WORK/x" --duration 1e-9
 expect 0 "step_x" "$MAVMPC" run --scenario $STEP --controller pid --out "$WORK/x" --duration 0.01
 expect 2 "unknown command 'flyy'; the commands are: run, " "$MAVMPC" flyy
+# Command-line parse errors exit 2 (bad input) like every other, not CLI11's own codes.
+expect 2 "--controller is required" "$MAVMPC" run --scenario $STEP --out "$WORK/x"
+expect 2 "The following argument was not expected: --bogus" "$MAVMPC" run --scenario $STEP \
+  --controller pid --out "$WORK/x" --bogus
+expect 2 "--jobs" "$MAVMPC" compare --out "$WORK/x" --jobs 0
+expect 2 "--keep-logs" "$MAVMPC" compare --out "$WORK/x" --keep-logs some
+expect 0 "Usage" "$MAVMPC" run --help
 
 # 8. A symlink loop is reported with its reason, not "File does not exist".
 ln -sf "$WORK/loop_b.yaml" "$WORK/loop_a.yaml"
@@ -111,6 +144,7 @@ expect 2 "nothere.yaml: cannot open file: No such file or directory" \
 mkdir -p "$WORK/cmp/plots"
 echo stale >"$WORK/cmp/report.md"
 echo stale >"$WORK/cmp/plots/old.png"
+echo "written by mavmpc compare" >"$WORK/cmp/plots/.mavmpc-output"  # an earlier compare's
 echo mine >"$WORK/cmp/notes.txt"
 # compare clears its own earlier outputs first (a killed compare leaves no stale report.md).
 (cd "$WORK" && timeout -s KILL 1 "$MAVMPC" compare --quick --controllers pid nmpc --no-plots \
@@ -122,6 +156,30 @@ grep -qs stale "$WORK/cmp/report.md" && fail "compare killed early left the earl
   --jobs 2 --out cmp)
 [ -e "$WORK/cmp/report.md" ] || fail "compare wrote no report.md"
 
+# compare removes only folders it can prove it wrote (their .mavmpc-output marker): a user's
+# runs/ is refused, exit 2, and nothing in --out is touched (compare --faults too).
+mkdir -p "$WORK/mine/runs"
+echo precious >"$WORK/mine/runs/my_precious.txt"
+echo mine >"$WORK/mine/report.md"
+expect 2 "$WORK/mine/runs: not removed: this folder holds files but no .mavmpc-output marker" \
+  "$MAVMPC" compare --quick --controllers pid --no-plots --no-sweeps --out "$WORK/mine"
+expect 2 "$WORK/mine/runs: not removed" \
+  "$MAVMPC" compare --faults --controllers pid --out "$WORK/mine"
+grep -qs precious "$WORK/mine/runs/my_precious.txt" || fail "compare deleted the user's runs/"
+grep -qs mine "$WORK/mine/report.md" || fail "a refused compare removed report.md"
+[ -e "$WORK/mine/.mavmpc.lock" ] && fail "a refused compare left its lock file"
+
+# A refused command leaves no trace: no directory, plots/, runs/ or lock file.
+expect 2 "--controllers: unknown controller 'foo': allowed: pid, lmpc, nmpc" \
+  "$MAVMPC" compare --quick --controllers foo --out "$WORK/refused_cmp"
+[ -e "$WORK/refused_cmp" ] && fail "compare --controllers foo left $(ls -A "$WORK/refused_cmp")"
+expect 2 "" "$MAVMPC" fly --scenario $STEP --controller pid --mavlink bogus://x --out \
+  "$WORK/refused_fly"
+[ -e "$WORK/refused_fly" ] && fail "fly with a bad URL left $(ls -A "$WORK/refused_fly")"
+mkdir -p "$WORK/refused_sim"
+expect 2 "" "$MAVMPC" sim --scenario $STEP --mavlink bogus://x --out "$WORK/refused_sim"
+[ -n "$(ls -A "$WORK/refused_sim")" ] && fail "sim with a bad URL left $(ls -A "$WORK/refused_sim")"
+
 # 8. The docs use paths relative to the repository and the loader's section names.
 grep -rn "/work/" docs README.md && fail "a doc uses an absolute checkout path"
 grep -n '^`sim:`\|^sim:' docs/simulator.md && fail "docs/simulator.md calls the section sim:"
@@ -130,6 +188,27 @@ grep -n '^`sim:`\|^sim:' docs/simulator.md && fail "docs/simulator.md calls the 
 expect 3 "events: reference limited on" \
   "$MAVMPC" run --scenario config/faults/reference_infeasible.yaml --controller lmpc \
   --out "$WORK/limited"
+
+# 12. fly's and sim's real-time options: a value out of range, and a system that refuses (no
+# CAP_SYS_NICE, RLIMIT_RTPRIO 0: root gives the capability up with setpriv), exit 2 naming what
+# is missing, before anything is opened or flown.
+FLY_RT=("$MAVMPC" fly --scenario $STEP --controller pid --mavlink udpin://127.0.0.1:14999
+        --out "$WORK/rt" --heartbeat-timeout 1)
+expect 2 "'--realtime-priority' = 0: must be in [1, 99]" "${FLY_RT[@]}" --realtime-priority 0
+expect 2 "--cpu 1000: not a CPU this process may run on" "${FLY_RT[@]}" --cpu 1000
+DROP=()
+[ "$(id -u)" = 0 ] && DROP=(setpriv --inh-caps=-sys_nice,-ipc_lock --bounding-set=-sys_nice,-ipc_lock)
+expect 2 "SCHED_FIFO needs CAP_SYS_NICE or an RLIMIT_RTPRIO" \
+  bash -c 'ulimit -r 0; exec "$@"' rt "${DROP[@]}" "${FLY_RT[@]}" --realtime-priority 10
+# (AddressSanitizer makes mlockall a no-op that succeeds: nothing to refuse in that build.)
+if ! grep -qa __asan_init "$MAVMPC"; then
+  expect 2 "locking all memory needs CAP_IPC_LOCK or an RLIMIT_MEMLOCK" \
+    bash -c 'ulimit -l 0; exec "$@"' rt "${DROP[@]}" "${FLY_RT[@]}" --lock-memory
+fi
+expect 2 "SCHED_FIFO needs CAP_SYS_NICE" \
+  bash -c 'ulimit -r 0; exec "$@"' rt "${DROP[@]}" "$MAVMPC" sim --scenario $STEP \
+  --mavlink udpout://127.0.0.1:14999 --realtime-priority 10
+[ -e "$WORK/rt" ] && fail "a refused real-time set-up still opened the output directory"
 
 if [ $failures -ne 0 ]; then
   echo "$failures check(s) failed"

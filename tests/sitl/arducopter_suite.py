@@ -78,6 +78,11 @@ class Suite:
                *extra]
         if controller:
             cmd += ["--controller", controller]
+        # A run before this one in the same folder left its events and results: gone first, or
+        # the killed case reads an old "lift-off" and kills SITL before this flight starts.
+        for stale in (out + ".log", os.path.join(out, "results.json")):
+            if os.path.exists(stale):
+                os.remove(stale)
         # The EKF needs 20-40 s after the start; a vehicle armed the moment it allows it may not
         # spool up (seen: ATTITUDE_TARGET's throttle stays 0): give it a margin first.
         since = time.monotonic() - self.started[port]

@@ -50,8 +50,11 @@ def interrupted(code):
     """Runs `code` in a fresh Python, sends SIGINT once it prints 'started', and returns its
     stderr and the seconds from the signal to its exit (None if it had to be killed)."""
     env = dict(os.environ)
+    # As at a terminal: a shell that starts a job in the background (a CI runner may) leaves
+    # SIGINT ignored, and Python then never installs its KeyboardInterrupt handler.
     child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True, env=env)
+                             stderr=subprocess.PIPE, text=True, env=env,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     assert child.stdout.readline().strip() == "started"
     time.sleep(1.0)  # inside the long call
     child.send_signal(signal.SIGINT)

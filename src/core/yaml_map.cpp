@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 
@@ -96,13 +97,37 @@ void check_quotes_closed(const YAML::Node& node, const std::string& text,
   }
 }
 
-// yaml-cpp 0.7 (Debian 12's) never returns from some ',' tokens in block context: the fuzzer
-// found ",", " ?\n,", "- a\n," and "\0, ". In block context a ',' may only stand inside a
-// scalar ("a, b"); where a node starts (a line's start, after "key: ", "- ", "? " or a '---'
-// marker, or after a control character) it is refused before yaml-cpp reads the text. Inside
-// [...] or {...} lists, quotes and comments a ',' is yaml-cpp's to judge. (A plain scalar
-// continued on a line that starts with ',' is refused with it: no mavmpc file needs one.)
-void refuse_block_flow_entry(const std::string& text, const std::string& source) {
+// YAML holds printable text only (YAML 1.2, 5.1): of the C0 controls only tab, line feed and
+// carriage return. yaml-cpp 0.7 reads the others as it pleases: after a NUL, "\0'\n#\n," (found
+// by scripts/fuzz.sh) never returns.
+void refuse_control_characters(const std::string& text, const std::string& source) {
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+    } else if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned>(c));
+      throw ConfigError(source + ":" + std::to_string(line) +
+                        ": YAML syntax error: a control character (" + code + ") at column " +
+                        std::to_string(i - line_start + 1) +
+                        ": a YAML file holds printable text only (tabs and line ends aside)");
+    }
+  }
+}
+
+// yaml-cpp 0.7 (Debian 12's) never returns from some ',' and '?' tokens in block context: the
+// fuzzer found ",", " ?\n,", "- a\n,", "\0, " and "! a\n? b" (a tagged or anchored scalar
+// followed by an explicit key). In block context a ',' may only stand inside a scalar ("a, b");
+// where a node starts (a line's start, after "key: ", "- " or a '---' marker) it is refused
+// before yaml-cpp reads the text, and so is the explicit-key indicator '?' (no mavmpc file needs
+// one: its keys are plain names). Inside [...] or {...} lists, quotes and comments both are
+// yaml-cpp's to judge. (A plain scalar continued on a line that starts with ',' is refused with
+// it: no mavmpc file needs one.)
+void refuse_what_yaml_cpp_hangs_on(const std::string& text, const std::string& source) {
   const auto blank_or_end = [&](std::size_t i) {
     return i >= text.size() || text[i] == ' ' || text[i] == '\t' || text[i] == '\r' ||
            text[i] == '\n';
@@ -148,7 +173,12 @@ void refuse_block_flow_entry(const std::string& text, const std::string& source)
                         ": YAML syntax error: ',' where a value starts (outside a [...] or "
                         "{...} list)");
     }
-    if ((c == '-' || c == '?' || c == ':') && blank_or_end(i + 1)) continue;  // indicators
+    if (c == '?' && blank_or_end(i + 1)) {
+      throw ConfigError(source + ":" + std::to_string(line) +
+                        ": YAML syntax error: '?' (an explicit mapping key) is not used in mavmpc "
+                        "files: write 'key: value'");
+    }
+    if ((c == '-' || c == ':') && blank_or_end(i + 1)) continue;  // indicators
     if ((i == 0 || text[i - 1] == '\n') && blank_or_end(i + 3) &&
         (text.compare(i, 3, "---") == 0 || text.compare(i, 3, "...") == 0)) {
       i += 2;  // a document marker: a node may follow
@@ -198,7 +228,8 @@ YamlMap::YamlMap(const YAML::Node& node, std::string source, std::string path)
 }
 
 YamlMap YamlMap::parse(const std::string& text, const std::string& source) {
-  refuse_block_flow_entry(text, source);
+  refuse_control_characters(text, source);
+  refuse_what_yaml_cpp_hangs_on(text, source);
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);

@@ -123,10 +123,9 @@ TEST(YamlMapParse, ADocumentStartingWithACommaIsAnErrorNotAHang) {
   EXPECT_EQ(parse_error("# a comment\n  , x"), "f.yaml:2" + what);
   EXPECT_EQ(parse_error("name: x\n---\n,"), "f.yaml:3" + what);
   EXPECT_EQ(parse_error("--- ,"), "f.yaml:1" + what);
-  EXPECT_EQ(parse_error(" ?\n, "), "f.yaml:2" + what);
+  EXPECT_EQ(parse_error(" -\n, "), "f.yaml:2" + what);
   EXPECT_EQ(parse_error("- a\n,"), "f.yaml:2" + what);
   EXPECT_EQ(parse_error("name: x\n,\n"), "f.yaml:2" + what);
-  EXPECT_EQ(parse_error(std::string("\0, ", 3)), "f.yaml:1" + what);
   EXPECT_EQ(parse_error("name: ,x\n"), "f.yaml:1" + what);
   EXPECT_EQ(parse_error("!,"), "f.yaml:1" + what);  // after a tag, an anchor or an alias
   EXPECT_EQ(parse_error("a: &x ,"), "f.yaml:1" + what);
@@ -136,6 +135,39 @@ TEST(YamlMapParse, ADocumentStartingWithACommaIsAnErrorNotAHang) {
   EXPECT_EQ(parse_error("name: a, b\nlist: [1, 2]\nl2: [1\n  , 2]\nq: 'x\n, y'\n# c, d\n"
                         "d: Take off, fly , land  # and, a comment\n"),
             "no error");
+}
+
+TEST(YamlMapParse, AControlCharacterIsAnErrorNamingItsLineAndColumn) {
+  const std::string what = ": a YAML file holds printable text only (tabs and line ends aside)";
+  // yaml-cpp 0.7 never returns from this one (scripts/fuzz.sh found it).
+  EXPECT_EQ(parse_error(std::string("\n\n\0'\n#\n,", 8)),
+            "f.yaml:3: YAML syntax error: a control character (0x00) at column 1" + what);
+  EXPECT_EQ(parse_error(std::string("\0, ", 3)),
+            "f.yaml:1: YAML syntax error: a control character (0x00) at column 1" + what);
+  EXPECT_EQ(parse_error("name: a\x01"
+                        "b"),
+            "f.yaml:1: YAML syntax error: a control character (0x01) at column 8" + what);
+  EXPECT_EQ(parse_error("a: 1\nname: x\x7f"),
+            "f.yaml:2: YAML syntax error: a control character (0x7f) at column 8" + what);
+  // Tabs (in a value), CRLF line ends and UTF-8 text are fine.
+  EXPECT_EQ(parse_error("name: a\tb\r\nd: \xc2\xb5s \xe2\x80\x94 ok\r\n"), "no error");
+}
+
+TEST(YamlMapParse, AnExplicitKeyIsAnErrorNotAHang) {
+  const std::string what =
+      ": YAML syntax error: '?' (an explicit mapping key) is not used in mavmpc files: write "
+      "'key: value'";
+  // yaml-cpp 0.7 never returns from a tagged or anchored scalar followed by an explicit key.
+  EXPECT_EQ(parse_error("! \xa7_,\n?\n_,"), "f.yaml:2" + what);  // as scripts/fuzz.sh found it
+  EXPECT_EQ(parse_error("! a\n? b"), "f.yaml:2" + what);
+  EXPECT_EQ(parse_error("&x a\n\n? b"), "f.yaml:3" + what);
+  EXPECT_EQ(parse_error("# c\n!!str a b\n? b"), "f.yaml:3" + what);
+  EXPECT_EQ(parse_error("? :"), "f.yaml:1" + what);
+  EXPECT_EQ(parse_error("vehicle:\n  ? mass_kg\n  : 1"), "f.yaml:2" + what);
+  EXPECT_EQ(parse_error(" ?\n, "), "f.yaml:1" + what);
+  // A '?' anywhere else is yaml-cpp's to judge: inside a value, a quoted scalar, a flow list
+  // or a comment.
+  EXPECT_EQ(parse_error("name: is it? yes\nq: '? x'\nl: [? a, b]\n# ? c\nd: \"?\"\n"), "no error");
 }
 
 TEST(YamlMapParse, AnUnclosedQuoteIsASyntaxErrorWhereItOpens) {

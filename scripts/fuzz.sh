@@ -81,7 +81,8 @@ for t in "${targets[@]}"; do
     minimised="$artifacts/min-$name"
     # Minimising keeps an input that still fails, only smaller; if it cannot, keep the original.
     # A hang's minimisation runs the hang again and again: bounded, so CI's time stays bounded.
-    timeout --kill-after=10 120 "$bin" -minimize_crash=1 -max_total_time=60 -timeout="$timeout_s" -rss_limit_mb="$rss_mb" \
+    timeout --kill-after=10 120 \
+      "$bin" -minimize_crash=1 -max_total_time=60 -timeout="$timeout_s" -rss_limit_mb="$rss_mb" \
       -exact_artifact_path="$minimised" "$crash" >"$artifacts/minimise-$name.txt" 2>&1 || true
     [ -s "$minimised" ] || cp "$crash" "$minimised"
     cp "$minimised" "$regression/$name"

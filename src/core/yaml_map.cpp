@@ -120,8 +120,8 @@ void refuse_control_characters(const std::string& text, const std::string& sourc
 }
 
 // yaml-cpp 0.7 (Debian 12's) never returns from some ',' and '?' tokens in block context: the
-// fuzzer found ",", " ?\n,", "- a\n,", "\0, " and "! a\n? b" (a tagged or anchored scalar
-// followed by an explicit key). In block context a ',' may only stand inside a scalar ("a, b");
+// fuzzer found ",", " ?\n,", "- a\n," and "! a\n? b" (a tagged or anchored scalar followed by
+// an explicit key). In block context a ',' may only stand inside a scalar ("a, b");
 // where a node starts (a line's start, after "key: ", "- " or a '---' marker) it is refused
 // before yaml-cpp reads the text, and so is the explicit-key indicator '?' (no mavmpc file needs
 // one: its keys are plain names). Inside [...] or {...} lists, quotes and comments both are
@@ -194,8 +194,10 @@ void refuse_what_yaml_cpp_hangs_on(const std::string& text, const std::string& s
       quote = static_cast<char>(c);
     } else if (c == '[' || c == '{') {
       ++flow_depth;
-    } else if (c >= 0x20 && c != 0x7f) {
-      in_scalar = true;  // anchors, tags, block scalar indicators and plain scalars alike
+    } else {
+      // Anchors, tags, block scalar indicators and plain scalars alike (control characters
+      // were refused by refuse_control_characters).
+      in_scalar = true;
     }
   }
 }

@@ -1,10 +1,13 @@
 #include "core/yaml_map.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <sstream>
 
 #include "core/text_file.hpp"
 
@@ -98,8 +101,8 @@ void check_quotes_closed(const YAML::Node& node, const std::string& text,
 }
 
 // YAML holds printable text only (YAML 1.2, 5.1): of the C0 controls only tab, line feed and
-// carriage return. yaml-cpp 0.7 reads the others as it pleases: after a NUL, "\0'\n#\n," (found
-// by scripts/fuzz.sh) never returns.
+// carriage return. yaml-cpp 0.7 reads the others as it pleases (a NUL as the end of the text), so
+// they are refused naming line and column before it reads the text.
 void refuse_control_characters(const std::string& text, const std::string& source) {
   int line = 1;
   std::size_t line_start = 0;
@@ -119,85 +122,80 @@ void refuse_control_characters(const std::string& text, const std::string& sourc
   }
 }
 
-// yaml-cpp 0.7 (Debian 12's) never returns from some ',' and '?' tokens in block context: the
-// fuzzer found ",", " ?\n,", "- a\n," and "! a\n? b" (a tagged or anchored scalar followed by
-// an explicit key). In block context a ',' may only stand inside a scalar ("a, b");
-// where a node starts (a line's start, after "key: ", "- " or a '---' marker) it is refused
-// before yaml-cpp reads the text, and so is the explicit-key indicator '?' (no mavmpc file needs
-// one: its keys are plain names). Inside [...] or {...} lists, quotes and comments both are
-// yaml-cpp's to judge. (A plain scalar continued on a line that starts with ',' is refused with
-// it: no mavmpc file needs one.)
-void refuse_what_yaml_cpp_hangs_on(const std::string& text, const std::string& source) {
-  const auto blank_or_end = [&](std::size_t i) {
-    return i >= text.size() || text[i] == ' ' || text[i] == '\t' || text[i] == '\r' ||
-           text[i] == '\n';
-  };
-  int line = 1;
-  int flow_depth = 0;
-  bool in_scalar = false;  // inside a plain scalar of block context
-  char quote = 0;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c == '\n') {
-      ++line;
-      in_scalar = false;
-      continue;
+// What each YAML document of a file starts with: where, and whether it holds a node (a
+// trailing '---' with nothing after it holds none).
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  YAML::Mark start;    // of the document last read
+  YAML::Mark content;  // of its node, if it has one
+  bool has_content = false;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    start = mark;
+    has_content = false;
+    depth_ = 0;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}  // an empty document holds none
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node_at(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node_at(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node_at(mark);
+    ++depth_;
+  }
+  void OnSequenceEnd() override { --depth_; }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node_at(mark);
+    ++depth_;
+  }
+  void OnMapEnd() override { --depth_; }
+
+ private:
+  void node_at(const YAML::Mark& mark) {
+    if (depth_ != 0) return;  // only the document's own node counts
+    content = mark;
+    has_content = true;
+  }
+  int depth_ = 0;
+};
+
+// A mavmpc file is one YAML document; this reads its documents one by one and refuses a second
+// one that holds anything (YAML::Load would read the first and ignore the rest unseen).
+//
+// It reads them with yaml-cpp's event parser rather than YAML::LoadAll because LoadAll in
+// yaml-cpp 0.7 (Debian 12's) never returns when a token cannot start a node where the parser
+// stands (",", "- a\n,", "! a\n? b", ...: jbeder/yaml-cpp#1040, fixed after 0.7 by #1319): the
+// parser hands out an empty document without reading the token, again and again, with no end
+// (scripts/fuzz.sh found seven such inputs). A document that starts where the one before it did is
+// that token: it is refused with its line and column, whatever the token is.
+void check_one_document(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts document;
+  int previous_start = -1;
+  for (int count = 1; parser.HandleNextDocument(document); ++count) {
+    const YAML::Mark& at = document.start;
+    if (at.pos == previous_start) {
+      const auto pos = static_cast<std::size_t>(at.pos);
+      const auto c = pos < text.size() ? static_cast<unsigned char>(text[pos]) : 0;
+      char what[16];
+      std::snprintf(what, sizeof what, c >= 0x20 && c < 0x7f ? "'%c'" : "byte 0x%02x",
+                    static_cast<unsigned>(c));
+      throw ConfigError(source + ":" + std::to_string(at.line + 1) + ": YAML syntax error: " +
+                        (pos < text.size() ? std::string(what) : std::string("the end")) +
+                        " at column " + std::to_string(at.column + 1) +
+                        " cannot start a value here");
     }
-    if (quote != 0) {  // inside a quoted scalar: only its end matters
-      if (quote == '"' && c == '\\') {
-        ++i;
-      } else if (c == static_cast<unsigned char>(quote)) {
-        quote = 0;
-      }
-      continue;
-    }
-    const bool after_blank = i == 0 || blank_or_end(i - 1);
-    if (c == '#' && after_blank) {  // a comment runs to the end of the line
-      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
-      continue;
-    }
-    if (flow_depth > 0) {
-      if (c == '"' || c == '\'') quote = static_cast<char>(c);
-      if (c == '[' || c == '{') ++flow_depth;
-      if (c == ']' || c == '}') --flow_depth;
-      continue;
-    }
-    if (c == ' ' || c == '\t' || c == '\r') continue;
-    if (in_scalar) {
-      if (c == ':' && blank_or_end(i + 1)) in_scalar = false;  // "key: value"
-      continue;
-    }
-    // Where a node may start.
-    if (c == ',') {
-      throw ConfigError(source + ":" + std::to_string(line) +
-                        ": YAML syntax error: ',' where a value starts (outside a [...] or "
-                        "{...} list)");
-    }
-    if (c == '?' && blank_or_end(i + 1)) {
-      throw ConfigError(source + ":" + std::to_string(line) +
-                        ": YAML syntax error: '?' (an explicit mapping key) is not used in mavmpc "
-                        "files: write 'key: value'");
-    }
-    if ((c == '-' || c == ':') && blank_or_end(i + 1)) continue;  // indicators
-    if ((i == 0 || text[i - 1] == '\n') && blank_or_end(i + 3) &&
-        (text.compare(i, 3, "---") == 0 || text.compare(i, 3, "...") == 0)) {
-      i += 2;  // a document marker: a node may follow
-      continue;
-    }
-    if (c == '!' || c == '&' || c == '*') {
-      // A tag, anchor or alias is a prefix of the node (or the node): skip its name; the node
-      // may still start after it.
-      while (i + 1 < text.size() && !blank_or_end(i + 1) && text[i + 1] != ',') ++i;
-      continue;
-    }
-    if (c == '"' || c == '\'') {
-      quote = static_cast<char>(c);
-    } else if (c == '[' || c == '{') {
-      ++flow_depth;
-    } else {
-      // Anchors, tags, block scalar indicators and plain scalars alike (control characters
-      // were refused by refuse_control_characters).
-      in_scalar = true;
+    previous_start = at.pos;
+    if (count > 1 && document.has_content) {
+      throw ConfigError(source + ":" + std::to_string(document.content.line + 1) +
+                        ": a second YAML document (after '---'): a mavmpc file is one document; "
+                        "remove the '---' or put the second document in a file of its own");
     }
   }
 }
@@ -231,22 +229,14 @@ YamlMap::YamlMap(const YAML::Node& node, std::string source, std::string path)
 
 YamlMap YamlMap::parse(const std::string& text, const std::string& source) {
   refuse_control_characters(text, source);
-  refuse_what_yaml_cpp_hangs_on(text, source);
-  std::vector<YAML::Node> documents;
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(text);
+    check_one_document(text, source);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) +
                       ": YAML syntax error: " + e.msg);
   }
-  // yaml-cpp reads only the first document of YAML::Load: the rest would be ignored unseen.
-  for (std::size_t i = 1; i < documents.size(); ++i) {
-    if (documents[i].IsNull()) continue;  // a trailing '---' with nothing after it
-    throw ConfigError(source + line_of(documents[i]) +
-                      ": a second YAML document (after '---'): a mavmpc file is one document; "
-                      "remove the '---' or put the second document in a file of its own");
-  }
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
   check_quotes_closed(root, text, source);
   return YamlMap(root, source);
 }

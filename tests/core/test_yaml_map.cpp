@@ -113,33 +113,48 @@ TEST(YamlMapParse, ASecondDocumentIsAnErrorAtItsLine) {
   EXPECT_EQ(parse_error("---\nname: x\n---\n"), "no error");
 }
 
-// yaml-cpp 0.7 never returns from a document whose first token is ',' (the fuzzer's one-byte
-// file ","): refused with its line before yaml-cpp reads it. On the old code each of these hung.
-TEST(YamlMapParse, ADocumentStartingWithACommaIsAnErrorNotAHang) {
-  const std::string what =
-      ": YAML syntax error: ',' where a value starts (outside a [...] or {...} list)";
-  EXPECT_EQ(parse_error(","), "f.yaml:1" + what);
-  EXPECT_EQ(parse_error("\n,2  "), "f.yaml:2" + what);
-  EXPECT_EQ(parse_error("# a comment\n  , x"), "f.yaml:2" + what);
-  EXPECT_EQ(parse_error("name: x\n---\n,"), "f.yaml:3" + what);
-  EXPECT_EQ(parse_error("--- ,"), "f.yaml:1" + what);
-  EXPECT_EQ(parse_error(" -\n, "), "f.yaml:2" + what);
-  EXPECT_EQ(parse_error("- a\n,"), "f.yaml:2" + what);
-  EXPECT_EQ(parse_error("name: x\n,\n"), "f.yaml:2" + what);
-  EXPECT_EQ(parse_error("name: ,x\n"), "f.yaml:1" + what);
-  EXPECT_EQ(parse_error("!,"), "f.yaml:1" + what);  // after a tag, an anchor or an alias
-  EXPECT_EQ(parse_error("a: &x ,"), "f.yaml:1" + what);
-  EXPECT_EQ(parse_error("a: *x,"), "f.yaml:1" + what);
-  // A comma anywhere else is yaml-cpp's to judge: inside a value, a flow list (also one that
-  // goes over lines), a quoted scalar or a comment.
+// yaml-cpp 0.7's LoadAll never returns from a token that cannot start a node where the parser
+// stands: every input here hung the loaders once (scripts/fuzz.sh found the first eight). The
+// parse reads the documents one by one and refuses the token that a document would start at a
+// second time, naming its line and column; or yaml-cpp names the syntax error itself.
+TEST(YamlMapParse, ATokenThatCannotStartAValueIsAnErrorNotAHang) {
+  const auto cannot_start = [](int line, const std::string& token, int column) {
+    return "f.yaml:" + std::to_string(line) + ": YAML syntax error: " + token + " at column " +
+           std::to_string(column) + " cannot start a value here";
+  };
+  EXPECT_EQ(parse_error(","), cannot_start(1, "','", 1));
+  EXPECT_EQ(parse_error("\n,2  "), cannot_start(2, "','", 1));
+  EXPECT_EQ(parse_error("# a comment\n  , x"), cannot_start(2, "','", 3));
+  EXPECT_EQ(parse_error("name: x\n---\n,"), cannot_start(3, "','", 1));
+  EXPECT_EQ(parse_error("--- ,"), cannot_start(1, "','", 5));
+  EXPECT_EQ(parse_error(" -\n, "), cannot_start(2, "','", 1));
+  EXPECT_EQ(parse_error("- a\n,"), cannot_start(2, "','", 1));
+  EXPECT_EQ(parse_error("!,"), cannot_start(1, "','", 2));  // after a tag
+  EXPECT_EQ(parse_error(" ?\n, "), cannot_start(2, "','", 1));
+  // A tagged or anchored scalar followed by an explicit key.
+  EXPECT_EQ(parse_error("! \xa7_,\n?\n_,"), cannot_start(2, "'?'", 1));
+  EXPECT_EQ(parse_error("! a\n? b"), cannot_start(2, "'?'", 1));
+  EXPECT_EQ(parse_error("&x a\n\n? b"), cannot_start(3, "'?'", 1));
+  EXPECT_EQ(parse_error("# c\n!!str a b\n? b"), cannot_start(3, "'?'", 1));
+  // Inside a mapping yaml-cpp finds the error itself.
+  EXPECT_EQ(parse_error("name: x\n,\n"), "f.yaml:2: YAML syntax error: end of map not found");
+  EXPECT_EQ(parse_error("a: &x ,"), "f.yaml:1: YAML syntax error: end of map not found");
+  EXPECT_EQ(parse_error("a: *x,"),
+            "f.yaml:1: YAML syntax error: the referenced anchor is not "
+            "defined");
+  EXPECT_EQ(parse_error("? :"), "f.yaml:1: a key must be a word, found a mapping");
+  // Commas and question marks anywhere else are YAML: inside a value, a flow list (also one that
+  // goes over lines), a quoted scalar, a comment, or an explicit key.
   EXPECT_EQ(parse_error("name: a, b\nlist: [1, 2]\nl2: [1\n  , 2]\nq: 'x\n, y'\n# c, d\n"
                         "d: Take off, fly , land  # and, a comment\n"),
             "no error");
+  EXPECT_EQ(parse_error("name: is it? yes\nq: '? x'\nl: [? a, b]\n# ? c\nd: \"?\"\n"), "no error");
+  EXPECT_EQ(parse_error("vehicle:\n  ? mass_kg\n  : 1"), "no error");
 }
 
 TEST(YamlMapParse, AControlCharacterIsAnErrorNamingItsLineAndColumn) {
   const std::string what = ": a YAML file holds printable text only (tabs and line ends aside)";
-  // yaml-cpp 0.7 never returns from this one (scripts/fuzz.sh found it).
+  // yaml-cpp 0.7 never returned from this one (scripts/fuzz.sh found it).
   EXPECT_EQ(parse_error(std::string("\n\n\0'\n#\n,", 8)),
             "f.yaml:3: YAML syntax error: a control character (0x00) at column 1" + what);
   EXPECT_EQ(parse_error(std::string("\0, ", 3)),
@@ -151,23 +166,6 @@ TEST(YamlMapParse, AControlCharacterIsAnErrorNamingItsLineAndColumn) {
             "f.yaml:2: YAML syntax error: a control character (0x7f) at column 8" + what);
   // Tabs (in a value), CRLF line ends and UTF-8 text are fine.
   EXPECT_EQ(parse_error("name: a\tb\r\nd: \xc2\xb5s \xe2\x80\x94 ok\r\n"), "no error");
-}
-
-TEST(YamlMapParse, AnExplicitKeyIsAnErrorNotAHang) {
-  const std::string what =
-      ": YAML syntax error: '?' (an explicit mapping key) is not used in mavmpc files: write "
-      "'key: value'";
-  // yaml-cpp 0.7 never returns from a tagged or anchored scalar followed by an explicit key.
-  EXPECT_EQ(parse_error("! \xa7_,\n?\n_,"), "f.yaml:2" + what);  // as scripts/fuzz.sh found it
-  EXPECT_EQ(parse_error("! a\n? b"), "f.yaml:2" + what);
-  EXPECT_EQ(parse_error("&x a\n\n? b"), "f.yaml:3" + what);
-  EXPECT_EQ(parse_error("# c\n!!str a b\n? b"), "f.yaml:3" + what);
-  EXPECT_EQ(parse_error("? :"), "f.yaml:1" + what);
-  EXPECT_EQ(parse_error("vehicle:\n  ? mass_kg\n  : 1"), "f.yaml:2" + what);
-  EXPECT_EQ(parse_error(" ?\n, "), "f.yaml:1" + what);
-  // A '?' anywhere else is yaml-cpp's to judge: inside a value, a quoted scalar, a flow list
-  // or a comment.
-  EXPECT_EQ(parse_error("name: is it? yes\nq: '? x'\nl: [? a, b]\n# ? c\nd: \"?\"\n"), "no error");
 }
 
 TEST(YamlMapParse, AnUnclosedQuoteIsASyntaxErrorWhereItOpens) {

@@ -1,5 +1,6 @@
 #include "mavmpc/mavlink/command_sender.hpp"
 
+#include <cstdio>
 #include <utility>
 
 namespace mavmpc::mavlink {
@@ -77,8 +78,10 @@ void CommandSender::poll(double now_s) {
     }
     if (e.attempts >= kAttempts) {
       e.outcome = CommandOutcome::kUnanswered;
-      event_(std::string(e.what) + ": no COMMAND_ACK after " + std::to_string(kAttempts) +
-             " attempts " + std::to_string(static_cast<int>(kRetryIntervalS * 1000)) + " ms apart");
+      char text[200];
+      std::snprintf(text, sizeof text, "%s: no COMMAND_ACK after %d attempts %d ms apart", e.what,
+                    kAttempts, static_cast<int>(kRetryIntervalS * 1000));
+      event_(text);
     } else {
       transmit(&e, now_s);
     }
@@ -100,7 +103,9 @@ bool CommandSender::on_ack(const CommandAck& ack, double now_s) {
   oldest->result = ack.result;
   oldest->outcome =
       ack.result == kResultAccepted ? CommandOutcome::kAccepted : CommandOutcome::kRefused;
-  event_(std::string(oldest->what) + ": " + mav_result_name(ack.result));
+  char text[200];
+  std::snprintf(text, sizeof text, "%s: %s", oldest->what, mav_result_name(ack.result));
+  event_(text);
   poll(now_s);
   return true;
 }

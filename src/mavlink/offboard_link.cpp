@@ -1,6 +1,7 @@
 #include "mavmpc/mavlink/offboard_link.hpp"
 
 #include <algorithm>
+#include <cstdarg>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -10,7 +11,11 @@
 namespace mavmpc::mavlink {
 
 SessionEvents::SessionEvents(std::function<void(const std::string&)> on_event)
-    : on_event_(std::move(on_event)), start_(std::chrono::steady_clock::now()) {}
+    : on_event_(std::move(on_event)),
+      start_(std::chrono::steady_clock::now()),
+      lines_(kMaxLines + 1) {
+  for (std::string& line : lines_) line.reserve(kLineChars);
+}
 
 double SessionEvents::now_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -22,11 +27,35 @@ std::int64_t SessionEvents::now_ns() const {
       .count();
 }
 
-void SessionEvents::add(const std::string& text) {
-  char stamp[32];
-  std::snprintf(stamp, sizeof(stamp), "[%8.3f s] ", now_s());
-  lines_.push_back(stamp + text);
-  if (on_event_) on_event_(lines_.back());
+void SessionEvents::add(const char* text) {
+  char line[kLineChars + 1];
+  const int n = std::snprintf(line, sizeof line, "[%8.3f s] %s", now_s(), text);
+  std::string& slot = lines_[std::min(kept_, kMaxLines)];
+  slot.assign(line, std::min(static_cast<std::size_t>(std::max(n, 0)), kLineChars));
+  if (kept_ < kMaxLines) {
+    ++kept_;
+  } else {
+    ++dropped_;
+  }
+  if (on_event_) on_event_(slot);
+}
+
+void SessionEvents::addf(const char* format, ...) {
+  char text[kLineChars + 1];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(text, sizeof text, format, args);
+  va_end(args);
+  add(text);
+}
+
+std::vector<std::string> SessionEvents::lines() const {
+  std::vector<std::string> lines(lines_.begin(), lines_.begin() + static_cast<long>(kept_));
+  if (dropped_ > 0) {
+    lines.push_back("(" + std::to_string(dropped_) + " later events not kept: the log holds " +
+                    std::to_string(kMaxLines) + ")");
+  }
+  return lines;
 }
 
 OffboardLink::OffboardLink(MavlinkLink& link, SessionEvents& events, double control_rate_hz)
@@ -34,7 +63,7 @@ OffboardLink::OffboardLink(MavlinkLink& link, SessionEvents& events, double cont
       events_(events),
       control_rate_hz_(control_rate_hz),
       commands_([this](const CommandLong& c) { link_.send(c); },
-                [this](const std::string& e) { events_.add(e); }) {
+                [this](const char* e) { events_.add(e); }) {
   ages_ms_.reserve(1 << 20);
 }
 
@@ -140,8 +169,8 @@ void OffboardLink::on_heartbeat(const Frame& f) {
     events_.add(text);
   }
   if (vehicle_.changed()) {
-    events_.add(std::string("vehicle ") + (vehicle_.armed() ? "armed" : "disarmed") + ", mode " +
-                mode_name(vehicle_.autopilot(), vehicle_.mode()));
+    events_.addf("vehicle %s, mode %s", vehicle_.armed() ? "armed" : "disarmed",
+                 mode_name(vehicle_.autopilot(), vehicle_.mode()).c_str());
   }
 }
 
@@ -239,8 +268,8 @@ void OffboardLink::handle(const Frame& f) {
     case kIdStatustext: {
       Statustext st;
       decode(f, &st);
-      const std::string text(st.text.data(), strnlen(st.text.data(), st.text.size()));
-      events_.add("autopilot says (severity " + std::to_string(st.severity) + "): " + text);
+      events_.addf("autopilot says (severity %u): %.*s", static_cast<unsigned>(st.severity),
+                   static_cast<int>(strnlen(st.text.data(), st.text.size())), st.text.data());
       break;
     }
     default:

@@ -357,7 +357,8 @@ class Session {
   std::string offboard_mode_name() const {
     return mode_name(vehicle().autopilot(),
                      ardupilot() ? (position_ ? kArduCopterGuided : kArduCopterGuidedNoGps)
-                                 : (kPx4MainModeOffboard << kPx4MainModeShift));
+                                 : (kPx4MainModeOffboard << kPx4MainModeShift))
+        .c_str();
   }
   bool in_offboard() const {
     return is_offboard_mode(vehicle().autopilot(), vehicle().mode(), position_);
@@ -512,7 +513,8 @@ class Session {
     if (was_in_offboard_ && !in_offboard()) {
       return end(OffboardEnd::kVehicleTookOver,
                  autopilot_name(vehicle().autopilot()) + " left " + offboard_mode_name() + " for " +
-                     mode_name(vehicle().autopilot(), vehicle().mode()) + ": stopped commanding");
+                     mode_name(vehicle().autopilot(), vehicle().mode()).c_str() +
+                     ": stopped commanding");
     }
     if (was_armed_ && !vehicle().armed()) {
       return end(OffboardEnd::kVehicleTookOver,

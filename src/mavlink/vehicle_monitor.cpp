@@ -1,5 +1,7 @@
 #include "mavmpc/mavlink/vehicle_monitor.hpp"
 
+#include <cstdio>
+
 namespace mavmpc::mavlink {
 
 bool is_offboard_mode(std::uint8_t autopilot, std::uint32_t custom_mode, bool position_setpoints) {
@@ -9,7 +11,10 @@ bool is_offboard_mode(std::uint8_t autopilot, std::uint32_t custom_mode, bool po
   return ((custom_mode >> kPx4MainModeShift) & 0xFF) == kPx4MainModeOffboard;
 }
 
-std::string mode_name(std::uint8_t autopilot, std::uint32_t m) {
+namespace {
+
+// The name of a mode we know, or nullptr.
+const char* known_mode_name(std::uint8_t autopilot, std::uint32_t m) {
   if (autopilot == kMavAutopilotArdupilotmega) {
     switch (m) {  // ArduCopter's mode numbers (ArduCopter/mode.h)
       case 0:
@@ -35,7 +40,7 @@ std::string mode_name(std::uint8_t autopilot, std::uint32_t m) {
       case 20:
         return "GUIDED_NOGPS";
       default:
-        return "mode " + std::to_string(m);
+        return nullptr;
     }
   }
   switch ((m >> kPx4MainModeShift) & 0xFF) {  // PX4's custom main modes (px4_custom_mode.h)
@@ -54,8 +59,22 @@ std::string mode_name(std::uint8_t autopilot, std::uint32_t m) {
     case 7:
       return "STABILIZED";
     default:
-      return "custom mode " + std::to_string(m);
+      return nullptr;
   }
+}
+
+}  // namespace
+
+ModeName mode_name(std::uint8_t autopilot, std::uint32_t custom_mode) {
+  ModeName name;
+  const char* known = known_mode_name(autopilot, custom_mode);
+  if (known != nullptr) {
+    std::snprintf(name.text.data(), name.text.size(), "%s", known);
+  } else {
+    std::snprintf(name.text.data(), name.text.size(), "mode %u",
+                  static_cast<unsigned>(custom_mode));
+  }
+  return name;
 }
 
 std::string autopilot_name(std::uint8_t autopilot) {

@@ -2,8 +2,10 @@
 // the vehicle's identity and state, the parameter check, the follow check and the clock.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <deque>
 #include <memory>
 #include <string>
@@ -13,9 +15,11 @@
 #include "mavmpc/mavlink/autopilot_parameters.hpp"
 #include "mavmpc/mavlink/clock_sync.hpp"
 #include "mavmpc/mavlink/command_sender.hpp"
+#include "mavmpc/mavlink/conversions.hpp"
 #include "mavmpc/mavlink/offboard_link.hpp"
 #include "mavmpc/mavlink/setpoint_follow_check.hpp"
 #include "mavmpc/mavlink/vehicle_monitor.hpp"
+#include "support/allocation_counter.hpp"
 
 namespace mavmpc::mavlink {
 namespace {
@@ -142,13 +146,14 @@ TEST(VehicleMonitor, TheFirstFlightControllerIsTheVehicleAndItsStateIsFollowed) 
   EXPECT_DOUBLE_EQ(m.armed_since_s(), 2.5);
   EXPECT_TRUE(is_offboard_mode(m.autopilot(), m.mode(), false));
   EXPECT_FALSE(is_offboard_mode(m.autopilot(), m.mode(), true));  // GUIDED for positions
-  EXPECT_EQ(mode_name(m.autopilot(), m.mode()), "GUIDED_NOGPS");
+  EXPECT_STREQ(mode_name(m.autopilot(), m.mode()).c_str(), "GUIDED_NOGPS");
   // Another autopilot on the link does not change ours.
   Heartbeat other = ap;
   other.base_mode = 0;
   EXPECT_FALSE(m.on_heartbeat(frame_from(2, 1), other, 3.0));
   EXPECT_TRUE(m.armed());
-  EXPECT_EQ(mode_name(kMavAutopilotPx4, kPx4MainModeOffboard << kPx4MainModeShift), "OFFBOARD");
+  EXPECT_STREQ(mode_name(kMavAutopilotPx4, kPx4MainModeOffboard << kPx4MainModeShift).c_str(),
+               "OFFBOARD");
   EXPECT_TRUE(is_offboard_mode(kMavAutopilotPx4, kPx4MainModeOffboard << kPx4MainModeShift, true));
 }
 
@@ -351,6 +356,128 @@ TEST(OffboardLink, FallsBackToTheOlderStateMessagesOneSecondAfterAnUnansweredReq
   EXPECT_TRUE(interval_for(31));  // ATTITUDE_QUATERNION
   EXPECT_TRUE(interval_for(32));  // LOCAL_POSITION_NED
   EXPECT_EQ(ol.commands().outcome(CommandSlot::kStreamOdometry), CommandOutcome::kPending);
+}
+
+// A transport that allocates nothing once filled: frames prepared before the test counts come out
+// of receive() one by one; what is sent is only counted.
+class PreparedTransport final : public Transport {
+ public:
+  std::vector<std::vector<std::uint8_t>> frames;
+  std::size_t next = 0;
+  long bytes_sent = 0;
+  bool send(const std::uint8_t*, std::size_t length) override {
+    bytes_sent += static_cast<long>(length);
+    return true;
+  }
+  long receive(std::uint8_t* buffer, std::size_t capacity, std::int64_t timeout_us) override {
+    if (next == frames.size()) {
+      std::this_thread::sleep_for(
+          std::chrono::microseconds(std::min<std::int64_t>(timeout_us, 2000)));
+      return 0;
+    }
+    const std::vector<std::uint8_t>& d = frames[next++];
+    std::copy_n(d.begin(), std::min(d.size(), capacity), buffer);
+    return static_cast<long>(d.size());
+  }
+  std::string describe() const override { return "prepared"; }
+};
+
+bool has_line(const std::vector<std::string>& lines, const std::string& text) {
+  return std::any_of(lines.begin(), lines.end(),
+                     [&](const std::string& l) { return l.find(text) != std::string::npos; });
+}
+
+// The flight loop pumps the link every tick. Once the vehicle is known, what it says in a flight
+// (state, a STATUSTEXT, mode changes, a TIMESYNC request, an ACK) and what the link does on its
+// own (heartbeats, TIMESYNC, command retries, commands given up) allocate nothing, events
+// included; and every one of those events is in the log.
+TEST(OffboardLink, PumpAllocatesNothingInFlightItsEventsIncluded) {
+  auto owned = std::make_unique<PreparedTransport>();
+  PreparedTransport* t = owned.get();
+  MavlinkLink link(std::move(owned), 1, kCompIdOnboardComputer);
+  SessionEvents events(nullptr);
+  OffboardLink ol(link, events, 100.0);
+  Heartbeat hb;
+  hb.autopilot = kMavAutopilotArdupilotmega;
+  hb.custom_mode = kArduCopterGuidedNoGps;
+  hb.base_mode = kMavModeFlagSafetyArmed;
+  t->frames.push_back(frame_bytes(hb, 1, 1));
+  ol.pump(0.0);  // the first heartbeat: the vehicle is known (before the flight)
+  ASSERT_TRUE(ol.vehicle().known());
+  ol.request_streams();  // three SET_MESSAGE_INTERVAL pending
+
+  VehicleState s;
+  s.position_m = Vec3(1, 2, 3);
+  for (int i = 0; i < 50; ++i) {
+    t->frames.push_back(frame_bytes(odometry_from_state(s, 1000 * i), 1, 1));
+  }
+  Statustext st;
+  st.severity = 4;
+  const char* warning = "PreArm: this text fills all fifty characters of it";
+  std::memcpy(st.text.data(), warning, st.text.size());  // no NUL: 50 characters
+  t->frames.push_back(frame_bytes(st, 1, 1));
+  Heartbeat land = hb;
+  land.custom_mode = 9;  // LAND
+  land.base_mode = 0;    // disarmed
+  t->frames.push_back(frame_bytes(land, 1, 1));
+  Heartbeat unknown = land;
+  unknown.custom_mode = 77;
+  t->frames.push_back(frame_bytes(unknown, 1, 1));
+  CommandAck ack;
+  ack.command = kCmdSetMessageInterval;
+  ack.result = kResultAccepted;
+  t->frames.push_back(frame_bytes(ack, 1, 1));
+  Timesync asks;  // tc1 = 0: the vehicle asks for our clock
+  asks.ts1 = 123;
+  t->frames.push_back(frame_bytes(asks, 1, 1));
+
+  const long sent_before = t->bytes_sent;
+  test::AllocationScope scope;
+  const double start = events.now_s();
+  // The two unanswered commands are given up after 3 attempts 1 s apart.
+  while (events.now_s() - start < 3.3) ol.pump(0.002);
+  EXPECT_EQ(scope.count(), 0);
+
+  EXPECT_EQ(t->next, t->frames.size());
+  EXPECT_GT(t->bytes_sent, sent_before);
+  ASSERT_TRUE(ol.state().has_value());
+  EXPECT_TRUE(ol.state()->fresh);
+  EXPECT_NEAR((ol.state()->state.position_m - s.position_m).norm(), 0.0, 1e-6);  // back as sent
+  const std::vector<std::string> lines = events.lines();
+  EXPECT_TRUE(has_line(lines, std::string("autopilot says (severity 4): ") + warning));
+  EXPECT_TRUE(has_line(lines, "vehicle disarmed, mode LAND"));
+  EXPECT_TRUE(has_line(lines, "vehicle disarmed, mode mode 77"));
+  EXPECT_TRUE(has_line(lines, "stream ODOMETRY (SET_MESSAGE_INTERVAL): ACCEPTED"));
+  EXPECT_TRUE(has_line(lines,
+                       "stream ATTITUDE_TARGET (SET_MESSAGE_INTERVAL): no COMMAND_ACK "
+                       "after 3 attempts 1000 ms apart"));
+  EXPECT_TRUE(has_line(lines, "stream EXTENDED_SYS_STATE (SET_MESSAGE_INTERVAL): no COMMAND_ACK"));
+}
+
+// The log keeps kMaxLines lines of at most kLineChars each; beyond that it says how many it
+// dropped, and the callback still hears every one.
+TEST(SessionEvents, KeepsItsLinesWithinTheStorageReservedAndSaysWhatItDropped) {
+  int heard = 0;
+  std::string last;
+  SessionEvents events([&](const std::string& line) {
+    ++heard;
+    last = line;
+  });
+  const std::string long_text(400, 'x');
+  events.add(long_text);
+  std::vector<std::string> lines = events.lines();
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].size(), SessionEvents::kLineChars);
+  EXPECT_EQ(lines[0].rfind("[", 0), 0u);
+  for (std::size_t i = 1; i < SessionEvents::kMaxLines + 5; ++i) events.addf("event %zu", i);
+  EXPECT_EQ(heard, static_cast<int>(SessionEvents::kMaxLines + 5));
+  EXPECT_NE(last.find("event " + std::to_string(SessionEvents::kMaxLines + 4)), std::string::npos);
+  lines = events.lines();
+  ASSERT_EQ(lines.size(), SessionEvents::kMaxLines + 1);
+  EXPECT_NE(lines[SessionEvents::kMaxLines - 1].find("event " +
+                                                     std::to_string(SessionEvents::kMaxLines - 1)),
+            std::string::npos);
+  EXPECT_EQ(lines.back(), "(5 later events not kept: the log holds 1024)");
 }
 
 }  // namespace

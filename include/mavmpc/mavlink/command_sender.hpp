@@ -43,15 +43,15 @@ enum class CommandSlot {
 /// command id, and, when it carries a target (MAVLink 2 extension, 0 = not filled in by older
 /// autopilots), names us. An ACK names only the command id (SET_MESSAGE_INTERVAL's does not say
 /// which message it answers), and an autopilot answers its commands in the order they came, so
-/// of several pending commands of one id the oldest is answered. Not on the real-time path
-/// (events are strings).
+/// of several pending commands of one id the oldest is answered. poll() and on_ack() run in the
+/// flight loop and allocate nothing (their events are formatted in place).
 class CommandSender {
  public:
   static constexpr double kRetryIntervalS = 1.0;
   static constexpr int kAttempts = 3;
 
   using Send = std::function<void(const CommandLong&)>;
-  using Event = std::function<void(const std::string&)>;
+  using Event = std::function<void(const char*)>;
   CommandSender(Send send, Event event);
 
   /// Who we are (ACK targets) and who the vehicle is (the commands' target).

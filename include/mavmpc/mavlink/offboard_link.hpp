@@ -20,19 +20,33 @@
 
 namespace mavmpc::mavlink {
 
-/// Time-stamped event lines, in order, also handed to a callback as they happen.
+/// Time-stamped event lines, in order, also handed to a callback as they happen. Their storage
+/// is reserved when the session starts, so an event in the flight loop (a STATUSTEXT, a mode
+/// change, an ACK, a command given up) allocates nothing: a line is cut at kLineChars, and after
+/// kMaxLines lines the later ones still reach the callback but are only counted (lines() ends by
+/// saying how many).
 class SessionEvents {
  public:
+  static constexpr std::size_t kMaxLines = 1024;
+  static constexpr std::size_t kLineChars = 240;
+
   explicit SessionEvents(std::function<void(const std::string&)> on_event);
-  void add(const std::string& text);
+  void add(const char* text);
+  void add(const std::string& text) { add(text.c_str()); }
+  /// add() of a printf format and its arguments.
+  void addf(const char* format, ...) __attribute__((format(printf, 2, 3)));
   double now_s() const;
   std::int64_t now_ns() const;
-  const std::vector<std::string>& lines() const { return lines_; }
+  /// The lines so far, as "[  12.345 s] text" (a copy: for the report after the flight).
+  std::vector<std::string> lines() const;
 
  private:
   std::function<void(const std::string&)> on_event_;
   std::chrono::steady_clock::time_point start_;
-  std::vector<std::string> lines_;
+  std::vector<std::string> lines_;  // kMaxLines + 1, each with kLineChars reserved; the last
+                                    // holds a line beyond kMaxLines for the callback
+  std::size_t kept_ = 0;
+  std::size_t dropped_ = 0;
 };
 
 /// The newest state message, converted (ENU/FLU), stamped on our clock [s].

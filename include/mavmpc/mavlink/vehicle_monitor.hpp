@@ -3,6 +3,7 @@
 /// HEARTBEAT), its autopilot, armed state and mode (HEARTBEAT, 0) and whether it is on the
 /// ground (EXTENDED_SYS_STATE, 245). The flight decides what a change means.
 
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -14,8 +15,13 @@ namespace mavmpc::mavlink {
 /// The mode that takes our set-points: PX4 OFFBOARD (custom main mode 6), ArduCopter
 /// GUIDED_NOGPS (20) for attitude set-points or GUIDED (4) for position set-points.
 bool is_offboard_mode(std::uint8_t autopilot, std::uint32_t custom_mode, bool position_setpoints);
-/// "GUIDED_NOGPS", "OFFBOARD", "LAND", ... or the number.
-std::string mode_name(std::uint8_t autopilot, std::uint32_t custom_mode);
+/// A mode's name, held in place so that naming one in the flight loop allocates nothing.
+struct ModeName {
+  std::array<char, 24> text{};
+  const char* c_str() const { return text.data(); }
+};
+/// "GUIDED_NOGPS", "OFFBOARD", "LAND", ... or "mode N".
+ModeName mode_name(std::uint8_t autopilot, std::uint32_t custom_mode);
 /// "PX4", "ArduPilot" or "autopilot N".
 std::string autopilot_name(std::uint8_t autopilot);
 

@@ -103,6 +103,7 @@ void fly_command(FlyOptions o) {
   link_json["odometry_age_ms"] = timing_json(r.odometry_age_ms);
   link_json["odometry_to_setpoint_us"] = timing_json(r.loop_latency_us);
   link_json["odometry_gaps"] = r.odometry_gaps;
+  link_json["unusable_state_messages"] = r.unusable_state_messages;
   link_json["setpoints"] = r.setpoint_style;
   link_json["attitude_targets"] = r.attitude_targets;
   link_json["attitude_targets_matched"] = r.attitude_targets_matched;

@@ -725,6 +725,7 @@ class Session {
     report_.clock_synchronised = link_.clock_synchronised();
     report_.odometry_age_ms = timing_stats(link_.state_ages_ms());
     report_.loop_latency_us = timing_stats(latencies_us_);
+    report_.unusable_state_messages = link_.unusable_states();
     if (link_.unusable_states() > 0) {
       event(std::to_string(link_.unusable_states()) + " state messages could not be used");
     }

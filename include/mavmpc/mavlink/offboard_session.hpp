@@ -88,6 +88,7 @@ struct OffboardReport {
   TimingStats odometry_age_ms;             ///< age of each odometry message on arrival [ms]
   TimingStats loop_latency_us;             ///< odometry arrival -> set-point sent [us]
   int odometry_gaps = 0;                   ///< times the state went stale (watchdog) and came back
+  long unusable_state_messages = 0;        ///< state messages skipped: quality -1, bad frame, NaN
   std::vector<std::string> events;         ///< what happened, time-stamped, in order
   std::string setpoint_style;              ///< the SET_ATTITUDE_TARGET form sent (or "position")
   Vec3 reference_offset_m = Vec3::Zero();  ///< the shift of the reference (ReferenceOrigin)

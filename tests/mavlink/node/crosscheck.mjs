@@ -203,6 +203,7 @@ async function vehicleAgainstFly() {
   // now and then a number is skipped, as a frame lost on the way would be. A v1-only ground
   // station (system 2) is heard too.
   let skipped = 0;
+  let failedOdometry = 0;
   let v1Sent = 0;
   const v1 = new MavLinkProtocolV1(2, 190);
   const sendV1 = (m) => { if (peer) { sock.send(v1.serialize(m, v1Sent & 255), peer.port, peer.address); v1Sent += 1; } };
@@ -283,6 +284,13 @@ async function vehicleAgainstFly() {
       send(status);
     }
     if (odometryTicks % 50 === 0) { seq += 1; skipped += 1; }
+    // Now and then, in the flight's first 2 s (all before it ends), the same estimate marked
+    // failed (quality -1): fly skips it and counts it in results.json.
+    if (odometryTicks % 40 === 20 && odometryTicks < 200) {
+      o.quality = -1;
+      send(o);
+      failedOdometry += 1;
+    }
   }, 10);
   const timeout = setTimeout(() => fly.kill('SIGKILL'), 30000);
   const code = await exited;
@@ -328,6 +336,8 @@ async function vehicleAgainstFly() {
     link.senders[0].sequence_gaps === skipped,
     `lost frames are the skipped numbers only, also over frames fly does not decode (${link.sequence_gaps} ` +
     `of ${skipped}; senders ${JSON.stringify(link.senders)})`);
+  check(link.unusable_state_messages === failedOdometry && failedOdometry === 5,
+    `each failed estimate (quality -1) skipped and counted (${link.unusable_state_messages} of ${failedOdometry})`);
   check(v1Sent > 0 && link.v1_markers >= v1Sent, `v1 frames counted in results.json (${link.v1_markers} of ${v1Sent})`);
   check(Math.min(...thr) > 0.6 && Math.max(...thr) < 0.67, `hover throttle near 0.634 (${Math.min(...thr).toFixed(3)}..${Math.max(...thr).toFixed(3)})`);
 }

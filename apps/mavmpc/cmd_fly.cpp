@@ -59,6 +59,9 @@ void fly_command(FlyOptions o) {
   Scenario scenario = load_scenario_file(o.scenario);
   if (o.duration_s) apply_duration_override(*o.duration_s, &scenario);
   o.settings.duration_s = scenario.duration_s;
+  const GroundSettings& ground = scenario.sim.ground;
+  o.settings.ground_height_m =
+      ground.enabled ? std::optional<double>(ground.height_m) : std::nullopt;
   scenario.validate();
   o.settings.validate();
   apply_realtime_options(o.realtime_setup, o.quiet);  // refused: exit 2 before anything is flown
@@ -81,8 +84,10 @@ void fly_command(FlyOptions o) {
     if (!quiet) std::printf("%s\n", line.c_str());
     std::fflush(stdout);
   };
-  const mavlink::OffboardReport r =
-      mavlink::fly_offboard(scenario, *controller, link, o.settings, stop_requested(), print);
+  mavlink::OffboardReport r =
+      mavlink::fly_offboard(scenario, model_vehicle(scenario.vehicle, scenario.faults), *controller,
+                            link, o.settings, stop_requested(), print);
+  r.run.seed = scenario.seed;  // the scenario's, as `mavmpc run` writes it
 
   {
     AtomicFile log(out / "log.csv");

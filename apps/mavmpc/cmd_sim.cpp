@@ -12,7 +12,7 @@
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/core/output_files.hpp"
 #include "mavmpc/experiment/scenario.hpp"
-#include "mavmpc/mavlink/simulated_autopilot.hpp"
+#include "mavmpc/experiment/simulated_autopilot.hpp"
 #include "realtime_options.hpp"
 
 namespace mavmpc::cli {

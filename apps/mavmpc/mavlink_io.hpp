@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "mavmpc/experiment/metrics.hpp"
+#include "mavmpc/flight/metrics.hpp"
 #include "mavmpc/mavlink/link.hpp"
 
 namespace mavmpc::cli {

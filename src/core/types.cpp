@@ -40,6 +40,10 @@ bool is_finite(const VehicleState& s) {
          std::abs(s.attitude.norm() - 1.0) < 1e-6;
 }
 
+double tilt_rad(const VehicleState& s) {
+  return std::acos(std::clamp((s.attitude * Vec3::UnitZ()).z(), -1.0, 1.0));
+}
+
 bool is_finite(const AttitudeCommand& c) {
   return std::isfinite(c.roll_rad) && std::isfinite(c.pitch_rad) &&
          std::isfinite(c.yaw_rate_radps) && std::isfinite(c.thrust_n);

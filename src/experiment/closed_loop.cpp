@@ -12,7 +12,7 @@
 #include "mavmpc/estimation/disturbance_observer.hpp"
 #include "mavmpc/estimation/force_engagement.hpp"
 #include "mavmpc/estimation/state_predictor.hpp"
-#include "mavmpc/experiment/outer_loop.hpp"
+#include "mavmpc/flight/outer_loop.hpp"
 #include "mavmpc/model/command_limits.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
@@ -24,11 +24,6 @@ namespace {
 // Independent random streams for the wind and the sensor from the one scenario seed.
 constexpr std::uint64_t kSensorSeedSalt = 0x9E3779B97F4A7C15ull;
 constexpr std::uint64_t kFaultSeedSalt = 0xC2B2AE3D27D4EB4Full;
-
-double tilt_rad(const VehicleState& s) {
-  const Vec3 body_z = s.attitude * Vec3::UnitZ();
-  return std::acos(std::clamp(body_z.z(), -1.0, 1.0));
-}
 
 // Where and how the run starts: the scenario's initial_state, or (default) hovering at rest at the
 // reference's start point. A trajectory with a take-off starts on the ground by default.
@@ -259,84 +254,9 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
 }
 
 RunSummary summarize(const Scenario& scenario, const std::vector<TickRecord>& ticks) {
-  RunSummary s;
-  const std::size_t n = ticks.size();
-  std::vector<double> t(n), ex(n), ey(n), ez(n), solve(n), roll(n), pitch(n), thrust(n);
-  std::vector<bool> sat(n);
-  // A landing's reference aims below the ground to press the vehicle onto it: the vehicle can be
-  // no lower than the ground, so the error is measured from the reference clipped there.
   const GroundSettings& ground = scenario.sim.ground;
-  for (std::size_t i = 0; i < n; ++i) {
-    const TickRecord& r = ticks[i];
-    t[i] = r.time_s;
-    Vec3 reachable = r.reference.position_m;
-    if (ground.enabled) reachable.z() = std::max(reachable.z(), ground.height_m);
-    const Vec3 e = r.truth.position_m - reachable;
-    ex[i] = e.x();
-    ey[i] = e.y();
-    ez[i] = e.z();
-    solve[i] = r.info.solve_time_us;
-    roll[i] = r.command.roll_rad;
-    pitch[i] = r.command.pitch_rad;
-    thrust[i] = r.command.thrust_n;
-    sat[i] = r.saturated;
-    if (r.status == ControllerStatus::kSolverFailed) ++s.solver_failures;
-    if (r.status == ControllerStatus::kInvalidInput) ++s.invalid_inputs;
-    if (r.status == ControllerStatus::kStaleState) ++s.stale_state_ticks;
-    if (r.status == ControllerStatus::kDeadline) ++s.deadline_misses;
-    if (r.status == ControllerStatus::kIterationLimit) ++s.iteration_limits;
-    if (r.status == ControllerStatus::kReferenceLimited) ++s.reference_limited_ticks;
-    if (r.odometry_rejected) ++s.odometry_rejected;
-    if (r.odometry_outlier) ++s.odometry_outliers;
-  }
-  double t_end = n > 0 ? t.back() : 0.0;
-  // After a landing the vehicle sits on the ground under a reference that aims below it: the
-  // tracking figures cover the flight up to the landing.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (ticks[i].landed) {
-      t_end = i > 0 ? t[i - 1] : t[0];
-      break;
-    }
-  }
-  s.rmse = rmse(t, ex, ey, ez, scenario.metrics_start_s, t_end);
-  s.rmse_time_weighted = rmse_time_weighted(t, ex, ey, ez, scenario.metrics_start_s, t_end,
-                                            1.0 / scenario.control_rate_hz);
-  s.max_error_m = max_error_norm(t, ex, ey, ez, scenario.metrics_start_s, t_end);
-  const std::vector<double> zero(n, 0.0);
-  s.max_altitude_error_m = max_error_norm(t, zero, zero, ez, scenario.metrics_start_s, t_end);
-  if (scenario.step && n > 0) {
-    std::vector<double> y(n);
-    for (std::size_t i = 0; i < n; ++i) y[i] = ticks[i].truth.position_m(scenario.step->axis);
-    s.step =
-        step_metrics(t, y, scenario.step->step_time_s, scenario.step->from_m, scenario.step->to_m);
-  }
-  s.solve_time_us = timing_stats(solve);
-  s.command_smoothness =
-      command_smoothness(t, roll, pitch, thrust, scenario.metrics_start_s, t_end);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (t[i] >= scenario.metrics_start_s) {
-      s.max_tilt_rad = std::max(s.max_tilt_rad, tilt_rad(ticks[i].truth));
-    }
-  }
-  if (scenario.observer_enabled) {
-    std::vector<double> fx(n), fy(n), fz(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 e = ticks[i].external_force_est_n - ticks[i].external_force_true_n;
-      fx[i] = e.x();
-      fy[i] = e.y();
-      fz[i] = e.z();
-    }
-    s.force_error_n = rmse(t, fx, fy, fz, scenario.metrics_start_s, t_end);
-  } else {
-    const double nan = std::nan("");
-    s.force_error_n = RmseResult{nan, nan, nan, nan, 0};
-  }
-  s.saturation_fraction = n > 0 ? saturation_fraction(sat) : 0.0;
-  s.duration_s = n > 0 ? t.back() + 1.0 / scenario.control_rate_hz : 0.0;
-  const TrajectoryPeaks peaks = trajectory_peaks(*scenario.trajectory, scenario.duration_s);
-  s.reference_peak_speed_mps = peaks.max_speed_mps;
-  s.reference_peak_acceleration_mps2 = peaks.max_acceleration_mps2;
-  return s;
+  return summarize_flight(scenario, ticks,
+                          ground.enabled ? std::optional<double>(ground.height_m) : std::nullopt);
 }
 
 }  // namespace mavmpc

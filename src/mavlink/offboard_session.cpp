@@ -7,8 +7,7 @@
 
 #include "mavmpc/control/land_detector.hpp"
 #include "mavmpc/core/config_error.hpp"
-#include "mavmpc/experiment/faults.hpp"
-#include "mavmpc/experiment/outer_loop.hpp"
+#include "mavmpc/flight/outer_loop.hpp"
 #include "mavmpc/mavlink/conversions.hpp"
 #include "mavmpc/mavlink/offboard_link.hpp"
 #include "mavmpc/mavlink/setpoint_follow_check.hpp"
@@ -63,10 +62,6 @@ namespace {
 /// How long a take-off may show the autopilot's throttle at 0 before that means "not following".
 constexpr double kSpoolGraceS = 2.5;
 
-double tilt_rad(const VehicleState& s) {
-  return std::acos(std::clamp((s.attitude * Vec3::UnitZ()).z(), -1.0, 1.0));
-}
-
 /// The first time the trajectory's mission (kFlight) starts, scanning in 10 ms steps.
 double mission_start_s(const Trajectory& t, double horizon_s) {
   for (double s = 0.0; s < horizon_s; s += 0.01) {
@@ -77,29 +72,28 @@ double mission_start_s(const Trajectory& t, double horizon_s) {
 
 class Session {
  public:
-  Session(const Scenario& scenario, Controller& controller, MavlinkLink& link,
-          const OffboardSettings& settings, const std::atomic<bool>& stop,
+  Session(const FlightPlan& plan, const VehicleParams& model, Controller& controller,
+          MavlinkLink& link, const OffboardSettings& settings, const std::atomic<bool>& stop,
           const std::function<void(const std::string&)>& on_event)
-      : scenario_(scenario),
+      : plan_(plan),
         controller_(controller),
         settings_(settings),
         stop_(stop),
         events_(on_event),
-        link_(link, events_, scenario.control_rate_hz),
-        model_(model_vehicle(scenario.vehicle, scenario.faults)),
-        throttle_(*scenario.vehicle.mavlink, model_.hover_thrust_n()),
-        land_detector_(scenario.land_detector),
-        period_s_(1.0 / scenario.control_rate_hz),
+        link_(link, events_, plan.control_rate_hz),
+        model_(model),
+        throttle_(*plan.vehicle.mavlink, model_.hover_thrust_n()),
+        land_detector_(plan.land_detector),
+        period_s_(1.0 / plan.control_rate_hz),
         position_(settings.setpoints == OffboardSettings::Setpoints::kPosition) {
-    const double ticks = settings.duration_s * scenario.control_rate_hz;
+    const double ticks = settings.duration_s * plan.control_rate_hz;
     const std::size_t capacity = static_cast<std::size_t>(ticks * 1.6) + 1000;
     report_.run.ticks.reserve(capacity);
     latencies_us_.reserve(capacity);
     report_.run.controller = position_ ? "autopilot_position" : controller.name();
-    report_.run.scenario = scenario.name;
-    report_.run.seed = scenario.seed;
-    takeoff_ = scenario.trajectory->phase(0.0) == TrajectoryPhase::kTakeoff ||
-               (scenario.initial_state && scenario.initial_state->on_ground);
+    report_.run.scenario = plan.name;
+    takeoff_ = plan.trajectory->phase(0.0) == TrajectoryPhase::kTakeoff ||
+               (plan.initial_state && plan.initial_state->on_ground);
   }
 
   OffboardReport run() {
@@ -152,7 +146,7 @@ class Session {
   /// vehicle misread them (exit 5), warns for the others, and flies on when none is answered.
   bool check_parameters() {
     if (!settings_.check_parameters) return true;
-    parameters_.emplace(vehicle().autopilot(), scenario_.vehicle.mavlink, position_);
+    parameters_.emplace(vehicle().autopilot(), plan_.vehicle.mavlink, position_);
     ParameterCheck& check = *parameters_;  // the link keeps a pointer to it
     if (check.names().empty()) return true;
     link_.request_parameters(&check);
@@ -202,14 +196,14 @@ class Session {
   /// absolute reference starts too far away.
   bool place_reference() {
     const Vec3 here = link_.state()->state.position_m;
-    const Vec3 start = scenario_.trajectory->sample(0.0).position_m;
+    const Vec3 start = plan_.trajectory->sample(0.0).position_m;
     if (settings_.reference_origin == OffboardSettings::ReferenceOrigin::kStart) {
       report_.reference_offset_m = here - start;
-      scenario_.trajectory =
-          std::make_shared<ShiftedTrajectory>(scenario_.trajectory, report_.reference_offset_m);
-      if (scenario_.step) {  // the step's metrics on the moved reference
-        scenario_.step->from_m += report_.reference_offset_m(scenario_.step->axis);
-        scenario_.step->to_m += report_.reference_offset_m(scenario_.step->axis);
+      plan_.trajectory =
+          std::make_shared<ShiftedTrajectory>(plan_.trajectory, report_.reference_offset_m);
+      if (plan_.step) {  // the step's metrics on the moved reference
+        plan_.step->from_m += report_.reference_offset_m(plan_.step->axis);
+        plan_.step->to_m += report_.reference_offset_m(plan_.step->axis);
       }
       char text[160];
       std::snprintf(text, sizeof(text),
@@ -231,9 +225,9 @@ class Session {
     }
     start_height_m_ = here.z();
     // Where the mission (after the take-off) starts, once: the take-off wait asks every pump.
-    mission_start_s_ = mission_start_s(*scenario_.trajectory, settings_.duration_s);
-    mission_height_m_ = scenario_.trajectory->sample(mission_start_s_).position_m.z();
-    loop_.emplace(scenario_, model_, controller_, period_s_);
+    mission_start_s_ = mission_start_s(*plan_.trajectory, settings_.duration_s);
+    mission_height_m_ = plan_.trajectory->sample(mission_start_s_).position_m.z();
+    loop_.emplace(plan_, model_, controller_, period_s_);
     return true;
   }
 
@@ -279,8 +273,8 @@ class Session {
         tick();
         const bool now_stale = report_.run.ticks.back().status == ControllerStatus::kStaleState;
         if (now_stale && !stale) {
-          event("state stale (no valid odometry for " +
-                format_number(scenario_.watchdog.timeout_s) + " s): hover");
+          event("state stale (no valid odometry for " + format_number(plan_.watchdog.timeout_s) +
+                " s): hover");
         }
         if (!now_stale && stale) {
           ++report_.odometry_gaps;
@@ -381,7 +375,7 @@ class Session {
     rec.odometry_fresh = fresh;
     rec.landed = landed_;
     if (position_) {
-      rec.reference = scenario_.trajectory->sample(t);
+      rec.reference = plan_.trajectory->sample(t);
       rec.estimate = state;
       if (!landing_requested_) link_.link().send(position_target(rec.reference));
     } else {
@@ -524,7 +518,7 @@ class Session {
   }
 
   void check_safety(const TickRecord& rec) {
-    const SafetyLimits& lim = scenario_.safety;
+    const SafetyLimits& lim = plan_.safety;
     char text[200] = {0};
     if (tilt_rad(rec.truth) > lim.max_tilt_rad) {
       std::snprintf(text, sizeof(text), "estimated tilt %.0f deg beyond %.0f deg",
@@ -546,7 +540,7 @@ class Session {
   /// The same land detector as `mavmpc run` during the landing phase; the autopilot's own LAND
   /// for position set-points on ArduPilot.
   void check_landing(const TickRecord& rec) {
-    if (ended_ || landed_ || scenario_.trajectory->phase(rec.time_s) != TrajectoryPhase::kLanding) {
+    if (ended_ || landed_ || plan_.trajectory->phase(rec.time_s) != TrajectoryPhase::kLanding) {
       return;
     }
     if (position_ && ardupilot()) {
@@ -661,7 +655,7 @@ class Session {
 
   /// Level hover set-points at the control rate for shutdown_hover_s, then the end.
   void hover_then_stop(OffboardEnd why, const std::string& detail) {
-    const ReferencePoint hold = scenario_.trajectory->sample(std::max(0.0, flight_s()));
+    const ReferencePoint hold = plan_.trajectory->sample(std::max(0.0, flight_s()));
     at_control_rate_for(settings_.shutdown_hover_s, [&] {
       if (position_) {
         link_.link().send(position_target(hold));
@@ -713,7 +707,7 @@ class Session {
     RunResult& run = report_.run;
     const bool crashed = run.summary.crashed;
     const std::string reason = run.summary.crash_reason;
-    run.summary = summarize(scenario_, run.ticks);
+    run.summary = summarize_flight(plan_, run.ticks, settings_.ground_height_m);
     run.summary.crashed = crashed;
     run.summary.crash_reason = reason;
     run.summary.landed = landed_;
@@ -732,7 +726,7 @@ class Session {
     report_.events = events_.lines();
   }
 
-  Scenario scenario_;  // a copy: the reference may be moved (ReferenceOrigin)
+  FlightPlan plan_;  // a copy: the reference may be moved (ReferenceOrigin)
   Controller& controller_;
   const OffboardSettings& settings_;
   const std::atomic<bool>& stop_;
@@ -774,21 +768,22 @@ class Session {
 
 }  // namespace
 
-OffboardReport fly_offboard(const Scenario& scenario, Controller& controller, MavlinkLink& link,
+OffboardReport fly_offboard(const FlightPlan& plan, const VehicleParams& model,
+                            Controller& controller, MavlinkLink& link,
                             const OffboardSettings& settings, const std::atomic<bool>& stop,
                             const std::function<void(const std::string&)>& on_event) {
   settings.validate();
-  if (!scenario.vehicle.mavlink) {
-    throw ConfigError(scenario.source + ": vehicle '" + scenario.vehicle.name +
+  if (!plan.vehicle.mavlink) {
+    throw ConfigError(plan.source + ": vehicle '" + plan.vehicle.name +
                       "' has no 'mavlink:' section (hover_throttle, thrust_model_factor): "
                       "`mavmpc fly` needs the throttle map; see the README");
   }
-  if (settings.link_timeout_s <= scenario.watchdog.timeout_s) {
+  if (settings.link_timeout_s <= plan.watchdog.timeout_s) {
     throw ConfigError("mavmpc fly: '--link-timeout' = " + format_number(settings.link_timeout_s) +
                       ": must exceed the scenario's controller.stale_state_timeout_s (" +
-                      format_number(scenario.watchdog.timeout_s) + " s)");
+                      format_number(plan.watchdog.timeout_s) + " s)");
   }
-  Session session(scenario, controller, link, settings, stop, on_event);
+  Session session(plan, model, controller, link, settings, stop, on_event);
   return session.run();
 }
 

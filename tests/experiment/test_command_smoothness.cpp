@@ -7,8 +7,8 @@
 
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/experiment/closed_loop.hpp"
-#include "mavmpc/experiment/metrics.hpp"
 #include "mavmpc/experiment/results_io.hpp"
+#include "mavmpc/flight/metrics.hpp"
 #include "mavmpc/trajectory/hover_trajectory.hpp"
 
 namespace mavmpc {

@@ -54,5 +54,7 @@ Mat3 skew(const Vec3& a);
 /// True when every coefficient of the state is finite and the quaternion has unit norm.
 bool is_finite(const VehicleState& s);
 bool is_finite(const AttitudeCommand& c);
+/// The tilt: the angle of the body z axis from the world z axis [rad], in [0, pi].
+double tilt_rad(const VehicleState& s);
 
 }  // namespace mavmpc

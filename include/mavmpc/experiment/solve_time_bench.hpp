@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "mavmpc/control/controller.hpp"
-#include "mavmpc/experiment/metrics.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/flight/metrics.hpp"
 
 namespace mavmpc {
 

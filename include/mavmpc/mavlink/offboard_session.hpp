@@ -10,13 +10,14 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "mavmpc/control/controller.hpp"
-#include "mavmpc/experiment/closed_loop.hpp"
-#include "mavmpc/experiment/metrics.hpp"
-#include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/flight/flight_log.hpp"
+#include "mavmpc/flight/flight_plan.hpp"
+#include "mavmpc/flight/metrics.hpp"
 #include "mavmpc/mavlink/autopilot_parameters.hpp"
 #include "mavmpc/mavlink/link.hpp"
 
@@ -56,6 +57,10 @@ struct OffboardSettings {
   double arm_timeout_s = 15.0;
   /// After a landing with --arm: how long to wait for the vehicle to report disarmed [s].
   double disarm_timeout_s = 5.0;
+  /// The ground's height in the vehicle's local frame, for the error figures of a landing (its
+  /// reference aims below the ground) [m]; unset: no clipping. The CLI gives the scenario's
+  /// `simulation.ground` here.
+  std::optional<double> ground_height_m = 0.0;
   void validate() const;
 };
 
@@ -104,11 +109,14 @@ struct OffboardReport {
   double vehicle_disarmed_after_s = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// Runs the session until its end. The controller should be make_controller()'s (watchdog and
-/// governor around it). on_event (may be empty) receives each event line as it happens; stop is
-/// polled every iteration (set it from a signal handler). Never throws once started; the
-/// control path allocates nothing (the tick log is reserved up front).
-OffboardReport fly_offboard(const Scenario& scenario, Controller& controller, MavlinkLink& link,
+/// Runs the session until its end. model: the controllers' model of the vehicle (the observer's,
+/// the predictor's and the throttle map's hover thrust; model_vehicle() of a scenario). The
+/// controller should be make_controller()'s (watchdog and governor around it). on_event (may be
+/// empty) receives each event line as it happens; stop is polled every iteration (set it from a
+/// signal handler). Never throws once started; the control path allocates nothing (the tick log is
+/// reserved up front).
+OffboardReport fly_offboard(const FlightPlan& plan, const VehicleParams& model,
+                            Controller& controller, MavlinkLink& link,
                             const OffboardSettings& settings, const std::atomic<bool>& stop,
                             const std::function<void(const std::string&)>& on_event);
 

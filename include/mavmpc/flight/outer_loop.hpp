@@ -10,8 +10,8 @@
 #include "mavmpc/estimation/disturbance_observer.hpp"
 #include "mavmpc/estimation/force_engagement.hpp"
 #include "mavmpc/estimation/state_predictor.hpp"
-#include "mavmpc/experiment/closed_loop.hpp"
-#include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/flight/flight_log.hpp"
+#include "mavmpc/flight/flight_plan.hpp"
 
 namespace mavmpc {
 
@@ -21,9 +21,9 @@ namespace mavmpc {
 class OuterLoop {
  public:
   /// model: the controllers' model of the vehicle (observer, predictor, integral action).
-  /// tick_s: the control period [s]. Throws ConfigError on invalid settings. The scenario and the
+  /// tick_s: the control period [s]. Throws ConfigError on invalid settings. The plan and the
   /// controller must outlive the loop.
-  OuterLoop(const Scenario& scenario, const VehicleParams& model, Controller& controller,
+  OuterLoop(const FlightPlan& plan, const VehicleParams& model, Controller& controller,
             double tick_s);
 
   /// A new engagement: controller, observer, predictor, ramp and integral start afresh, with
@@ -59,7 +59,7 @@ class OuterLoop {
   const StatePredictor& predictor() const { return predictor_; }
 
  private:
-  const Scenario& scenario_;
+  const FlightPlan& plan_;
   Controller& controller_;
   double tick_s_;
   DisturbanceObserver observer_;

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/experiment/simulated_autopilot.hpp"
 #include "mavmpc/mavlink/conversions.hpp"
-#include "mavmpc/mavlink/simulated_autopilot.hpp"
 #include "mavmpc/model/command_limits.hpp"
 
 namespace mavmpc::mavlink {

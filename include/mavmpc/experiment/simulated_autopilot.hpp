@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "mavmpc/core/types.hpp"
-#include "mavmpc/experiment/metrics.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/flight/metrics.hpp"
 #include "mavmpc/mavlink/link.hpp"
 
 namespace mavmpc::mavlink {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <string>
 
-#include "mavmpc/experiment/outer_loop.hpp"
 #include "mavmpc/experiment/scenario.hpp"
+#include "mavmpc/flight/outer_loop.hpp"
 #include "mavmpc/model/command_limits.hpp"
 
 namespace mavmpc {

@@ -1,4 +1,4 @@
-#include "mavmpc/experiment/metrics.hpp"
+#include "mavmpc/flight/metrics.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "mavmpc/core/config_error.hpp"
-#include "mavmpc/experiment/metrics.hpp"
+#include "mavmpc/flight/metrics.hpp"
 
 namespace mavmpc {
 namespace {

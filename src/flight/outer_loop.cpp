@@ -1,4 +1,4 @@
-#include "mavmpc/experiment/outer_loop.hpp"
+#include "mavmpc/flight/outer_loop.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -6,15 +6,15 @@
 
 namespace mavmpc {
 
-OuterLoop::OuterLoop(const Scenario& scenario, const VehicleParams& model, Controller& controller,
+OuterLoop::OuterLoop(const FlightPlan& plan, const VehicleParams& model, Controller& controller,
                      double tick_s)
-    : scenario_(scenario),
+    : plan_(plan),
       controller_(controller),
       tick_s_(tick_s),
-      observer_(model, scenario.observer),
-      integral_(model.mass_kg, scenario.integral_action),
-      predictor_(model, scenario.predictor, tick_s),
-      engagement_(scenario.engagement),
+      observer_(model, plan.observer),
+      integral_(model.mass_kg, plan.integral_action),
+      predictor_(model, plan.predictor, tick_s),
+      engagement_(plan.engagement),
       horizon_(std::max(controller.horizon_steps(), 0), controller.horizon_dt_s()),
       lead_s_(predictor_.enabled() ? predictor_.delay_s() : 0.0) {}
 
@@ -47,16 +47,16 @@ ControllerOutput OuterLoop::tick(double time_s, const VehicleState* odometry, bo
                                  TickRecord* rec) noexcept {
   // The controller plans from the state at t + delay (the predictor's target): its reference
   // starts there too.
-  if (scenario_.reference_preview) {
-    scenario_.trajectory->sample_horizon(time_s + lead_s_, horizon_);
+  if (plan_.reference_preview) {
+    plan_.trajectory->sample_horizon(time_s + lead_s_, horizon_);
   } else {
-    const ReferencePoint now = scenario_.trajectory->sample(time_s + lead_s_);
+    const ReferencePoint now = plan_.trajectory->sample(time_s + lead_s_);
     for (ReferencePoint& p : horizon_.points) p = now;
   }
-  rec->reference = scenario_.trajectory->sample(time_s);
+  rec->reference = plan_.trajectory->sample(time_s);
   if (odometry != nullptr) {
     bool ok = is_finite(*odometry);
-    if (scenario_.observer_enabled) {
+    if (plan_.observer_enabled) {
       // The observer's prediction over the last interval runs on the command that acted then.
       if (predictor_.enabled()) {
         observer_.set_command(predictor_.command_acting_at(observer_.time_s()));
@@ -70,7 +70,7 @@ ControllerOutput OuterLoop::tick(double time_s, const VehicleState* odometry, bo
     rec->odometry_rejected = !ok;
   }
   rec->external_force_est_n = Vec3::Zero();
-  if (scenario_.observer_enabled) {
+  if (plan_.observer_enabled) {
     rec->external_force_est_n =
         gate_ ? engagement_.apply(observer_.external_force_n(),
                                   observer_.covariance().block<3, 3>(DisturbanceObserver::kForce,
@@ -78,17 +78,16 @@ ControllerOutput OuterLoop::tick(double time_s, const VehicleState* odometry, bo
                                   tick_s_)
               : engagement_.apply(observer_.external_force_n(), tick_s_);
   }
-  if (scenario_.integral_action.enabled) {
+  if (plan_.integral_action.enabled) {
     // The error at the instant the message describes: against the tick's reference, a message
     // L old would read as v L of error along the path (4 cm at 2 m/s and 20 ms) and wind up.
-    const Vec3 error =
-        accepted_.position_m - scenario_.trajectory->sample(accepted_.time_s).position_m;
+    const Vec3 error = accepted_.position_m - plan_.trajectory->sample(accepted_.time_s).position_m;
     rec->external_force_est_n += integral_.update(error, tick_s_);
   }
   // What the controller sees: the accepted message, its velocity bias removed (zero unless the
   // observer estimates it), brought forward to t + delay.
   VehicleState unbiased = accepted_;
-  if (scenario_.observer_enabled) unbiased.velocity_mps -= observer_.velocity_bias_mps();
+  if (plan_.observer_enabled) unbiased.velocity_mps -= observer_.velocity_bias_mps();
   rec->estimate = predictor_.predict(unbiased, time_s + lead_s_, rec->external_force_est_n);
 
   ControllerOutput out;

@@ -1,4 +1,4 @@
-#include "mavmpc/mavlink/simulated_autopilot.hpp"
+#include "mavmpc/experiment/simulated_autopilot.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -33,10 +33,6 @@ using Clock = std::chrono::steady_clock;
 // The sensor's and the fault injector's streams are salted as in the closed-loop runner, so the
 // same seed gives the same noise in `mavmpc run` and `mavmpc sim`.
 constexpr std::uint64_t kSensorSeedSalt = 0x9E3779B97F4A7C15ull;
-
-double tilt_rad(const VehicleState& s) {
-  return std::acos(std::clamp((s.attitude * Vec3::UnitZ()).z(), -1.0, 1.0));
-}
 
 class SimulatedVehicle {
  public:

@@ -13,6 +13,7 @@
 #include "mavmpc/estimation/force_engagement.hpp"
 #include "mavmpc/estimation/state_predictor.hpp"
 #include "mavmpc/flight/outer_loop.hpp"
+#include "mavmpc/flight/safety_monitor.hpp"
 #include "mavmpc/model/command_limits.hpp"
 #include "mavmpc/sim/multirotor_sim.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
@@ -41,19 +42,6 @@ VehicleState initial_state(const Scenario& scenario, bool* on_ground) {
     *on_ground = is.on_ground;
   }
   return initial;
-}
-
-// The value that crossed a bound, with as many significant digits as it takes to tell it from
-// the bound (a 0.4 mm dip below 0 prints as -0.0004, not -0.00).
-std::string crossing_text(double value, double bound) {
-  for (int digits = 3; digits < 17; ++digits) {
-    const std::string v = detail::format_text("%.*g", digits, value);
-    if (std::strtod(v.c_str(), nullptr) != bound) {
-      const std::string b = detail::format_text("%.*g", digits, bound);
-      if (v != b) return v;
-    }
-  }
-  return detail::format_text("%.17g", value);
 }
 
 }  // namespace
@@ -104,13 +92,8 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
   const long ticks = static_cast<long>(std::floor(scenario.duration_s * scenario.control_rate_hz));
   result.ticks.reserve(static_cast<std::size_t>(ticks));
 
-  // The lowest height the reference has asked for so far: sinking further than
-  // safety.max_sink_m below it is an event, further than safety.max_altitude_loss_m a failure
-  // (a vehicle that cannot hold its height). Only once the vehicle has reached that height: a
-  // start on the ground or below the reference is a climb, not a loss.
-  double lowest_reference_z = scenario.trajectory->sample(0.0).position_m.z();
-  bool reached_reference_height =
-      plant.state().position_m.z() >= lowest_reference_z - scenario.safety.max_sink_m;
+  SafetyMonitor safety(scenario.safety);
+  safety.start(scenario.trajectory->sample(0.0).position_m.z(), plant.state().position_m.z());
   const double yaw_rate_limit = scenario.vehicle.limits.yaw_rate_max_radps * (1.0 + 1e-9);
 
   for (long k = 0; k < ticks; ++k) {
@@ -136,7 +119,7 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
     rec.wind_mps = plant.wind_velocity();
     rec.external_force_true_n = plant.model_disturbance_force_n();
     const ControllerOutput out = loop.tick(rec.time_s, fresh ? &odometry : nullptr, !landed, &rec);
-    lowest_reference_z = std::min(lowest_reference_z, rec.reference.position_m.z());
+    safety.note_reference(rec.reference);
     if (std::abs(rec.reference.yaw_rate_radps) > yaw_rate_limit) {
       ++result.summary.yaw_rate_infeasible_ticks;
     }
@@ -171,8 +154,6 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
 
     const VehicleState now = plant.state();
     const GroundContactState ground = plant.ground_contact();
-    // An unplanned touchdown (not while taking off or landing) at or below the safety floor is
-    // the old "hit the ground": with a ground the vehicle can no longer sink below it.
     const bool new_touchdown = ground.touchdowns > touchdowns_seen;
     touchdowns_seen = ground.touchdowns;
     if (new_touchdown &&
@@ -180,51 +161,18 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
       result.summary.hardest_touchdown_speed_mps = ground.last_touchdown_speed_mps;
       result.summary.hardest_touchdown_time_s = ground.last_touchdown_time_s;
     }
-    const double sink_m = lowest_reference_z - now.position_m.z();
-    reached_reference_height = reached_reference_height || sink_m <= scenario.safety.max_sink_m;
-    if (reached_reference_height && sink_m > scenario.safety.max_sink_m) {
-      ++result.summary.sink_ticks;
-      result.summary.max_sink_m = std::max(result.summary.max_sink_m, sink_m);
-    }
-    const bool hit_floor = new_touchdown && scenario.safety.min_altitude_m &&
-                           ground.height_m <= *scenario.safety.min_altitude_m &&
-                           scenario.trajectory->phase(plant.time_s()) == TrajectoryPhase::kFlight;
-    // %.3g-style digits where a bound is crossed by a hair: "z = -0.00 m" says nothing.
-    std::string reason;
+    // An unplanned touchdown (not while taking off or landing) on ground at or below the safety
+    // floor is the old "hit the ground": with a ground the vehicle can no longer sink below it.
+    const bool unplanned_touchdown =
+        new_touchdown && scenario.trajectory->phase(plant.time_s()) == TrajectoryPhase::kFlight;
+    std::string reason = safety.check(
+        plant.time_s(), now, scenario.trajectory->sample(plant.time_s()).position_m, !landed,
+        unplanned_touchdown ? std::optional<double>(ground.height_m) : std::nullopt);
     if (ground.crashed) {
       reason = detail::format_text(
           "crashed on touchdown: %.2f m/s down, tilt %.0f deg at t = %.2f s",
           ground.last_touchdown_speed_mps, ground.last_touchdown_tilt_rad * 180.0 / kPi,
           ground.last_touchdown_time_s);
-    } else if (!is_finite(now)) {
-      reason = detail::format_text("non-finite vehicle state at t = %.2f s", plant.time_s());
-    } else if (tilt_rad(now) > scenario.safety.max_tilt_rad) {
-      reason = detail::format_text("flipped: tilt %.1f deg (limit %.1f deg) at t = %.2f s",
-                                   tilt_rad(now) * 180.0 / kPi,
-                                   scenario.safety.max_tilt_rad * 180.0 / kPi, plant.time_s());
-    } else if (hit_floor || (scenario.safety.min_altitude_m &&
-                             now.position_m.z() < *scenario.safety.min_altitude_m)) {
-      reason =
-          "hit the ground (z = " +
-          crossing_text(now.position_m.z(), *scenario.safety.min_altitude_m) +
-          " m, below safety.min_altitude_m = " + format_number(*scenario.safety.min_altitude_m) +
-          " m) at t = " + detail::format_text("%.2f", plant.time_s()) + " s";
-    } else if (reached_reference_height && sink_m > scenario.safety.max_altitude_loss_m) {
-      reason = detail::format_text(
-          "lost altitude: z = %.3f m is %.3f m below the lowest reference height %.3f m (limit "
-          "safety.max_altitude_loss_m = %s m) at t = %.2f s: the vehicle cannot hold its height",
-          now.position_m.z(), sink_m, lowest_reference_z,
-          format_number(scenario.safety.max_altitude_loss_m).c_str(), plant.time_s());
-    } else if (!landed) {
-      const double err =
-          (now.position_m - scenario.trajectory->sample(plant.time_s()).position_m).norm();
-      if (err > scenario.safety.max_position_error_m) {
-        reason =
-            "left the safety box: " + crossing_text(err, scenario.safety.max_position_error_m) +
-            " m from the reference (limit safety.max_position_error_m = " +
-            format_number(scenario.safety.max_position_error_m) +
-            " m) at t = " + detail::format_text("%.2f", plant.time_s()) + " s";
-      }
     }
     if (!reason.empty()) {
       result.summary.crashed = true;
@@ -245,8 +193,8 @@ RunResult run_closed_loop(const Scenario& scenario, Controller& controller, Plan
   result.summary.touchdown_tilt_rad = ground.last_touchdown_tilt_rad;
   result.summary.hardest_touchdown_speed_mps = flown.hardest_touchdown_speed_mps;
   result.summary.hardest_touchdown_time_s = flown.hardest_touchdown_time_s;
-  result.summary.sink_ticks = flown.sink_ticks;
-  result.summary.max_sink_m = flown.max_sink_m;
+  result.summary.sink_ticks = safety.sink_ticks();
+  result.summary.max_sink_m = safety.max_sink_m();
   result.summary.yaw_rate_infeasible_ticks = flown.yaw_rate_infeasible_ticks;
   result.summary.complete = flown.complete;
   result.summary.stop_reason = flown.stop_reason;

@@ -8,6 +8,7 @@
 #include "mavmpc/control/land_detector.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/flight/outer_loop.hpp"
+#include "mavmpc/flight/safety_monitor.hpp"
 #include "mavmpc/mavlink/conversions.hpp"
 #include "mavmpc/mavlink/offboard_link.hpp"
 #include "mavmpc/mavlink/setpoint_follow_check.hpp"
@@ -84,6 +85,7 @@ class Session {
         model_(model),
         throttle_(*plan.vehicle.mavlink, model_.hover_thrust_n()),
         land_detector_(plan.land_detector),
+        safety_(plan.safety),
         period_s_(1.0 / plan.control_rate_hz),
         position_(settings.setpoints == OffboardSettings::Setpoints::kPosition) {
     const double ticks = settings.duration_s * plan.control_rate_hz;
@@ -299,6 +301,7 @@ class Session {
       // ArduPilot's GUIDED takes off only by command; our take-off reference is skipped.
       t_ref0_ = now_s() - mission_start_s_;
     }
+    safety_.start(plan_.trajectory->sample(flight_s()).position_m.z(), state_now().position_m.z());
     event(takeoff_ ? "the take-off reference starts" : "the reference clock starts");
   }
 
@@ -388,7 +391,7 @@ class Session {
           loop_->hold_on_ground();
         }
       }
-      // The runner's tick (experiment/outer_loop.hpp): observer, F_ext ramp, integral action, the
+      // The runner's tick (flight/outer_loop.hpp): observer, F_ext ramp, integral action, the
       // predictor from the message's TIMESYNC-corrected stamp to t + delay, and the controller.
       const ControllerOutput out = loop_->tick(t, fresh ? &state : nullptr, !landed_, &rec);
       send_attitude(out.command);
@@ -517,24 +520,16 @@ class Session {
     }
   }
 
+  /// The run's safety monitor (flight/safety_monitor.hpp) on the vehicle's estimate; the box
+  /// is not checked once the landing is ours or the autopilot's.
   void check_safety(const TickRecord& rec) {
-    const SafetyLimits& lim = plan_.safety;
-    char text[200] = {0};
-    if (tilt_rad(rec.truth) > lim.max_tilt_rad) {
-      std::snprintf(text, sizeof(text), "estimated tilt %.0f deg beyond %.0f deg",
-                    tilt_rad(rec.truth) * 180 / kPi, lim.max_tilt_rad * 180 / kPi);
-    } else if (!landed_ && !landing_requested_ &&
-               (rec.truth.position_m - rec.reference.position_m).norm() >
-                   lim.max_position_error_m) {
-      std::snprintf(text, sizeof(text), "estimate %.2f m from the reference (limit %.2f m)",
-                    (rec.truth.position_m - rec.reference.position_m).norm(),
-                    lim.max_position_error_m);
-    }
-    if (text[0] != '\0') {
-      report_.run.summary.crashed = true;
-      report_.run.summary.crash_reason = text;
-      end(OffboardEnd::kSafetyLimit, std::string(text) + ": stopped commanding");
-    }
+    safety_.note_reference(rec.reference);
+    const std::string reason = safety_.check(rec.time_s, rec.truth, rec.reference.position_m,
+                                             !landed_ && !landing_requested_);
+    if (reason.empty()) return;
+    report_.run.summary.crashed = true;
+    report_.run.summary.crash_reason = reason;
+    end(OffboardEnd::kSafetyLimit, reason + ": stopped commanding");
   }
 
   /// The same land detector as `mavmpc run` during the landing phase; the autopilot's own LAND
@@ -712,6 +707,8 @@ class Session {
     run.summary.crash_reason = reason;
     run.summary.landed = landed_;
     if (landed_) run.summary.landed_time_s = report_.touchdown_s;
+    run.summary.sink_ticks = safety_.sink_ticks();
+    run.summary.max_sink_m = safety_.max_sink_m();
     report_.link = link_.link().stats();
     report_.vehicle_system_id = vehicle().system_id();
     report_.vehicle_component_id = vehicle().component_id();
@@ -736,6 +733,7 @@ class Session {
   ThrottleMap throttle_;
   std::optional<OuterLoop> loop_;
   LandDetector land_detector_;
+  SafetyMonitor safety_;
   SetpointFollowCheck follow_;
   std::optional<ParameterCheck> parameters_;
   OffboardReport report_;

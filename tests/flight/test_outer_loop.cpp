@@ -1,4 +1,4 @@
-// The outer-loop tick shared by the runner and `mavmpc fly` (experiment/outer_loop.hpp): what the
+// The outer-loop tick shared by the runner and `mavmpc fly` (flight/outer_loop.hpp): what the
 // controller is handed (predicted state, its age, the reference from the predicted time, F_ext),
 // the observer's acceptance of a message, and a tick without the controller (after a landing).
 // Both owners call this one tick, so fly's commands equal the runner's for the same inputs.

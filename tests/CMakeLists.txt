@@ -55,7 +55,7 @@ if(TARGET mavmpc_cli)
                    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${PROJECT_BINARY_DIR}/cli_test
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.cmake)
   set_tests_properties(cli.end_to_end PROPERTIES LABELS cli TIMEOUT 600)
-  # Issue #16: locks, atomic outputs, signals, strict values, error texts, exit codes (~20 s).
+  # Locks, atomic outputs, signals, strict values, error texts, exit codes (~20 s).
   add_test(NAME cli.robustness
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/robustness_test.sh $<TARGET_FILE:mavmpc_cli>
                    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/cli_robustness_test)

@@ -1,5 +1,5 @@
 #pragma once
-// Strict parsing of command-line values (issue #16): a value is refused with the option's name,
+// Strict parsing of command-line values: a value is refused with the option's name,
 // the value and what is allowed, never silently ignored or saturated.
 
 #include <cstdint>

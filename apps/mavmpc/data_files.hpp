@@ -1,7 +1,7 @@
 #pragma once
 // Where the command line finds the files it ships (config/scenarios, config/faults,
 // scripts/plot_compare.py) when a default path is used and the working directory is not the
-// repository root (issue #16).
+// repository root.
 
 #include <string>
 

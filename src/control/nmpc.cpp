@@ -58,7 +58,7 @@ using ReachableMatrix = Eigen::Matrix<double, kNr, kNr>;
 // upright). With the thrust at its bound the tilt is the only lever on the lift, and the
 // Gauss-Newton model, linear in the tilt, then promises ever more lift from a step through
 // upright: the iterate flips the roll and pitch commands between +a and -a every tick (a
-// 2-cycle; issue #16: the NEO at 98.6 % hover thrust). The exact Hessian of the Lagrangian
+// 2-cycle: the NEO at 98.6 % hover thrust). The exact Hessian of the Lagrangian
 // adds lambda_k+1' d2F/dx_k^2; on the tilt block, with F's velocity and position rows
 // ~ dt T R e_z and dt^2/2 T R e_z, that is T sum_i (dt lambda_v,i + dt^2/2 lambda_p,i)
 // d2(R e_z)_i/d(phi, theta)^2. Its positive part (projected onto the PSD cone, so the QP stays

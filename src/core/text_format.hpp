@@ -1,6 +1,6 @@
 #pragma once
 // Private helper: printf-style formatting into a std::string that grows to fit, so no value,
-// however long it prints (1e299 with "%.6f" is 307 characters), is ever cut (issue #16).
+// however long it prints (1e299 with "%.6f" is 307 characters), is ever cut.
 
 #include <string>
 

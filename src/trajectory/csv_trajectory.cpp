@@ -28,7 +28,7 @@ void trim(const std::string& line, std::size_t* b, std::size_t* e) {
 
 // Slopes (and, if curvature is not null, second derivatives) at the knots of the not-a-knot
 // cubic spline through (t_i, y[i * stride]); with 3 knots the spline is the parabola through
-// them, with 2 the straight line. O(n) time and one n-vector of scratch (issue #16: the former
+// them, with 2 the straight line. O(n) time and one n-vector of scratch (the former
 // sparse LU needed several hundred bytes per row). The not-a-knot end rows
 //   h1 M0 - (h0 + h1) M1 + h0 M2 = 0  (and their mirror at the end)
 // are solved for M0 and M_n-1 and substituted into the first and last interior rows, which

@@ -1,5 +1,5 @@
 #!/bin/bash
-# End-to-end checks of issue #16 on the mavmpc program: locked output directories, outputs that
+# End-to-end checks on the mavmpc program: locked output directories, outputs that
 # are whole or absent, SIGINT/SIGTERM, strict command-line values, error texts that point the
 # right way, shipped configs found from any working directory, exit codes.
 # Usage: robustness_test.sh <mavmpc> <source dir> <work dir>. Takes about 20 s.

@@ -10,7 +10,7 @@ function(run)
   endif()
 endfunction()
 run(${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${prefix} --component Unspecified)
-# A consumer needs neither nlohmann-json nor anything else the library uses only inside (#16).
+# A consumer needs neither nlohmann-json nor anything else the library uses only inside.
 file(GLOB exported ${prefix}/lib*/cmake/mavmpc/*.cmake)
 foreach(f IN LISTS exported)
   file(READ ${f} text)

@@ -1,4 +1,4 @@
-// Output directories one process at a time, files complete or absent (issue #16, items 1-3).
+// Output directories one process at a time, files complete or absent.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>

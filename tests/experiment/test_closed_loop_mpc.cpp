@@ -90,7 +90,7 @@ TEST_P(ClosedLoopMpc, HorizonAndStepAreRunTimeSettings) {
   }
 }
 
-// Issue 6: with the observer the steady-state error in a constant 11 m/s wind is below 5 mm;
+// With the observer the steady-state error in a constant 11 m/s wind is below 5 mm;
 // without it the MPC, which has no integrator of its own, keeps a visible offset.
 TEST_P(ClosedLoopMpc, ObserverMakesTrackingInConstantWindOffsetFree) {
   const std::string body = R"(duration_s: 15
@@ -140,7 +140,7 @@ TEST(ClosedLoopMpcModels, LargeStepShowsTheNonlinearModel) {
 // On that step the vehicle starts at the tilt and thrust limits. With the plain Gauss-Newton
 // Hessian, full steps made the roll and pitch commands flip between the ends of the box and the
 // vehicle fell out of the sky; the trust region (trust_region_angle_rad) held it. The tilt
-// curvature of the Hessian (issue #16, src/control/nmpc.cpp) removes the cause: the real-time
+// curvature of the Hessian (src/control/nmpc.cpp) removes the cause: the real-time
 // iteration is now stable on the step even with full steps, and with the trust region as well.
 TEST(ClosedLoopMpcModels, TiltCurvatureKeepsTheRealTimeIterationStableOnTheLargeStep) {
   const Scenario trusted = load_scenario_file(kScenarios + "step_x_large.yaml");

@@ -132,7 +132,7 @@ initial_state: {position_m: [0, 0, 0.3], velocity_mps: [0, 0, -4]}
   EXPECT_EQ(r.summary.touchdowns, 1);
 }
 
-// The kick of issue 15: no disturbance, the NEO hovering, the LMPC engaging at t = 0. Without the
+// The kick at engagement: no disturbance, the NEO hovering, the LMPC engaging at t = 0. Without the
 // engagement ramp the observer's first estimates (differentiated velocity noise) reach 3.7 N
 // and the LMPC pitches by 14.6 deg; with it the command stays within 2 deg and the position
 // within the odometry's noise level.

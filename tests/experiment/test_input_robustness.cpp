@@ -1,4 +1,4 @@
-// Issue #16: strict YAML (duplicate keys, complete "allowed here" lists), error texts that name
+// Strict YAML (duplicate keys, complete "allowed here" lists), error texts that name
 // the file and the key, logs that are never cut, the run's events and failures reported.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Issue #16, item 10: the NMPC at the thrust limit. The NEO at 4.05 kg hovers at 98.6 % of
+// The NMPC at the thrust limit. The NEO at 4.05 kg hovers at 98.6 % of
 // T_max; on the paper's 2 m step in x the thrust bound is active for seconds. With the plain
 // Gauss-Newton Hessian the roll and pitch commands flipped between about +0.15 and -0.15 rad every
 // tick and the vehicle sank 3.6 m; with the tilt curvature (src/control/nmpc.cpp,

@@ -136,7 +136,7 @@ TEST(NonlinearMpc, AttitudeWeightIsRotatedToThePredictedYaw) {
 
 // The condensed Hessian against an independent dense construction Gamma' Qbar Gamma + Rbar +
 // D' Rdelta D from the shooting Jacobians at the prepared iterate (the condensing is recursive).
-// The tilt curvature (issue #16) of stages k = 1..N-1 computed independently of the NMPC's
+// The tilt curvature of stages k = 1..N-1 computed independently of the NMPC's
 // code: lambda_k+1' d2F/dx_k^2 on the (phi, theta) block, with F's velocity and position rows
 // ~ T R e_z (dt, dt^2/2), projected onto the PSD cone. The Hessian of R e_z comes from central
 // differences of the rotation, the costates from the dense recursion lambda_N = P e_N,
@@ -223,7 +223,7 @@ TEST(NonlinearMpc, CondensedHessianIsTheDenseGaussNewtonHessianWithTheTiltCurvat
       rbar.block(nu * k, nu * k, nu, nu) = c.input_weight();
       rdbar.block(nu * k, nu * k, nu, nu) = c.input_rate_weight();
     }
-    // Plus the tilt curvature (issue #16) on each stage's (phi, theta) block.
+    // Plus the tilt curvature on each stage's (phi, theta) block.
     const std::vector<Eigen::Matrix2d> curv = tilt_curvatures_by_differences(c);
     for (int k = 1; k < n; ++k) {
       qbar.block<2, 2>(nx * (k - 1) + AttitudeLoopDynamics::kRoll,

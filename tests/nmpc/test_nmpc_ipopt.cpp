@@ -411,11 +411,11 @@ double projected_gradient_by_differences(const NonlinearMpc& c) {
   return worst;
 }
 
-// Issue 19: 20 random problems far from a hover reference at the origin (positions within
+// 20 random problems far from a hover reference at the origin (positions within
 // +-3 m, velocities +-2 m/s, roll and pitch +-0.3 rad), the shipped weights and vehicle, at most
 // 100 SQP iterations, on both QP paths. Every one must converge (status ok, full step below
 // 1e-11): the Gauss-Newton Hessian alone stalled on 11 of them (steps about 1e-6, reported as
-// iteration_limit), the tilt curvature (issue #16) restores the contraction. The result must
+// iteration_limit), the tilt curvature restores the contraction. The result must
 // be a KKT point by finite differences of the reduced cost, and its first inputs IPOPT's to
 // 2e-10 (IPOPT with the exact Hessian, solved once per problem). About 4 s.
 TEST(NonlinearMpcVsIpopt, ConvergedSqpConvergesOnTwentyFarProblems) {

@@ -89,7 +89,7 @@ TEST_P(QpPaths, LinearMpcPathsAgree) {
 }
 
 TEST_P(QpPaths, NonlinearMpcRtiPathsAgree) {
-  // Both paths carry the tilt curvature of the Hessian (issue #16): the condensed one in H, the
+  // Both paths carry the tilt curvature of the Hessian: the condensed one in H, the
   // Riccati one in its stage state Hessians.
   NonlinearMpcSettings s;
   s.horizon_steps = GetParam().horizon;

@@ -1,4 +1,4 @@
-// Issue #16, items 8 and 9: the CSV loader in constant memory per row, its spline solved exactly
+// The CSV loader in constant memory per row, its spline solved exactly
 // in O(n), a byte-order mark accepted, and a warning when the spline amplifies quantisation.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file Output directories that two processes cannot share, and files that are either complete
-/// or absent (issue #16). Used by the command line (`run`, `compare`, `fly`); setting-up code:
+/// or absent. Used by the command line (`run`, `compare`, `fly`); setting-up code:
 /// it throws ConfigError, never on a real-time path.
 ///
 ///   OutputDirectoryLock lock(out_dir, "mavmpc run --seed 2");   // throws if another holds it

@@ -110,9 +110,9 @@ TEST_P(LatencyTargets, FiftyHertzOdometryUnderAHundredHertzLoopWithAConsistentFo
   EXPECT_LE(at_100, at_50) << "mean RMSE: 50 Hz loop " << at_50 << ", 100 Hz loop " << at_100;
 }
 
-// Most of the MPCs' circle error is their 0.1 s input hold (docs/results.md, "A finer prediction grid"):
-// the same 2 s horizon in 20 ms steps flies the circle at less than half the error (measured
-// 0.53 vs 1.24 cm LMPC, 0.35 vs 1.13 cm NMPC).
+// Most of the MPCs' circle error is their 0.1 s input hold (docs/results.md, "A finer prediction
+// grid"): the same 2 s horizon in 20 ms steps flies the circle at less than half the error
+// (measured 0.53 vs 1.24 cm LMPC, 0.35 vs 1.13 cm NMPC).
 TEST_P(LatencyTargets, AFinerGridOverTheSameHorizonHalvesTheCircleError) {
   const Scenario paper = load_scenario_file(kScenarios + "circle_latency.yaml");
   Scenario fine = paper;

@@ -10,6 +10,7 @@
 #include "mavmpc/flight/outer_loop.hpp"
 #include "mavmpc/flight/safety_monitor.hpp"
 #include "mavmpc/mavlink/conversions.hpp"
+#include "mavmpc/mavlink/disarm_after_landing.hpp"
 #include "mavmpc/mavlink/offboard_link.hpp"
 #include "mavmpc/mavlink/setpoint_follow_check.hpp"
 #include "mavmpc/mavlink/throttle_map.hpp"
@@ -86,6 +87,7 @@ class Session {
         throttle_(*plan.vehicle.mavlink, model_.hover_thrust_n()),
         land_detector_(plan.land_detector),
         safety_(plan.safety),
+        disarm_after_landing_(settings.arm, settings.disarm_timeout_s, settings.duration_s),
         period_s_(1.0 / plan.control_rate_hz),
         position_(settings.setpoints == OffboardSettings::Setpoints::kPosition) {
     const double ticks = settings.duration_s * plan.control_rate_hz;
@@ -599,43 +601,40 @@ class Session {
     if (!position_ && vehicle().armed()) {
       send_attitude(AttitudeCommand{});
     }
-    // ArduPilot refuses a disarm until its own land detector agrees (about 1 s after ours):
-    // ask once the vehicle reports on the ground (or after 1 s if it never says), and again
-    // when a refusal came before that.
-    // Without LAND, ArduPilot's land detector never confirms in GUIDED_NOGPS: disarm on ours.
     const bool land_refused = land_mode_refused();
     if (land_refused && !land_refusal_reported_) {
       land_refusal_reported_ = true;
       event("LAND mode (DO_SET_MODE): " + link_.commands().describe(CommandSlot::kMode) +
             ": disarm on our own land detector");
     }
-    const bool vehicle_down = vehicle().landed_state() == kLandedStateOnGround ||
-                              (vehicle().landed_state() == kLandedStateUndefined && since >= 1.0) ||
-                              (land_refused && since >= 1.0);
-    const CommandOutcome disarm = link_.commands().outcome(CommandSlot::kDisarm);
-    const bool retry =
-        (disarm == CommandOutcome::kRefused || disarm == CommandOutcome::kUnanswered) &&
-        disarm_attempts_ < 3 && now_s() - last_disarm_s_ >= 1.0;
-    if (settings_.arm && since >= 0.5 && vehicle().armed() && vehicle_down &&
-        (disarm == CommandOutcome::kIdle || retry)) {
-      ++disarm_attempts_;
-      last_disarm_s_ = now_s();
+    AfterLandingState state;
+    state.since_touchdown_s = since;
+    state.now_s = now_s();
+    state.flight_s = flight_s();
+    state.armed = vehicle().armed();
+    state.landed_state = vehicle().landed_state();
+    state.reported_landed = !std::isnan(report_.vehicle_landed_after_s);
+    state.land_mode_refused = land_refused;
+    state.disarm = link_.commands().outcome(CommandSlot::kDisarm);
+    const AfterLandingDecision d = disarm_after_landing_.decide(state);
+    if (d.send_disarm) {
       link_.command(CommandSlot::kDisarm, "disarm (COMPONENT_ARM_DISARM)", kCmdComponentArmDisarm,
                     {0, 0, 0, 0, 0, 0, 0});
     }
-    const bool disarmed = !vehicle().armed();
-    if (disarmed && (!std::isnan(report_.vehicle_landed_after_s) ||
-                     vehicle().landed_state() == kLandedStateUndefined || since > 1.0)) {
-      return end(OffboardEnd::kLanded, "landed and disarmed");
+    switch (d.end) {
+      case AfterLandingEnd::kDisarmed:
+        return end(OffboardEnd::kLanded, "landed and disarmed");
+      case AfterLandingEnd::kStillArmed:
+        return end(OffboardEnd::kCommandRefused,
+                   "landed, but the vehicle did not disarm within " +
+                       format_number(settings_.disarm_timeout_s) +
+                       " s: it is still armed (disarm: " +
+                       link_.commands().describe(CommandSlot::kDisarm) + ")");
+      case AfterLandingEnd::kDuration:
+        return end(OffboardEnd::kLanded, "landed");
+      case AfterLandingEnd::kNotYet:
+        break;
     }
-    if (settings_.arm && since > settings_.disarm_timeout_s + 0.5) {
-      // Still armed on the ground is not a finished flight (exit 4, not 0).
-      return end(OffboardEnd::kCommandRefused,
-                 "landed, but the vehicle did not disarm within " +
-                     format_number(settings_.disarm_timeout_s) + " s: it is still armed (disarm: " +
-                     link_.commands().describe(CommandSlot::kDisarm) + ")");
-    }
-    if (flight_s() >= settings_.duration_s) return end(OffboardEnd::kLanded, "landed");
     link_.pump(period_s_);
   }
 
@@ -734,6 +733,7 @@ class Session {
   std::optional<OuterLoop> loop_;
   LandDetector land_detector_;
   SafetyMonitor safety_;
+  DisarmAfterLanding disarm_after_landing_;
   SetpointFollowCheck follow_;
   std::optional<ParameterCheck> parameters_;
   OffboardReport report_;
@@ -750,16 +750,13 @@ class Session {
   bool landed_ = false;
   bool landing_requested_ = false;
   double first_wait_s_ = -1.0;
-  double climb_start_s_ = -1.0;
-  bool land_refusal_reported_ =
-      false;  // ArduPilot's NAV_TAKEOFF climb started (position set-points)
+  double climb_start_s_ = -1.0;  // ArduPilot's NAV_TAKEOFF climb started (position set-points)
+  bool land_refusal_reported_ = false;
   double t_ref0_ = 0.0;
   double start_height_m_ = 0.0;
   double mission_start_s_ = 0.0;
   double mission_height_m_ = 0.0;
   double touchdown_session_s_ = 0.0;
-  double last_disarm_s_ = 0.0;
-  int disarm_attempts_ = 0;
   double last_tick_s_ = 0.0;
   std::vector<double> latencies_us_;
 };

@@ -8,6 +8,7 @@
 #include "mavmpc/control/land_detector.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/flight/outer_loop.hpp"
+#include "mavmpc/flight/reference_placement.hpp"
 #include "mavmpc/flight/safety_monitor.hpp"
 #include "mavmpc/mavlink/conversions.hpp"
 #include "mavmpc/mavlink/disarm_after_landing.hpp"
@@ -15,7 +16,6 @@
 #include "mavmpc/mavlink/setpoint_follow_check.hpp"
 #include "mavmpc/mavlink/throttle_map.hpp"
 #include "mavmpc/model/command_limits.hpp"
-#include "mavmpc/trajectory/shifted_trajectory.hpp"
 
 namespace mavmpc::mavlink {
 
@@ -200,32 +200,15 @@ class Session {
   /// absolute reference starts too far away.
   bool place_reference() {
     const Vec3 here = link_.state()->state.position_m;
-    const Vec3 start = plan_.trajectory->sample(0.0).position_m;
+    const ReferencePlacement placement = mavmpc::place_reference(
+        here, plan_.trajectory->sample(0.0).position_m,
+        settings_.reference_origin == OffboardSettings::ReferenceOrigin::kStart,
+        settings_.max_start_distance_m);
+    if (placement.refused) return end(OffboardEnd::kSafetyLimit, placement.text), false;
     if (settings_.reference_origin == OffboardSettings::ReferenceOrigin::kStart) {
-      report_.reference_offset_m = here - start;
-      plan_.trajectory =
-          std::make_shared<ShiftedTrajectory>(plan_.trajectory, report_.reference_offset_m);
-      if (plan_.step) {  // the step's metrics on the moved reference
-        plan_.step->from_m += report_.reference_offset_m(plan_.step->axis);
-        plan_.step->to_m += report_.reference_offset_m(plan_.step->axis);
-      }
-      char text[160];
-      std::snprintf(text, sizeof(text),
-                    "reference starts where the vehicle is: moved by (%.2f, "
-                    "%.2f, %.2f) m",
-                    report_.reference_offset_m.x(), report_.reference_offset_m.y(),
-                    report_.reference_offset_m.z());
-      event(text);
-    } else if ((here - start).norm() > settings_.max_start_distance_m) {
-      char text[300];
-      std::snprintf(text, sizeof(text),
-                    "the vehicle is %.2f m from the reference's start (%.2f, %.2f, %.2f) m (at "
-                    "%.2f, %.2f, %.2f) m, more than --max-start-distance %.2f m: fly with "
-                    "--reference start, or move the vehicle",
-                    (here - start).norm(), start.x(), start.y(), start.z(), here.x(), here.y(),
-                    here.z(), settings_.max_start_distance_m);
-      end(OffboardEnd::kSafetyLimit, text);
-      return false;
+      report_.reference_offset_m = placement.offset_m;
+      shift_reference(&plan_, placement.offset_m);
+      event(placement.text);
     }
     start_height_m_ = here.z();
     // Where the mission (after the take-off) starts, once: the take-off wait asks every pump.

@@ -37,7 +37,6 @@ from sitl import Sitl, sitl_binary  # noqa: E402
 SKIP = 77
 BOOT_WAIT_S = 60.0  # then keep trying while ArduPilot refuses to arm (its pre-arm checks)
 FIRST_FLIGHT_S = 40.0  # the first flight starts this long after SITL
-SITL_SILENT_S = 30.0  # a SITL that sends nothing for this long after its start is restarted
 
 
 def udp_port(instance):
@@ -120,24 +119,10 @@ class Suite:
             return rc, results, seconds, out
 
     def start_sitl(self, name, instance, port, params=None):
-        """Starts SITL and waits for its first datagram on the port; an instance that sends
-        nothing for SITL_SILENT_S (seen under load: it never sends a heartbeat) is started again,
-        afresh, up to twice. The port is free again when this returns, for `fly` to bind."""
-        for start in range(3):
-            with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as listener:
-                listener.bind(("127.0.0.1", port))
-                listener.settimeout(SITL_SILENT_S)
-                sitl = Sitl(self.sitl, self.args.source, os.path.join(self.args.work, name),
-                            instance, port, params).start()
-                self.started[port] = time.monotonic()
-                try:
-                    listener.recv(4096)
-                    return sitl
-                except socket.timeout:
-                    print(f"note: SITL {name} sent nothing on port {port} for {SITL_SILENT_S:.0f} s "
-                          f"(start {start + 1} of 3): started again", flush=True)
-                    sitl.stop()
-        return sitl  # silent three times: the flights fail and say so
+        sitl = Sitl(self.sitl, self.args.source, os.path.join(self.args.work, name), instance, port,
+                    params).start()
+        self.started[port] = time.monotonic()
+        return sitl
 
     # --- the flights of one controller (or of the autopilot's own position controller) -------
     def controller_flights(self, instance, controller):

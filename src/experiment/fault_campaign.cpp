@@ -11,10 +11,36 @@
 namespace mavmpc {
 namespace {
 
-std::string join_outcomes(const std::vector<FaultOutcome>& o) {
-  std::string s;
-  for (FaultOutcome x : o) s += (s.empty() ? "" : " or ") + std::string(to_string(x));
-  return s;
+// A list of names as [{name, first}]: the template puts a separator before all but the first.
+nlohmann::json name_list(const std::vector<std::string>& names) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const std::string& n : names) out.push_back({{"name", n}, {"first", out.empty()}});
+  return out;
+}
+
+// The note's data for config/reports/fault_note.md: the shortfalls in the order the note names
+// them, each with exactly one kind true.
+nlohmann::json fault_note_data(const FaultRunAssessment& a) {
+  nlohmann::json shortfalls = nlohmann::json::array();
+  auto add = [&shortfalls](const char* kind) {
+    nlohmann::json s = {{"crash", false},
+                        {"outcome", false},
+                        {"events", false},
+                        {"limits", false},
+                        {"first", shortfalls.empty()}};
+    s[kind] = true;
+    shortfalls.push_back(s);
+  };
+  if (!a.crash_reason.empty()) add("crash");
+  if (!a.outcome_expected) add("outcome");
+  if (!a.missing_events.empty()) add("events");
+  if (!a.commands_within_limits) add("limits");
+  return {{"shortfalls", shortfalls},
+          {"crash_reason", a.crash_reason},
+          {"expected_outcomes", name_list(a.expected_outcomes)},
+          {"missing_events", name_list(a.missing_events)},
+          {"known_issue", a.known_issue},
+          {"known_issue_note", a.known_issue_note}};
 }
 
 }  // namespace
@@ -60,32 +86,31 @@ FaultRunAssessment assess_fault_run(const Scenario& scenario, const RunResult& r
 
   if (s.crashed) {
     a.outcome = FaultOutcome::kCrashed;
-    a.note = s.crash_reason;
+    a.crash_reason = s.crash_reason;
   } else if (a.max_error_m <= f.assessment.max_error_m && std::isfinite(a.recovery_time_s)) {
     a.outcome = FaultOutcome::kSurvived;
   } else {
     a.outcome = FaultOutcome::kDegraded;
   }
 
-  std::string missing;
   for (const std::string& e : f.expected_events) {
-    if (a.events.count(e) == 0) missing += (missing.empty() ? "" : ", ") + e;
+    if (a.events.count(e) == 0) a.missing_events.push_back(e);
   }
-  const bool outcome_ok = std::find(f.expected_outcomes.begin(), f.expected_outcomes.end(),
-                                    a.outcome) != f.expected_outcomes.end();
-  a.as_expected = outcome_ok && missing.empty() && a.commands_within_limits;
-  auto add_note = [&a](const std::string& n) { a.note += (a.note.empty() ? "" : "; ") + n; };
-  if (!outcome_ok) add_note("expected " + join_outcomes(f.expected_outcomes));
-  if (!missing.empty()) add_note("expected event(s) not seen: " + missing);
-  if (!a.commands_within_limits) add_note("a command was non-finite or outside the limits");
-  if (!a.as_expected && a.commands_within_limits && missing.empty()) {
+  for (FaultOutcome x : f.expected_outcomes) a.expected_outcomes.push_back(to_string(x));
+  a.outcome_expected = std::find(f.expected_outcomes.begin(), f.expected_outcomes.end(),
+                                 a.outcome) != f.expected_outcomes.end();
+  a.as_expected = a.outcome_expected && a.missing_events.empty() && a.commands_within_limits;
+  if (!a.as_expected && a.commands_within_limits && a.missing_events.empty()) {
     for (const KnownFaultIssue& k : f.known_issues) {
       if (k.controller == a.controller && k.outcome == a.outcome) {
         a.known_issue = true;
-        a.note = "known issue: " + k.note + " (" + a.note + ")";
+        a.known_issue_note = k.note;
+        break;
       }
     }
   }
+  a.note = detail::render_template("config/reports/fault_note.md", fault_note_data(a));
+  if (!a.note.empty() && a.note.back() == '\n') a.note.pop_back();
   return a;
 }
 
@@ -110,13 +135,6 @@ FaultCampaignFindings fault_campaign_findings(const std::vector<Scenario>& scena
 namespace {
 
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-// A list of names as [{name, first}]: the template puts a separator before all but the first.
-nlohmann::json name_list(const std::vector<std::string>& names) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const std::string& n : names) out.push_back({{"name", n}, {"first", out.empty()}});
-  return out;
-}
 
 nlohmann::json to_json(const FaultCampaignFindings& f) {
   nlohmann::json j;

@@ -260,6 +260,8 @@ TEST(FaultAssessment, ClassifiesAndTimesRecovery) {
   a = assess_fault_run(s, r);
   EXPECT_EQ(a.outcome, FaultOutcome::kDegraded);
   EXPECT_TRUE(std::isnan(a.recovery_time_s));
+  EXPECT_TRUE(a.as_expected);  // by default survived or degraded
+  EXPECT_EQ(a.note, "");
 
   r.ticks[100].command.roll_rad = 2.0;  // outside the limits
   r.summary.crashed = true;
@@ -268,6 +270,46 @@ TEST(FaultAssessment, ClassifiesAndTimesRecovery) {
   EXPECT_EQ(a.outcome, FaultOutcome::kCrashed);
   EXPECT_FALSE(a.commands_within_limits);
   EXPECT_FALSE(a.as_expected);
+  EXPECT_EQ(a.note,
+            "test; expected survived or degraded; a command was non-finite or outside the limits");
+}
+
+// The note (config/reports/fault_note.md) names each shortfall, and a known issue wraps it.
+TEST(FaultAssessment, NoteNamesWhatWasNotAsExpected) {
+  Scenario s = parse(
+      "faults: {assessment: {max_error_m: 0.5, recovery_band_m: 0.1, recovery_from_s: 1}, "
+      "expect: {outcomes: [survived, degraded], events: [deadline, stale_state], "
+      "known_issues: [{controller: pid, outcome: crashed, note: \"it flips\"}]}}");
+  RunResult r;
+  r.scenario = "x";
+  r.controller = "pid";
+  for (int k = 0; k < 300; ++k) {
+    TickRecord t;
+    t.time_s = 0.01 * k;
+    t.command.thrust_n = s.vehicle.hover_thrust_n();
+    r.ticks.push_back(t);
+  }
+  r.summary = summarize(s, r.ticks);
+  r.summary.stale_state_ticks = 3;
+  FaultRunAssessment a = assess_fault_run(s, r);
+  EXPECT_EQ(a.outcome, FaultOutcome::kSurvived);
+  EXPECT_FALSE(a.as_expected);
+  EXPECT_FALSE(a.known_issue);  // a missing event is never a known issue
+  EXPECT_EQ(a.note, "expected event(s) not seen: deadline");
+
+  r.summary.deadline_misses = 1;
+  r.summary.crashed = true;
+  r.summary.crash_reason = "left the safety box";
+  a = assess_fault_run(s, r);
+  EXPECT_TRUE(a.known_issue);
+  EXPECT_EQ(a.note, "known issue: it flips (left the safety box; expected survived or degraded)");
+
+  r.summary.stale_state_ticks = 0;
+  a = assess_fault_run(s, r);
+  EXPECT_FALSE(a.known_issue);
+  EXPECT_EQ(a.note,
+            "left the safety box; expected survived or degraded; expected event(s) not seen: "
+            "stale_state");
 }
 
 }  // namespace

@@ -32,7 +32,13 @@ struct FaultRunAssessment {
   bool as_expected = false;  ///< outcome among the expected ones and every expected event seen
   /// Not as expected, but exactly as a known issue of the scenario says (its note is in note).
   bool known_issue = false;
-  std::string note;  ///< crash reason, or what was not as expected
+  // What was not as expected, as data (the note's wording is config/reports/fault_note.md's).
+  std::string crash_reason;                    ///< the runner's, when it crashed
+  bool outcome_expected = false;               ///< outcome among expected_outcomes
+  std::vector<std::string> expected_outcomes;  ///< the scenario's
+  std::vector<std::string> missing_events;     ///< expected events that did not occur
+  std::string known_issue_note;                ///< the matching known issue's, if known_issue
+  std::string note;  ///< crash reason, or what was not as expected (rendered from the above)
 };
 
 /// Judges a run of `scenario` (see docs/faults.md): crashed if the runner stopped it (safety

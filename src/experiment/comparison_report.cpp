@@ -184,14 +184,33 @@ json ctrl(const std::string& controller, const std::string& label) {
   return {{"controller", controller}, {"label", label}};
 }
 
+// A table's rows as a JSON array: each row's controller and label, then what fill(x, row) adds.
+template <class Row, class Fill>
+json rows_json(const std::vector<Row>& rows, const Fill& fill) {
+  json out = json::array();
+  for (const Row& r : rows) {
+    json x = ctrl(r.controller, r.label);
+    fill(x, r);
+    out.push_back(x);
+  }
+  return out;
+}
+
+// The position error per axis and in total, as the hover and the aggressive rows both give it.
+template <class Row>
+void axes_json(json& x, const Row& r) {
+  x["x_cm"] = to_json(r.x_cm);
+  x["y_cm"] = to_json(r.y_cm);
+  x["z_cm"] = to_json(r.z_cm);
+  x["total_cm"] = to_json(r.total_cm);
+}
+
 json to_json(const ComparisonFindings& f) {
   json j;
   j["seeds"] = f.seeds;
   j["one_seed"] = f.one_seed;
   j["paper_computer"] = f.paper_computer;
-  j["paper"] = json::array();
-  for (const auto& p : f.paper) {
-    json x = ctrl(p.controller, p.label);
+  j["paper"] = rows_json(f.paper, [](json& x, const ComparisonFindings::PaperMpc& p) {
     const char* conditions[2] = {"hover_no_wind_cm", "hover_wind_cm"};
     for (int w = 0; w < 2; ++w) {
       x[conditions[w]] = {{"x", p.hover_axes_cm[w][0]},
@@ -203,81 +222,47 @@ json to_json(const ComparisonFindings& f) {
     x["overshoot_pct"] = p.overshoot_pct;
     x["aggressive_rmse_cm"] = p.aggressive_rmse_cm;
     x["solve_mean_us"] = p.solve_mean_us;
-    j["paper"].push_back(x);
-  }
-  auto hover = [](const std::vector<ComparisonFindings::HoverRow>& rows) {
-    json out = json::array();
-    for (const auto& r : rows) {
-      json x = ctrl(r.controller, r.label);
-      x["x_cm"] = to_json(r.x_cm);
-      x["y_cm"] = to_json(r.y_cm);
-      x["z_cm"] = to_json(r.z_cm);
-      x["total_cm"] = to_json(r.total_cm);
-      out.push_back(x);
-    }
-    return out;
+  });
+  const auto hover = [](json& x, const ComparisonFindings::HoverRow& r) { axes_json(x, r); };
+  j["hover_no_wind"] = rows_json(f.hover_no_wind, hover);
+  j["hover_wind"] = rows_json(f.hover_wind, hover);
+  const auto step = [](json& x, const ComparisonFindings::StepRow& r) {
+    x["rise_s"] = to_json(r.rise_s);
+    x["overshoot_pct"] = to_json(r.overshoot_pct);
+    x["settling_s"] = to_json(r.settling_s);
+    x["max_altitude_error_cm"] = to_json(r.max_altitude_error_cm);
   };
-  j["hover_no_wind"] = hover(f.hover_no_wind);
-  j["hover_wind"] = hover(f.hover_wind);
-  auto step = [](const std::vector<ComparisonFindings::StepRow>& rows) {
-    json out = json::array();
-    for (const auto& r : rows) {
-      json x = ctrl(r.controller, r.label);
-      x["rise_s"] = to_json(r.rise_s);
-      x["overshoot_pct"] = to_json(r.overshoot_pct);
-      x["settling_s"] = to_json(r.settling_s);
-      x["max_altitude_error_cm"] = to_json(r.max_altitude_error_cm);
-      out.push_back(x);
-    }
-    return out;
-  };
-  j["step"] = step(f.step);
+  j["step"] = rows_json(f.step, step);
   j["step_large_run"] = f.step_large_run;
-  j["step_large"] = step(f.step_large);
-  j["aggressive"] = json::array();
-  for (const auto& r : f.aggressive) {
-    json x = ctrl(r.controller, r.label);
-    x["x_cm"] = to_json(r.x_cm);
-    x["y_cm"] = to_json(r.y_cm);
-    x["z_cm"] = to_json(r.z_cm);
-    x["total_cm"] = to_json(r.total_cm);
-    x["max_error_cm"] = to_json(r.max_error_cm);
-    j["aggressive"].push_back(x);
-  }
+  j["step_large"] = rows_json(f.step_large, step);
+  j["aggressive"] =
+      rows_json(f.aggressive, [](json& x, const ComparisonFindings::AggressiveRow& r) {
+        axes_json(x, r);
+        x["max_error_cm"] = to_json(r.max_error_cm);
+      });
   j["timing_alone"] = f.timing_alone;
-  j["computation"] = json::array();
-  for (const auto& r : f.computation) {
-    json x = ctrl(r.controller, r.label);
-    x["mean_us"] = to_json(r.mean_us);
-    x["median_us"] = to_json(r.median_us);
-    x["p99_us"] = to_json(r.p99_us);
-    x["max_us"] = to_json(r.max_us);
-    j["computation"].push_back(x);
-  }
-  j["runs"] = json::array();
-  for (const auto& r : f.runs) {
-    json x = ctrl(r.controller, r.label);
+  j["computation"] =
+      rows_json(f.computation, [](json& x, const ComparisonFindings::ComputationRow& r) {
+        x["mean_us"] = to_json(r.mean_us);
+        x["median_us"] = to_json(r.median_us);
+        x["p99_us"] = to_json(r.p99_us);
+        x["max_us"] = to_json(r.max_us);
+      });
+  j["runs"] = rows_json(f.runs, [](json& x, const ComparisonFindings::RunsRow& r) {
     x["scenario"] = r.scenario;
     x["runs"] = r.runs;
     x["crashed"] = r.crashed;
     x["solver_failures"] = r.solver_failures;
     x["saturated_pct"] = to_json(r.saturated_pct);
     x["force_error_n"] = to_json(r.force_error_n);
-    j["runs"].push_back(x);
-  }
-  auto hover_json = [&](const std::vector<ComparisonFindings::HoverDifference>& ds) {
-    json out = json::array();
-    for (const auto& d : ds) {
-      json x = ctrl(d.controller, d.label);
-      x["ours_cm"] = number(d.ours_cm);
-      x["paper_cm"] = number(d.paper_cm);
-      x["paper_over_ours"] = number(d.paper_over_ours);
-      out.push_back(x);
-    }
-    return out;
+  });
+  const auto difference = [](json& x, const ComparisonFindings::HoverDifference& d) {
+    x["ours_cm"] = number(d.ours_cm);
+    x["paper_cm"] = number(d.paper_cm);
+    x["paper_over_ours"] = number(d.paper_over_ours);
   };
-  j["hover_differences"] = hover_json(f.hover_differences);
-  j["hover_wind_differences"] = hover_json(f.hover_wind_differences);
+  j["hover_differences"] = rows_json(f.hover_differences, difference);
+  j["hover_wind_differences"] = rows_json(f.hover_wind_differences, difference);
   const auto& s = f.step_difference;
   j["step_difference"] = {{"shown", s.shown},
                           {"lmpc_rise_s", number(s.lmpc_rise_s)},

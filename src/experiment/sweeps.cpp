@@ -52,6 +52,17 @@ void fill_reference(SweepPoint* p) {
       reference_peak_tilt_rad(*p->scenario.trajectory, p->scenario.duration_s);
 }
 
+// A point of a sweep: its section, the shipped scenario it starts from and the controllers.
+SweepPoint sweep_point(const char* section, const Scenario& base,
+                       const std::vector<std::string>& controllers) {
+  SweepPoint p;
+  p.section = section;
+  p.base = base.name;
+  p.controllers = controllers;
+  p.scenario = base;
+  return p;
+}
+
 }  // namespace
 
 namespace detail {
@@ -134,12 +145,8 @@ std::vector<SweepPoint> aggressiveness_sweep(const Scenario& aggressive,
   const double hover_after_s = std::max(0.0, aggressive.duration_s - t_traj);
   std::vector<SweepPoint> out;
   for (double s : speeds) {
-    SweepPoint p;
-    p.section = "aggressiveness";
-    p.base = aggressive.name;
+    SweepPoint p = sweep_point("aggressiveness", aggressive, controllers);
     p.speed = s;
-    p.controllers = controllers;
-    p.scenario = aggressive;
     p.scenario.trajectory = std::make_shared<TimeScaledTrajectory>(aggressive.trajectory, s);
     p.scenario.duration_s = t_traj / s + hover_after_s;
     p.scenario.reference_governor.enabled = false;  // the sweep is about the controllers
@@ -166,12 +173,8 @@ std::vector<SweepPoint> step_sweep(const Scenario& step, const std::vector<doubl
   std::vector<SweepPoint> out;
   for (double size : sizes_m) {
     require_in_range(where, "step size [m]", size, Range::positive());
-    SweepPoint p;
-    p.section = "step";
-    p.base = step.name;
+    SweepPoint p = sweep_point("step", step, controllers);
     p.value = size;
-    p.controllers = controllers;
-    p.scenario = step;
     const Vec3 amplitude = base->amplitude_m() * (size / base_size);
     p.scenario.trajectory = std::make_shared<StepTrajectory>(
         base->start_m(), before.yaw_rad, amplitude, base->step_time_s(),
@@ -233,15 +236,13 @@ std::vector<SweepPoint> ablation(const std::vector<Scenario>& bases) {
   std::vector<SweepPoint> out;
   for (const std::string& v : kAblationVariants) {
     for (const Scenario& base : bases) {
-      SweepPoint p;
-      p.section = "ablation";
-      p.base = base.name;
-      p.variant = v;
-      p.scenario = base;
-      apply_ablation_variant(v, &p.scenario);
       // The NMPC's file has no R_delta: without it the NMPC run is the "released" one again.
-      p.controllers = v == "released_no_rdelta" ? std::vector<std::string>{"lmpc"}
-                                                : std::vector<std::string>{"lmpc", "nmpc"};
+      SweepPoint p =
+          sweep_point("ablation", base,
+                      v == "released_no_rdelta" ? std::vector<std::string>{"lmpc"}
+                                                : std::vector<std::string>{"lmpc", "nmpc"});
+      p.variant = v;
+      apply_ablation_variant(v, &p.scenario);
       p.scenario.name = "ablation_" + v + "_" + base.name;
       fill_reference(&p);
       p.scenario.validate();

@@ -11,6 +11,18 @@ namespace mavmpc {
 namespace {
 
 constexpr double kMaxSubstepS = 0.01;
+
+// The RK4 substeps over dt, at most kMaxSubstepS each: predict_mean and transition_jacobian
+// take the same ones, so the covariance model is the derivative of the mean model.
+struct Substeps {
+  int n;
+  double h;
+};
+Substeps substeps(double dt) noexcept {
+  const int n = std::max(1, static_cast<int>(std::ceil(dt / kMaxSubstepS - 1e-9)));
+  return {n, dt / n};
+}
+
 // The outlier gate is armed only after this many updates since (re)initialisation: until then
 // the covariance does not describe the filter's real uncertainty, and a filter restarted from a
 // bad message must be able to leave it.
@@ -97,8 +109,7 @@ DisturbanceObserver::State DisturbanceObserver::derivative(
 
 DisturbanceObserver::State DisturbanceObserver::predict_mean(const State& z0,
                                                              double dt) const noexcept {
-  const int n = std::max(1, static_cast<int>(std::ceil(dt / kMaxSubstepS - 1e-9)));
-  const double h = dt / n;
+  const auto [n, h] = substeps(dt);
   State z = z0;
   for (int i = 0; i < n; ++i) {
     const State k1 = derivative(z, nullptr);
@@ -114,8 +125,7 @@ DisturbanceObserver::Covariance DisturbanceObserver::transition_jacobian(const S
                                                                          double dt) const noexcept {
   // The RK4 map's Jacobian, propagated through the same stages as predict_mean: the covariance
   // model is the derivative of the mean model (same drag, same everything), by construction.
-  const int n = std::max(1, static_cast<int>(std::ceil(dt / kMaxSubstepS - 1e-9)));
-  const double h = dt / n;
+  const auto [n, h] = substeps(dt);
   State z = z0;
   Covariance phi = Covariance::Identity();
   Covariance j1, j2, j3, j4;

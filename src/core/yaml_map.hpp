@@ -10,6 +10,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mavmpc/core/config_error.hpp"
@@ -71,6 +72,17 @@ class YamlMap {
   YamlMap map(const std::string& key) const;
   /// A sequence of mappings.
   std::vector<YamlMap> maps(const std::string& key) const;
+  /// The optional sequence of mappings under `key`: each read by read(map), which returns the
+  /// value, then finished (finish()), and the values appended to *out in order.
+  template <class T, class Read>
+  void read_maps(const std::string& key, std::vector<T>* out, const Read& read) const {
+    if (!has(key)) return;
+    for (const YamlMap& m : maps(key)) {
+      T value = read(m);
+      m.finish();
+      out->push_back(std::move(value));
+    }
+  }
   /// The raw node (marks the key as used); for nodes that may be a scalar or a mapping.
   YAML::Node raw(const std::string& key) const;
 

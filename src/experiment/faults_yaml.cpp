@@ -18,26 +18,20 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   if (m.has("odometry")) {
     const detail::YamlMap om = m.map("odometry");
     f.drop_probability = om.number_or("drop_probability", 0.0, any);
-    if (om.has("gaps")) {
-      for (const detail::YamlMap& g : om.maps("gaps")) {
-        OdometryGap gap;
-        gap.start_s = g.number("start_s", any);
-        gap.duration_s = g.number("duration_s", any);
-        g.finish();
-        f.gaps.push_back(gap);
-      }
-    }
+    om.read_maps("gaps", &f.gaps, [&](const detail::YamlMap& g) {
+      OdometryGap gap;
+      gap.start_s = g.number("start_s", any);
+      gap.duration_s = g.number("duration_s", any);
+      return gap;
+    });
     f.extra_latency_s = om.number_or("extra_latency_s", 0.0, any);
     f.latency_jitter_s = om.number_or("latency_jitter_s", 0.0, any);
-    if (om.has("outliers")) {
-      for (const detail::YamlMap& o : om.maps("outliers")) {
-        OdometryOutlier out;
-        out.time_s = o.number("time_s", any);
-        out.offset_m = o.vec3("offset_m", any);
-        o.finish();
-        f.outliers.push_back(out);
-      }
-    }
+    om.read_maps("outliers", &f.outliers, [&](const detail::YamlMap& o) {
+      OdometryOutlier out;
+      out.time_s = o.number("time_s", any);
+      out.offset_m = o.vec3("offset_m", any);
+      return out;
+    });
     om.finish();
     s->sensor.latency_s += f.extra_latency_s;
     s->sensor.latency_jitter_s = f.latency_jitter_s;
@@ -109,16 +103,13 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
         f.expected_outcomes.push_back(*outcome);
       }
     }
-    if (em.has("known_issues")) {
-      for (const detail::YamlMap& km : em.maps("known_issues")) {
-        KnownFaultIssue k;
-        k.controller = km.text("controller");
-        k.outcome = km.enum_choice("outcome", kFaultOutcomeNames);
-        k.note = km.text("note");
-        km.finish();
-        f.known_issues.push_back(k);
-      }
-    }
+    em.read_maps("known_issues", &f.known_issues, [](const detail::YamlMap& km) {
+      KnownFaultIssue k;
+      k.controller = km.text("controller");
+      k.outcome = km.enum_choice("outcome", kFaultOutcomeNames);
+      k.note = km.text("note");
+      return k;
+    });
     if (em.has("events")) {
       const YAML::Node list = em.raw("events");
       const std::vector<std::string> allowed = {

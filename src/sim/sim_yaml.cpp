@@ -10,14 +10,11 @@ namespace mavmpc {
 WindSettings wind_from_yaml(const detail::YamlMap& m) {
   WindSettings w;
   detail::read_fields(m, WindSettings::fields(), &w);
-  if (m.has("gusts")) {
-    for (const detail::YamlMap& g : m.maps("gusts")) {
-      Gust gust;
-      detail::read_required_fields(g, Gust::fields(), &gust);
-      g.finish();
-      w.gusts.push_back(gust);
-    }
-  }
+  m.read_maps("gusts", &w.gusts, [](const detail::YamlMap& g) {
+    Gust gust;
+    detail::read_required_fields(g, Gust::fields(), &gust);
+    return gust;
+  });
   m.finish();
   m.validate_at(w, m.source());
   return w;

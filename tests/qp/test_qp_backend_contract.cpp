@@ -1,9 +1,10 @@
-// The contract of the box-QP active-set core (BoxActiveSet), run over both of its back-ends on
-// the same random stage-wise problems: the condensed dense solver (BoxQpSolver on H, g built
-// from the stage data) and the stage-wise Riccati solver (RiccatiBoxQp on the stage data).
-// Each case checks the back-end under test against the KKT conditions of the condensed problem
-// (computed here, independently of both solvers) and against the other back-end: the method is
-// the same, so the answers, and the capped or interrupted iterates, must agree.
+// The contract of the one QP interface (StageQpSolver) over its two back-ends, on the same
+// random stage-wise problems (StageQp): the condensed one (CondensedStageQp condenses the stage
+// data, BoxQpSolver solves) and the stage-wise Riccati one (RiccatiBoxQp). Each case checks the
+// back-end under test against the KKT conditions of the condensed problem built here,
+// independently of both (so a wrong condensing fails), and against the other back-end: the
+// active-set method is the same, so the answers, the working sets and the capped or interrupted
+// iterates must agree, with and without the rate weight's coupling of neighbouring inputs.
 
 #include <gtest/gtest.h>
 
@@ -13,8 +14,8 @@
 #include <random>
 #include <string>
 
-#include "mavmpc/qp/box_qp.hpp"
-#include "mavmpc/qp/riccati_box_qp.hpp"
+#include "mavmpc/qp/stage_qp.hpp"
+#include "mavmpc/qp/stage_qp_solver.hpp"
 #include "qp/stage_problem.hpp"
 #include "support/allocation_counter.hpp"
 
@@ -31,55 +32,69 @@ Backend other(Backend b) {
   return b == Backend::kCondensed ? Backend::kRiccati : Backend::kCondensed;
 }
 
-// One interface over both solvers for a stage-wise problem. The condensed form is built
-// outside the solves (it allocates); set_hessian and solve do not.
+QpMethod method_of(Backend b) {
+  return b == Backend::kCondensed ? QpMethod::kCondensed : QpMethod::kRiccati;
+}
+
+// The test's stage data as the library's StageQp.
+template <int NX>
+void copy_matrices(const test::StageProblem<NX>& p, StageQp<NX, 3>* s) {
+  s->r = p.r;
+  s->r_delta = p.rd;
+  for (int k = 0; k < p.n; ++k) {
+    s->a[static_cast<std::size_t>(k)] = p.a[static_cast<std::size_t>(k)];
+    s->b[static_cast<std::size_t>(k)] = p.b[static_cast<std::size_t>(k)];
+  }
+  for (int k = 0; k <= p.n; ++k)
+    s->q[static_cast<std::size_t>(k)] = p.q[static_cast<std::size_t>(k)];
+}
+// (Same sizes: no allocation.)
+template <int NX>
+void copy_vectors(const test::StageProblem<NX>& p, StageQp<NX, 3>* s) {
+  s->x0 = p.x0;
+  s->c = p.c;
+  s->ql = p.ql;
+  s->rl = p.rl;
+  s->lb = p.lb;
+  s->ub = p.ub;
+}
+
+// StageQpSolver with one back-end on a stage-wise problem, and the problem's condensed form
+// built by the test (outside the solves: it allocates).
 class QpUnderTest {
  public:
   QpUnderTest(Backend backend, const Problem& p, const BoxQpSettings& settings)
-      : backend_(backend) {
-    if (backend_ == Backend::kCondensed) {
-      dense_ = std::make_unique<BoxQpSolver>(3 * p.n, settings);
-    } else {
-      riccati_ = std::make_unique<RiccatiBoxQp<9, 3>>(p.n, settings, p.r, p.rd);
-    }
-  }
+      : sqp_(p.n, p.r, p.rd), solver_(method_of(backend), sqp_, settings, false) {}
 
   // New stage data (the condensed H and g are rebuilt).
   void load(const Problem& p) {
     p.condense(&h_, &g_);
-    if (dense_) {
-      ASSERT_TRUE(dense_->set_hessian(h_));
-    } else {
-      riccati_->set_stage_matrices(p.a.data(), p.b.data(), p.q.data());
-    }
+    copy_matrices(p, &sqp_);
+    copy_vectors(p, &sqp_);
+    ASSERT_TRUE(solver_.prepare(sqp_));
   }
   QpStatus solve(const Problem& p, bool warm) {
-    if (dense_) return dense_->solve(g_, p.lb, p.ub, warm);
-    return riccati_->solve(p.x0, p.c, p.ql, p.rl, p.lb, p.ub, warm);
+    copy_vectors(p, &sqp_);
+    return solver_.solve(sqp_, warm);
   }
-  const VectorXd& solution() const { return dense_ ? dense_->solution() : riccati_->solution(); }
-  const VectorXd& multipliers() const {
-    return dense_ ? dense_->multipliers() : riccati_->multipliers();
-  }
-  const BoxQpInfo& info() const { return dense_ ? dense_->info() : riccati_->info(); }
-  const std::vector<BoundState>& working_set() const {
-    return dense_ ? dense_->working_set() : riccati_->working_set();
-  }
+  const VectorXd& solution() const { return solver_.solution(); }
+  const VectorXd& multipliers() const { return solver_.multipliers(); }
+  const BoxQpInfo& info() const { return solver_.info(); }
+  const std::vector<BoundState>& working_set() const { return solver_.working_set(); }
   void shift_warm_start(int block, int steps) {
-    if (dense_) dense_->shift_warm_start(block, steps);
-    if (riccati_) riccati_->shift_warm_start(block, steps);
+    solver_.active_set().shift_warm_start(block, steps);
   }
   void set_deadline(std::chrono::steady_clock::time_point t) {
-    if (dense_) dense_->set_deadline(t);
-    if (riccati_) riccati_->set_deadline(t);
+    solver_.active_set().set_deadline(t);
   }
   const MatrixXd& h() const { return h_; }
   const VectorXd& g() const { return g_; }
+  StageQpSolver<9, 3>& solver() { return solver_; }
+  const StageQp<9, 3>& stage_qp() const { return sqp_; }
 
  private:
-  Backend backend_;
-  std::unique_ptr<BoxQpSolver> dense_;
-  std::unique_ptr<RiccatiBoxQp<9, 3>> riccati_;
+  StageQp<9, 3> sqp_;
+  StageQpSolver<9, 3> solver_;
   MatrixXd h_;
   VectorXd g_;
 };
@@ -256,6 +271,86 @@ TEST_P(QpBackendContract, SolvesAllocateNothing) {
   EXPECT_EQ(cold, QpStatus::kOptimal);
   EXPECT_EQ(warm, QpStatus::kOptimal);
   EXPECT_EQ(count, 0);
+}
+
+TEST(QpBackendContract, CondensedBackendCondensesAsTheIndependentForm) {
+  // H and g of CondensedStageQp against Gamma' Qbar Gamma + Rbar built from scratch, with and
+  // without the rate weight: a wrong block, sign or free response fails here.
+  for (const bool rate : {false, true}) {
+    std::mt19937 rng(rate ? 3 : 4);
+    const Problem p = test::random_problem<9>(rng, 25, rate, 0.5);
+    QpUnderTest qp(Backend::kCondensed, p, BoxQpSettings{});
+    qp.load(p);
+    ASSERT_EQ(qp.solve(p, false), QpStatus::kOptimal);
+    const MatrixXd& h = qp.solver().condensed_hessian();
+    const VectorXd& g = qp.solver().condensed_gradient();
+    ASSERT_EQ(h.rows(), 75);
+    EXPECT_LT((h - qp.h()).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + qp.h().cwiseAbs().maxCoeff()));
+    EXPECT_LT(rel_diff(g, qp.g()), 1e-12);
+    // The states of the solution are its simulation through the stage dynamics.
+    const auto& xs = qp.solver().states(qp.stage_qp());
+    VectorXd x = p.x0;
+    for (int k = 0; k < p.n; ++k) {
+      x = p.a[static_cast<std::size_t>(k)] * x +
+          p.b[static_cast<std::size_t>(k)] * qp.solution().segment<3>(3 * k) + p.c.col(k);
+      EXPECT_LT((xs.col(k + 1) - x).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + x.cwiseAbs().maxCoeff()));
+    }
+  }
+}
+
+TEST(QpBackendContract, UnreachableStatesGiveTheSameSolutionOnBothBackends) {
+  // The NMPC's structure (NR = 8 of 9 states reached): both back-ends on the reduced states,
+  // against each other and against the full condensed form, cold and warm after a shift.
+  for (const bool rate : {false, true}) {
+    std::mt19937 rng(rate ? 21 : 22);
+    test::StageProblem<9> p =
+        test::unreachable_last_state(test::random_problem<9>(rng, 30, rate, 0.3));
+    MatrixXd h;
+    VectorXd g;
+    p.condense(&h, &g);
+    StageQp<9, 3> sc(p.n, p.r, p.rd), sr(p.n, p.r, p.rd);
+    StageQpSolver<9, 3, 8> cond(QpMethod::kCondensed, sc, BoxQpSettings{}, false);
+    StageQpSolver<9, 3, 8> ric(QpMethod::kRiccati, sr, BoxQpSettings{}, false);
+    for (int round = 0; round < 2; ++round) {
+      copy_matrices(p, &sc);
+      copy_matrices(p, &sr);
+      copy_vectors(p, &sc);
+      copy_vectors(p, &sr);
+      ASSERT_TRUE(cond.prepare(sc));
+      ASSERT_TRUE(ric.prepare(sr));
+      const bool warm = round > 0;
+      ASSERT_EQ(cond.solve(sc, warm), QpStatus::kOptimal);
+      ASSERT_EQ(ric.solve(sr, warm), QpStatus::kOptimal);
+      EXPECT_LT((cond.condensed_hessian() - h).cwiseAbs().maxCoeff(),
+                1e-12 * (1.0 + h.cwiseAbs().maxCoeff()));
+      EXPECT_LT(rel_diff(cond.condensed_gradient(), g), 1e-12);
+      EXPECT_LT(rel_diff(cond.solution(), ric.solution()), 1e-9);
+      EXPECT_EQ(cond.working_set(), ric.working_set());
+      EXPECT_GT(cond.info().active_bounds, 0);
+      const MatrixXd xc = cond.states(sc), xr = ric.states(sr);
+      EXPECT_LT((xc - xr).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + xr.cwiseAbs().maxCoeff()));
+      // Next round: a receding-horizon shift and a new x_0 (the unreachable state too).
+      cond.active_set().shift_warm_start(3, 1);
+      ric.active_set().shift_warm_start(3, 1);
+      for (int i = 0; i < 9; ++i) p.x0[i] += 0.05 * (i + 1);
+      p.condense(&h, &g);
+    }
+  }
+}
+
+TEST(QpBackendContract, BrokenUnreachableStructureIsANumericalFailureOnBothBackends) {
+  std::mt19937 rng(23);
+  test::StageProblem<9> p =
+      test::unreachable_last_state(test::random_problem<9>(rng, 10, true, 0.3));
+  p.b[3](8, 1) = 0.1;  // the input reaches the "unreachable" state
+  for (const QpMethod m : {QpMethod::kCondensed, QpMethod::kRiccati}) {
+    StageQp<9, 3> s(p.n, p.r, p.rd);
+    StageQpSolver<9, 3, 8> qp(m, s, BoxQpSettings{}, false);
+    copy_matrices(p, &s);
+    copy_vectors(p, &s);
+    qp.prepare(s);
+    EXPECT_EQ(qp.solve(s, false), QpStatus::kNumericalFailure) << to_string(m);
+  }
 }
 
 std::string backend_name(const ::testing::TestParamInfo<Backend>& info) {

@@ -1,0 +1,78 @@
+#pragma once
+/// \file The condensed back-end of StageQpSolver: a StageQp condensed onto the inputs,
+///
+///   minimise 1/2 U' H U + g' U   subject to   lb <= U <= ub,
+///
+/// with H = Gamma' Qbar Gamma + Rbar (+ the Rd terms) and g = Gamma' (Qbar f + qbar) + rbar, f the
+/// free response (U = 0) of x_0 and the c_k, solved by BoxQpSolver (the dense active set). H comes
+/// from a backward cost-to-go recursion W_N = Q_N, W_m = Q_m + A_m' W_m+1 A_m with
+/// S_m = B_m' W_m+1: every block H_m,j = S_m A_m-1 ... A_j+1 B_j (m >= j), O(N^2 nx^2 nu), with
+/// no N nx x N nu sensitivity matrix stored; g from a forward pass and an adjoint pass, O(N nx^2).
+///
+/// Unreachable trailing states (NR < NX, the NMPC's yaw): as in RiccatiBoxQp, the last NX - NR
+/// states must be neither reached by the inputs nor weighted; they enter the reachable ones only
+/// through the known term A_ry y_k, and H and g are built on the NR reachable states. A violated
+/// structure is a numerical failure. All memory is allocated in the constructor; condense() and
+/// solve() never allocate and never throw.
+
+#include <Eigen/Core>
+#include <Eigen/StdVector>
+#include <vector>
+
+#include "mavmpc/qp/box_qp.hpp"
+#include "mavmpc/qp/stage_qp.hpp"
+
+namespace mavmpc {
+
+template <int NX, int NU, int NR = NX>
+class CondensedStageQp {
+  static_assert(NR >= 1 && NR <= NX, "NR: the leading reachable states, 1..NX");
+
+ public:
+  using Problem = StageQp<NX, NU>;
+  using StateTrajectory = typename Problem::StateTrajectory;
+
+  /// Allocates everything for horizon N. `use`: kConstant when the matrices are set once (the
+  /// LMPC: the whole H^-1 is kept), kChangesOften when they change every tick (the NMPC).
+  CondensedStageQp(int horizon, const BoxQpSettings& settings, BoxQpSolver::HessianUse use);
+
+  /// Condenses the matrices of p into H and factorises it. False if the data are not finite, the
+  /// unreachable structure does not hold or H is not positive definite. Keeps the warm start.
+  bool condense(const Problem& p) noexcept;
+  /// The condensed gradient g for the vectors of p, then the box QP (warm start as BoxQpSolver).
+  /// The matrices must be those of the last condense().
+  QpStatus solve(const Problem& p, bool warm_start) noexcept;
+  /// States x_0..x_N of the last solution (simulated from p on each call).
+  const StateTrajectory& states(const Problem& p) noexcept;
+
+  const Eigen::MatrixXd& hessian() const { return h_; }   ///< H of the last condense()
+  const Eigen::VectorXd& gradient() const { return g_; }  ///< g of the last solve()
+  BoxQpSolver& qp() { return qp_; }
+  const BoxQpSolver& qp() const { return qp_; }
+
+ private:
+  static constexpr int kNy = NX - NR;
+  using RMatrix = Eigen::Matrix<double, NR, NR>;
+  using RInputMatrix = Eigen::Matrix<double, NR, NU>;
+  using RVector = Eigen::Matrix<double, NR, 1>;
+
+  int n_;
+  BoxQpSolver::HessianUse use_;
+  BoxQpSolver qp_;
+  // Reduced copies of the stage matrices of the last condense() (contiguous, fixed size).
+  std::vector<RMatrix, Eigen::aligned_allocator<RMatrix>> ar_;
+  std::vector<RInputMatrix, Eigen::aligned_allocator<RInputMatrix>> br_;
+  std::vector<RMatrix, Eigen::aligned_allocator<RMatrix>> qr_;
+  Eigen::Matrix<double, NU, Eigen::Dynamic> s_;  // S_m = B_m' W_m+1 (NU x NR N)
+  Eigen::MatrixXd h_;
+  Eigen::VectorXd g_;
+  Eigen::Matrix<double, NR, Eigen::Dynamic> f_;  // free response of the reachable states
+  StateTrajectory xs_;                           // states of the solution
+  bool condensed_ = false;
+};
+
+extern template class CondensedStageQp<8, 3>;
+extern template class CondensedStageQp<9, 3>;
+extern template class CondensedStageQp<9, 3, 8>;
+
+}  // namespace mavmpc

@@ -39,21 +39,19 @@ LinearMpc::LinearMpc(const VehicleParams& vehicle, const LinearMpcSettings& sett
     : vehicle_(vehicle),
       settings_(validated(settings)),
       n_(settings.horizon_steps),
-      method_(resolve_qp_method(settings.qp_method, settings.horizon_steps, kLmpcRiccatiFrom)),
       model_(discretize_zoh(hover_model_continuous(vehicle), settings.dt_s)),
+      r_(settings.r_command.asDiagonal()),
+      r_delta_(settings.r_delta_command.asDiagonal()),
       yaw_(yaw_settings(settings, vehicle)),
-      // The condensed solver is only a placeholder of one stage on the Riccati path.
-      qp_(kHoverInputSize * (method_ == QpMethod::kRiccati ? 1 : settings.horizon_steps),
-          qp_settings(settings)) {
+      problem_(settings.horizon_steps, r_, r_delta_),
+      qp_(resolve_qp_method(settings.qp_method, settings.horizon_steps, kLmpcRiccatiFrom), problem_,
+          qp_settings(settings), /*constant_matrices=*/true) {
   check_vehicle(vehicle_);
   constexpr int nx = kHoverStateSize;
   constexpr int nu = kHoverInputSize;
-  const int nv = nu * n_;
 
   q_.setZero();
   q_.diagonal() << settings_.q_position, settings_.q_velocity, settings_.q_attitude;
-  r_ = settings_.r_command.asDiagonal();
-  r_delta_ = settings_.r_delta_command.asDiagonal();
 
   // Terminal weight: infinite-horizon cost of the unconstrained LQR (DARE).
   const DareResult dare = mpc_detail::stabilising_dare(model_.a, model_.b, q_, r_, "lmpc");
@@ -71,83 +69,35 @@ LinearMpc::LinearMpc(const VehicleParams& vehicle, const LinearMpcSettings& sett
                                    : vehicle_.limits.pitch_max_rad;
   u_min_ << -roll_max, -pitch_max, vehicle_.limits.thrust_min_n / m - kGravity;
   u_max_ << roll_max, pitch_max, vehicle_.limits.thrust_max_n / m - kGravity;
-  lb_.resize(nv);
-  ub_.resize(nv);
+  // The stage-wise QP's matrices (time invariant): x_k+1 = A x_k + B u_k + B_d F (the
+  // disturbance held constant), stage weight Q (k < N) and P (k = N); its vectors each tick.
   for (int k = 0; k < n_; ++k) {
-    lb_.segment<nu>(nu * k) = u_min_;
-    ub_.segment<nu>(nu * k) = u_max_;
+    const auto ku = static_cast<std::size_t>(k);
+    problem_.a[ku] = model_.a;
+    problem_.b[ku] = model_.b;
+    problem_.q[ku + 1] = k + 1 < n_ ? q_ : p_;
+    problem_.lb.segment<nu>(nu * k) = u_min_;
+    problem_.ub.segment<nu>(nu * k) = u_max_;
   }
-
-  if (method_ == QpMethod::kRiccati) {
-    set_up_riccati();
-  } else {
-    condense();
+  if (!qp_.prepare(problem_)) {
+    throw ConfigError("lmpc: the QP's Hessian is not positive definite (check r_command)");
   }
-  g_ = Eigen::VectorXd::Zero(nv);
   x_ref_ = StateTrajectory::Zero(nx, n_ + 1);
   u_ref_ = InputTrajectory::Zero(nu, n_);
-  err_ = StateTrajectory::Zero(nx, n_ + 1);
   reset();
 }
 
-void LinearMpc::condense() {
-  constexpr int nx = kHoverStateSize;
-  constexpr int nu = kHoverInputSize;
-  // Condensing: x_{k+1} = A^{k+1} x0 + sum_j A^{k-j} B u_j + ..., H = G'QG + R + D'R_delta D.
-  const int nv = nu * n_;
-  Eigen::MatrixXd gamma = Eigen::MatrixXd::Zero(nx * n_, nv);
-  HoverInputMatrix akb = model_.b;  // A^i B
-  for (int i = 0; i < n_; ++i) {
-    for (int j = 0; j + i < n_; ++j) gamma.block<nx, nu>(nx * (j + i), nu * j) = akb;
-    akb = model_.a * akb;
-  }
-  Eigen::MatrixXd qbar = Eigen::MatrixXd::Zero(nx * n_, nx * n_);
-  for (int k = 0; k < n_; ++k) qbar.block<nx, nx>(nx * k, nx * k) = (k + 1 < n_) ? q_ : p_;
-  h_ = gamma.transpose() * qbar * gamma;
-  for (int k = 0; k < n_; ++k) {
-    h_.block<nu, nu>(nu * k, nu * k) += r_;
-    // Input-rate weight: sum_k |u_k - u_{k-1}|^2, u_{-1} fixed (enters the gradient only).
-    h_.block<nu, nu>(nu * k, nu * k) += r_delta_;
-    if (k + 1 < n_) {
-      h_.block<nu, nu>(nu * k, nu * k) += r_delta_;
-      h_.block<nu, nu>(nu * k, nu * (k + 1)) -= r_delta_;
-      h_.block<nu, nu>(nu * (k + 1), nu * k) -= r_delta_;
-    }
-  }
-  h_ = 0.5 * (h_ + h_.transpose()).eval();
-  if (!qp_.set_hessian(h_, BoxQpSolver::HessianUse::kConstant)) {
-    throw ConfigError("lmpc: condensed Hessian is not positive definite (check r_command)");
-  }
-}
-
-void LinearMpc::set_up_riccati() {
-  // The same QP stage-wise: x_k+1 = A x_k + B u_k + B_d F (constant disturbance), stage weight
-  // Q (k < N) and P (k = N), linear terms from the reference (filled every tick).
-  stage_a_.assign(static_cast<std::size_t>(n_), model_.a);
-  stage_b_.assign(static_cast<std::size_t>(n_), model_.b);
-  stage_q_.assign(static_cast<std::size_t>(n_) + 1, q_);
-  stage_q_[static_cast<std::size_t>(n_)] = p_;
-  stage_c_ = Riccati::StateTrajectory::Zero(kHoverStateSize, n_);
-  stage_ql_ = Riccati::StateTrajectory::Zero(kHoverStateSize, n_ + 1);
-  stage_rl_ = Riccati::InputTrajectory::Zero(kHoverInputSize, n_);
-  rqp_.emplace(n_, qp_settings(settings_), r_, r_delta_);
-  rqp_->set_stage_matrices(stage_a_.data(), stage_b_.data(), stage_q_.data());
-  if (!rqp_->factorize()) {
-    throw ConfigError("lmpc: the Riccati recursion failed (check r_command)");
-  }
-}
-
-QpStatus LinearMpc::solve_riccati(const Vec3& force_n, bool warm) noexcept {
-  // Linear terms of the stage-wise form: q_k = -Q_k x_ref,k, r_k = -R u_ref,k, and the rate
-  // weight's -R_delta u_-1 on the first input (u_-1 = 0 in RiccatiBoxQp's convention).
+void LinearMpc::fill_stage_vectors(const Vec3& force_n) noexcept {
+  // Linear terms: q_k = -Q_k x_ref,k, r_k = -R u_ref,k, and the rate weight's -R_delta u_-1 on
+  // the first input (u_-1 = 0 in StageQp's convention); c_k the constant disturbance B_d F.
   const HoverStateVector dist = model_.b_d * force_n;
-  for (int k = 0; k < n_; ++k) stage_c_.col(k) = dist;
+  problem_.x0 = x0_;
+  for (int k = 0; k < n_; ++k) problem_.c.col(k) = dist;
   for (int k = 1; k <= n_; ++k) {
-    stage_ql_.col(k).noalias() = -(stage_q_[static_cast<std::size_t>(k)] * x_ref_.col(k));
+    problem_.ql.col(k).noalias() = -(problem_.q[static_cast<std::size_t>(k)] * x_ref_.col(k));
   }
-  for (int k = 0; k < n_; ++k) stage_rl_.col(k).noalias() = -(r_ * u_ref_.col(k));
-  stage_rl_.col(0).noalias() -= r_delta_ * u_prev_used_;
-  return rqp_->solve(x0_, stage_c_, stage_ql_, stage_rl_, lb_, ub_, warm);
+  for (int k = 0; k < n_; ++k) problem_.rl.col(k).noalias() = -(r_ * u_ref_.col(k));
+  problem_.rl.col(0).noalias() -= r_delta_ * u_prev_used_;
 }
 
 void LinearMpc::reset() noexcept {
@@ -182,35 +132,6 @@ void LinearMpc::fill_references(const ReferenceHorizon& ref, const Vec3& force_n
   }
   mpc_detail::fill_attitude_input_reference(settings_.input_reference, att, settings_.dt_s, n_,
                                             x_ref_, kRoll, kPitch, &u_ref_, kRollCmd, kPitchCmd);
-}
-
-void LinearMpc::build_gradient(const Vec3& force_n, const HoverInputVector& u_prev) noexcept {
-  constexpr int nu = kHoverInputSize;
-  // Free response (U = 0) with the constant disturbance, then the adjoint recursion
-  // s_N = P e_N, s_k = Q e_k + A' s_{k+1}: g_k = B' s_{k+1} - R u_ref,k  (= Gamma' Qbar e - R
-  // U_ref).
-  const HoverStateVector dist = model_.b_d * force_n;
-  HoverStateVector xb = x0_;
-  HoverStateVector tmp;
-  for (int k = 1; k <= n_; ++k) {
-    tmp.noalias() = model_.a * xb;
-    xb = tmp + dist;
-    err_.col(k) = xb - x_ref_.col(k);
-  }
-  HoverStateVector s;
-  s.noalias() = p_ * err_.col(n_);
-  HoverInputVector gk;
-  for (int k = n_; k >= 1; --k) {
-    gk.noalias() = model_.b.transpose() * s;
-    gk.noalias() -= r_ * u_ref_.col(k - 1);
-    g_.segment<nu>(nu * (k - 1)) = gk;
-    if (k > 1) {
-      tmp.noalias() = model_.a.transpose() * s;
-      s = tmp;
-      s.noalias() += q_ * err_.col(k - 1);
-    }
-  }
-  g_.segment<nu>(0).noalias() -= r_delta_ * u_prev;
 }
 
 HoverInputVector LinearMpc::lqr_input() const noexcept {
@@ -331,7 +252,7 @@ ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
 
   fill_references(*ref, force);
   u_prev_used_ = have_prev_input_ ? u_prev_ : HoverInputVector(u_ref_.col(0));
-  if (!rqp_) build_gradient(force, u_prev_used_);
+  fill_stage_vectors(force);
 
   // Warm start: shift the previous working set by the whole prediction steps elapsed since it
   // was computed (the controller runs faster than the prediction step).
@@ -352,7 +273,7 @@ ControllerOutput LinearMpc::update(const ControllerInput& input) noexcept {
   if (!warm) warm_start_time_s_ = t;
 
   mpc_detail::arm_qp_deadline(settings_, t_start, &active_qp());
-  QpStatus status = rqp_ ? solve_riccati(force, warm) : qp_.solve(g_, lb_, ub_, warm);
+  QpStatus status = qp_.solve(problem_, warm);
   if (force_qp_failure_) status = QpStatus::kNumericalFailure;
   last_qp_status_ = status;
   const BoxQpInfo& info = qp_info();

@@ -6,8 +6,9 @@
 /// are the only variables and the input boxes U of eq. (7) the only constraints, so the Hessian
 /// is constant and factorised once at construction; each tick builds the gradient by a backward
 /// recursion and warm-starts the active-set solver from the previous tick's working set.
-/// For long horizons (qp_method, see kLmpcRiccatiFrom) the same QP is solved stage-wise by
-/// RiccatiBoxQp instead, whose work per tick grows linearly with N.
+/// The MPC fills one stage-wise StageQp (the stage matrices once, the vectors every tick) and
+/// StageQpSolver solves it: condensed (the above), or for long horizons (qp_method, see
+/// kLmpcRiccatiFrom) stage-wise by RiccatiBoxQp, whose work per tick grows linearly with N.
 
 #include <Eigen/Core>
 #include <Eigen/StdVector>
@@ -21,9 +22,9 @@
 #include "mavmpc/core/enum_names.hpp"
 #include "mavmpc/model/linear_model.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
-#include "mavmpc/qp/box_qp.hpp"
 #include "mavmpc/qp/qp_method.hpp"
-#include "mavmpc/qp/riccati_box_qp.hpp"
+#include "mavmpc/qp/stage_qp.hpp"
+#include "mavmpc/qp/stage_qp_solver.hpp"
 
 namespace mavmpc {
 
@@ -103,6 +104,7 @@ class LinearMpc final : public Controller {
   using InputStageMatrix = Eigen::Matrix<double, kHoverInputSize, kHoverStateSize>;
   using StateTrajectory = Eigen::Matrix<double, kHoverStateSize, Eigen::Dynamic>;
   using InputTrajectory = Eigen::Matrix<double, kHoverInputSize, Eigen::Dynamic>;
+  using Qp = StageQpSolver<kHoverStateSize, kHoverInputSize>;
 
   /// Discretises the model, solves the DARE for P and the LQR gain, condenses and factorises the
   /// Hessian and allocates every buffer. Throws ConfigError on invalid settings or vehicle.
@@ -124,15 +126,17 @@ class LinearMpc final : public Controller {
   const HoverStateMatrix& terminal_weight() const { return p_; }  ///< P from the DARE
   const InputStageMatrix& lqr_gain() const { return k_; }         ///< K of the fallback
   /// The QP path in use (kAuto resolved).
-  QpMethod qp_method() const { return method_; }
+  QpMethod qp_method() const { return qp_.method(); }
+  /// The stage-wise QP of the last update (heading-free; T_cmd in m/s^2).
+  const StageQp<kHoverStateSize, kHoverInputSize>& stage_qp() const { return problem_; }
   /// Condensed Hessian (empty on the Riccati path, which never forms it).
-  const Eigen::MatrixXd& condensed_hessian() const { return h_; }
-  /// Gradient of the condensed QP of the last update (1/2 U'HU + g'U).
-  const Eigen::VectorXd& condensed_gradient() const { return g_; }
-  const Eigen::VectorXd& input_lower_bounds() const { return lb_; }  ///< 3N, heading-free
-  const Eigen::VectorXd& input_upper_bounds() const { return ub_; }
+  const Eigen::MatrixXd& condensed_hessian() const { return qp_.condensed_hessian(); }
+  /// Gradient of the condensed QP of the last update (1/2 U'HU + g'U; empty on the Riccati path).
+  const Eigen::VectorXd& condensed_gradient() const { return qp_.condensed_gradient(); }
+  const Eigen::VectorXd& input_lower_bounds() const { return problem_.lb; }  ///< 3N, heading-free
+  const Eigen::VectorXd& input_upper_bounds() const { return problem_.ub; }
   /// U of the last successful QP solve: u_k = U.segment<3>(3k), heading-free, T_cmd in m/s^2.
-  const Eigen::VectorXd& planned_inputs() const { return active_qp().solution(); }
+  const Eigen::VectorXd& planned_inputs() const { return qp_.solution(); }
   /// x_ref,k, k = 0..N, of the last update.
   const StateTrajectory& state_reference() const { return x_ref_; }
   /// u_ref,k, k = 0..N-1, of the last update (eq. 10 minus the disturbance).
@@ -142,60 +146,46 @@ class LinearMpc final : public Controller {
   /// u_-1 used by the input-rate weight in the last update.
   const HoverInputVector& previous_input() const { return u_prev_used_; }
   const HoverInputVector& applied_input() const { return u_applied_; }  ///< heading-free u_0
-  /// The condensed solver (idle on the Riccati path).
-  const BoxQpSolver& qp() const { return qp_; }
+  /// The QP solver (either back-end).
+  const Qp& qp() const { return qp_; }
   /// Statistics of the last QP solve, whichever path solved it.
-  const BoxQpInfo& qp_info() const { return active_qp().info(); }
+  const BoxQpInfo& qp_info() const { return qp_.info(); }
   /// Riccati solver of the Riccati path (nullptr on the condensed path).
-  const RiccatiBoxQp<kHoverStateSize, kHoverInputSize>* riccati_qp() const {
-    return rqp_ ? &*rqp_ : nullptr;
-  }
+  const RiccatiBoxQp<kHoverStateSize, kHoverInputSize>* riccati_qp() const { return qp_.riccati(); }
   QpStatus last_qp_status() const { return last_qp_status_; }
 
  private:
-  // The active-set core of the QP path in use: everything but the solve call itself (warm
-  // start, shift, deadline, statistics, solution) goes through it.
-  BoxActiveSet& active_qp() noexcept { return rqp_ ? rqp_->active_set() : qp_.active_set(); }
-  const BoxActiveSet& active_qp() const noexcept {
-    return rqp_ ? rqp_->active_set() : qp_.active_set();
-  }
+  // The active-set core: warm start, shift, deadline, statistics, solution.
+  BoxActiveSet& active_qp() noexcept { return qp_.active_set(); }
   // Test-only injection of a QP failure (tests/support/qp_failure_injection.hpp).
   friend struct QpFailureInjection;
 
   void fill_references(const ReferenceHorizon& ref, const Vec3& force_n) noexcept;
-  void build_gradient(const Vec3& force_n, const HoverInputVector& u_prev) noexcept;
+  void fill_stage_vectors(const Vec3& force_n) noexcept;
   HoverInputVector lqr_input() const noexcept;
   HoverInputVector clamp_input(const HoverInputVector& u, bool* clamped) const noexcept;
   void compose_command(const HoverInputVector& u, double roll, double pitch, double yaw,
                        const ReferencePoint& ref_now, ControllerOutput* out) const noexcept;
-  void condense();
-  void set_up_riccati();
-  QpStatus solve_riccati(const Vec3& force_n, bool warm) noexcept;
 
   // Problem (immutable after construction).
   VehicleParams vehicle_;
   LinearMpcSettings settings_;
   int n_;
-  QpMethod method_;
   HoverModel model_;
   HoverStateMatrix q_;
   Eigen::Matrix3d r_;
   Eigen::Matrix3d r_delta_;
   HoverStateMatrix p_;
   InputStageMatrix k_;
-  Eigen::MatrixXd h_;
   HoverInputVector u_min_;
   HoverInputVector u_max_;
-  Eigen::VectorXd lb_;
-  Eigen::VectorXd ub_;
   YawController yaw_;
 
-  // Workspace (mutable, reused every tick).
-  BoxQpSolver qp_;
-  Eigen::VectorXd g_;
+  // Workspace (mutable, reused every tick): the QP (its matrices set once) and its solver.
+  StageQp<kHoverStateSize, kHoverInputSize> problem_;
+  Qp qp_;
   StateTrajectory x_ref_;
   InputTrajectory u_ref_;
-  StateTrajectory err_;  // free-response error x_bar_k - x_ref_k
   HoverStateVector x0_ = HoverStateVector::Zero();
   HoverInputVector u_prev_ = HoverInputVector::Zero();
   HoverInputVector u_prev_used_ = HoverInputVector::Zero();
@@ -205,16 +195,6 @@ class LinearMpc final : public Controller {
   double warm_start_time_s_ = 0.0;
   QpStatus last_qp_status_ = QpStatus::kNumericalFailure;
   bool force_qp_failure_ = false;
-
-  // Riccati path: stage data (time invariant) and the per-tick vectors of RiccatiBoxQp.
-  using Riccati = RiccatiBoxQp<kHoverStateSize, kHoverInputSize>;
-  std::vector<HoverStateMatrix, Eigen::aligned_allocator<HoverStateMatrix>> stage_a_;
-  std::vector<HoverInputMatrix, Eigen::aligned_allocator<HoverInputMatrix>> stage_b_;
-  std::vector<HoverStateMatrix, Eigen::aligned_allocator<HoverStateMatrix>> stage_q_;
-  Riccati::StateTrajectory stage_c_;
-  Riccati::StateTrajectory stage_ql_;
-  Riccati::InputTrajectory stage_rl_;
-  std::optional<Riccati> rqp_;
 };
 
 }  // namespace mavmpc

@@ -44,14 +44,9 @@ NonlinearMpc::StateMatrix rotate_weight(const HoverStateMatrix& w8, double yaw) 
   return 0.5 * (w + w.transpose());
 }
 
-// The inputs never reach the yaw (eq. 5c integrates the held yaw-rate command), so every
-// sensitivity dx_k/du_j has a zero psi row and the condensed Hessian needs only the leading
-// states (p, v, phi, theta) of A_k, B_k and Q_k. On those, A_k has an exact pattern (the position
-// enters nothing, the roll and pitch responses of eq. (5) are decoupled): A = [I X; 0 Y; 0 D]
-// with X, Y 3 x 5 and D = (a_66 e_6, a_77 e_7) (exactly for RK4, to rounding for GL4), so its
-// products cost a third of dense 9 x 9 ones.
-constexpr int kNr = kNx - 1;  // states reachable from the inputs
-using ReachableMatrix = Eigen::Matrix<double, kNr, kNr>;
+// The inputs never reach the yaw (eq. 5c integrates the held yaw-rate command): the QP runs on
+// the leading kNr states (p, v, phi, theta), StageQpSolver's NR. On (phi, theta), A_k is diagonal
+// (the roll and pitch responses of eq. (5) are decoupled: exactly for RK4, to rounding for GL4).
 
 // The curvature the Gauss-Newton Hessian leaves out where it matters: the thrust direction
 // R(phi, theta, psi) e_z is concave in the tilt (the lift T cos(phi) cos(theta) is largest
@@ -83,26 +78,6 @@ Eigen::Matrix2d tilt_curvature(const NonlinearMpc::State& x, double thrust_mps2,
   return eig.eigenvectors() * clipped.asDiagonal() * eig.eigenvectors().transpose();
 }
 
-template <int C>
-void a_times(const NonlinearMpc::StateMatrix& a, const Eigen::Matrix<double, kNr, C>& g,
-             Eigen::Matrix<double, kNr, C>* out) {
-  out->template topRows<3>() = g.template topRows<3>();
-  out->template topRows<3>().noalias() += a.block<3, 5>(0, 3) * g.template bottomRows<5>();
-  out->template middleRows<3>(3).noalias() = a.block<3, 5>(3, 3) * g.template bottomRows<5>();
-  out->row(6) = a(6, 6) * g.row(6);
-  out->row(7) = a(7, 7) * g.row(7);
-}
-template <int C>
-void at_times(const NonlinearMpc::StateMatrix& a, const Eigen::Matrix<double, kNr, C>& v,
-              Eigen::Matrix<double, kNr, C>* out) {
-  out->template topRows<3>() = v.template topRows<3>();
-  out->template bottomRows<5>().noalias() =
-      a.block<3, 5>(0, 3).transpose() * v.template topRows<3>();
-  out->template bottomRows<5>().noalias() +=
-      a.block<3, 5>(3, 3).transpose() * v.template middleRows<3>(3);
-  out->row(6) += a(6, 6) * v.row(6);
-  out->row(7) += a(7, 7) * v.row(7);
-}
 }  // namespace
 
 void NonlinearMpcSettings::validate(const std::string& where) const {
@@ -125,18 +100,16 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
       n_(settings.horizon_steps),
       integrator_(settings.integrator, settings.dt_s, settings.integrator_substeps),
       yaw_(yaw_settings(settings, vehicle)),
+      r_(settings.r_command.asDiagonal()),
+      r_delta_(settings.r_delta_command.asDiagonal()),
       model_(vehicle),
-      method_(resolve_qp_method(settings.qp_method, settings.horizon_steps, kNmpcRiccatiFrom)),
-      // The condensed solver is only a placeholder of one stage on the Riccati path.
-      qp_(kNu * (method_ == QpMethod::kRiccati ? 1 : settings.horizon_steps),
-          qp_settings(settings)) {
+      problem_(settings.horizon_steps, r_, r_delta_),
+      qp_(resolve_qp_method(settings.qp_method, settings.horizon_steps, kNmpcRiccatiFrom), problem_,
+          qp_settings(settings), /*constant_matrices=*/false) {
   check_vehicle(vehicle_);
-  const int nv = kNu * n_;
 
   q_hover_.setZero();
   q_hover_.diagonal() << settings_.q_position, settings_.q_velocity, settings_.q_attitude;
-  r_ = settings_.r_command.asDiagonal();
-  r_delta_ = settings_.r_delta_command.asDiagonal();
 
   // Terminal weight: the infinite-horizon LQR cost of the hover linearisation (the linear MPC's
   // P), rotated into the body angles at the terminal reference yaw in condense().
@@ -153,34 +126,18 @@ NonlinearMpc::NonlinearMpc(const VehicleParams& vehicle, const NonlinearMpcSetti
   step_limit_ << settings_.trust_region_angle_rad, settings_.trust_region_angle_rad,
       std::numeric_limits<double>::infinity();
 
-  a_.assign(static_cast<std::size_t>(n_), StateMatrix::Zero());
-  b_.assign(static_cast<std::size_t>(n_), InputMatrix::Zero());
   q_.assign(static_cast<std::size_t>(n_) + 1, StateMatrix::Zero());
   for (int k = 1; k < n_; ++k) q_[static_cast<std::size_t>(k)] = rotate_weight(q_hover_, 0.0);
   q_[static_cast<std::size_t>(n_)] = rotate_weight(p_hover_, 0.0);
   xs_ = StateTrajectory::Zero(kNx, n_ + 1);
   us_ = InputTrajectory::Zero(kNu, n_);
-  defect_ = StateTrajectory::Zero(kNx, n_);
   x_ref_ = StateTrajectory::Zero(kNx, n_ + 1);
   u_ref_ = InputTrajectory::Zero(kNu, n_);
   dx_ = StateTrajectory::Zero(kNx, n_ + 1);
   xs_trial_ = StateTrajectory::Zero(kNx, n_ + 1);
   soc_ = StateTrajectory::Zero(kNx, n_ + 1);
   us_trial_ = InputTrajectory::Zero(kNu, n_);
-  if (method_ == QpMethod::kRiccati) {
-    ql_ = StateTrajectory::Zero(kNx, n_ + 1);
-    rl_ = InputTrajectory::Zero(kNu, n_);
-    qh_.assign(static_cast<std::size_t>(n_) + 1, StateMatrix::Zero());
-    tilt_.assign(static_cast<std::size_t>(n_) + 1, Eigen::Matrix2d::Zero());
-    rqp_.emplace(n_, qp_settings(settings_), r_, r_delta_);
-    rqp_->set_stage_matrices(a_.data(), b_.data(), qh_.data());
-  } else {
-    s_ = Eigen::Matrix<double, kNu, Eigen::Dynamic>::Zero(kNu, kNr * n_);
-    h_ = Eigen::MatrixXd::Zero(nv, nv);
-  }
-  g_ = Eigen::VectorXd::Zero(nv);
-  lb_ = Eigen::VectorXd::Zero(nv);
-  ub_ = Eigen::VectorXd::Zero(nv);
+  tilt_.assign(static_cast<std::size_t>(n_) + 1, Eigen::Matrix2d::Zero());
   reset();
 }
 
@@ -296,98 +253,45 @@ bool NonlinearMpc::linearise() noexcept {
   for (int k = 0; k < n_; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     State xn;
-    if (!integrator_.integrate(model_, xs_.col(k), us_.col(k), &xn, &a_[ku], &b_[ku])) {
+    if (!integrator_.integrate(model_, xs_.col(k), us_.col(k), &xn, &problem_.a[ku],
+                               &problem_.b[ku])) {
       return false;
     }
-    defect_.col(k) = xn - xs_.col(k + 1);
+    problem_.c.col(k) = xn - xs_.col(k + 1);
   }
   return true;
 }
 
-bool NonlinearMpc::condense() noexcept {
+bool NonlinearMpc::fill_stage_matrices() noexcept {
   // Stage weights: the linear MPC's heading-free attitude weight rotated into the body angles
   // at the predicted heading (eq. 6), which the yaw dynamics (eq. 5c) fix independently of u.
   for (int k = 1; k < n_; ++k) {
     q_[static_cast<std::size_t>(k)] = rotate_weight(q_hover_, xs_(Dyn::kYaw, k));
   }
   q_[static_cast<std::size_t>(n_)] = rotate_weight(p_hover_, xs_(Dyn::kYaw, n_));
-  if (rqp_) {
-    // Riccati path: the stage matrices are read in place, the state Hessian blocks from qh_:
-    // Q_k plus the tilt curvature at stage k (as in the condensed H below; the gradient keeps
-    // Q_k). Then factorise for the warm start's working set (the feedback then usually needs
-    // only the O(N nx^2) vector pass).
-    State lam;
-    lam.noalias() = q_[static_cast<std::size_t>(n_)] * (xs_.col(n_) - x_ref_.col(n_));
-    State tmp;
-    qh_[static_cast<std::size_t>(n_)] = q_[static_cast<std::size_t>(n_)];
-    for (int k = n_ - 1; k >= 1; --k) {
-      const auto ku = static_cast<std::size_t>(k);
-      tilt_[ku] = tilt_curvature(xs_.col(k), us_(Dyn::kThrust, k), lam, settings_.dt_s);
-      qh_[ku] = q_[ku];
-      qh_[ku].block<2, 2>(Dyn::kRoll, Dyn::kRoll) += tilt_[ku];
-      tmp.noalias() = a_[ku].transpose() * lam;
-      lam = tmp;
-      lam.noalias() += q_[ku] * (xs_.col(k) - x_ref_.col(k));
-    }
-    rqp_->invalidate_factorization();
-    return rqp_->factorize();
-  }
-
-  // Gauss-Newton Hessian H = Gamma' Qbar Gamma + Rbar, Gamma_k,j = dx_k/du_j. With the
-  // cost-to-go weights W_N = P, W_m = Q_m + A_m' W_m+1 A_m (O(N nx^3)) and S_m = B_m' W_m+1,
-  // every block on or below the diagonal is H_m,j = S_m Gamma_m+1,j (m >= j), with
-  // Gamma_m+1,j = A_m Gamma_m,j carried forward from Gamma_j+1,j = B_j: O(N^2 nx nu^2) in
-  // all, and no N nx x N nu sensitivity matrix to store.
-  // The costates of the current iterate, lambda_N = P e_N, lambda_k = Q_k e_k + A_k' lambda_k+1,
-  // run along for the tilt curvature (tilt_curvature above).
+  // The QP's state Hessian blocks: Q_k plus the tilt curvature T_k (tilt_curvature above) with
+  // the costates of the current iterate, lambda_N = P e_N, lambda_k = Q_k e_k + A_k' lambda_k+1
+  // (the stage matrices A_k, B_k are the linearisation's, in place). Then the QP is prepared:
+  // condensed and factorised, or the Riccati matrix recursion for the warm start's working set
+  // (the feedback then usually needs only the vector pass).
   State lam;
   lam.noalias() = q_[static_cast<std::size_t>(n_)] * (xs_.col(n_) - x_ref_.col(n_));
-  State e, tmp;
-  ReachableMatrix w = q_[static_cast<std::size_t>(n_)].topLeftCorner<kNr, kNr>();
-  ReachableMatrix wa_t, awa;
-  for (int m = n_ - 1; m >= 0; --m) {
-    const auto mu = static_cast<std::size_t>(m);
-    s_.block<kNu, kNr>(0, kNr * m).noalias() =
-        b_[mu].topRows<kNr>().transpose().lazyProduct(w);  // small: no GEMM kernel
-    if (m == 0) break;
-    at_times(a_[mu], w, &wa_t);                                 // A' W
-    at_times(a_[mu], ReachableMatrix(wa_t.transpose()), &awa);  // A' (W A) = A' W A
-    w = q_[mu].topLeftCorner<kNr, kNr>() + 0.5 * (awa + awa.transpose());
-    w.block<2, 2>(Dyn::kRoll, Dyn::kRoll) +=
-        tilt_curvature(xs_.col(m), us_(Dyn::kThrust, m), lam, settings_.dt_s);
-    e = xs_.col(m) - x_ref_.col(m);
-    tmp.noalias() = a_[mu].transpose() * lam;
+  State tmp;
+  problem_.q[static_cast<std::size_t>(n_)] = q_[static_cast<std::size_t>(n_)];
+  for (int k = n_ - 1; k >= 1; --k) {
+    const auto ku = static_cast<std::size_t>(k);
+    tilt_[ku] = tilt_curvature(xs_.col(k), us_(Dyn::kThrust, k), lam, settings_.dt_s);
+    problem_.q[ku] = q_[ku];
+    problem_.q[ku].block<2, 2>(Dyn::kRoll, Dyn::kRoll) += tilt_[ku];
+    tmp.noalias() = problem_.a[ku].transpose() * lam;
     lam = tmp;
-    lam.noalias() += q_[mu] * e;
+    lam.noalias() += q_[ku] * (xs_.col(k) - x_ref_.col(k));
   }
-  Eigen::Matrix<double, kNr, kNu> gk, gn;
-  Eigen::Matrix3d blk;
-  for (int j = 0; j < n_; ++j) {
-    gk = b_[static_cast<std::size_t>(j)].topRows<kNr>();
-    blk.noalias() = s_.block<kNu, kNr>(0, kNr * j).lazyProduct(gk);
-    h_.block<kNu, kNu>(kNu * j, kNu * j) = 0.5 * (blk + blk.transpose()) + r_;
-    for (int m = j + 1; m < n_; ++m) {
-      a_times(a_[static_cast<std::size_t>(m)], gk, &gn);
-      gk = gn;
-      blk.noalias() = s_.block<kNu, kNr>(0, kNr * m).lazyProduct(gk);
-      h_.block<kNu, kNu>(kNu * m, kNu * j) = blk;
-      h_.block<kNu, kNu>(kNu * j, kNu * m) = blk.transpose();
-    }
-  }
-  // Input-rate weight: sum_k |u_k - u_k-1|^2_Rdelta, u_-1 fixed (as in the linear MPC).
-  for (int k = 0; k < n_; ++k) {
-    h_.block<kNu, kNu>(kNu * k, kNu * k) += r_delta_;
-    if (k + 1 < n_) {
-      h_.block<kNu, kNu>(kNu * k, kNu * k) += r_delta_;
-      h_.block<kNu, kNu>(kNu * k, kNu * (k + 1)) -= r_delta_;
-      h_.block<kNu, kNu>(kNu * (k + 1), kNu * k) -= r_delta_;
-    }
-  }
-  return qp_.set_hessian(h_);
+  return qp_.prepare(problem_);
 }
 
 bool NonlinearMpc::prepare_now() noexcept {
-  prepared_ = linearise() && condense();
+  prepared_ = linearise() && fill_stage_matrices();
   return prepared_;
 }
 
@@ -406,71 +310,35 @@ bool NonlinearMpc::prepare(double expected_elapsed_s) noexcept {
 bool NonlinearMpc::prepare() noexcept { return prepare(tick_interval_s_); }
 
 bool NonlinearMpc::solve_qp(const State& x0, bool warm, ControllerOutput* out) noexcept {
-  // Condensed gradient for the new x0 and reference: free response of the linearised dynamics
-  // (dU = 0) from dx_0 = x0 - x_bar_0, then the adjoint recursion
-  //   lambda_N = P e_N,  g_k = R (u_k - u_ref,k) + B_k' lambda_k+1,  lambda_k = Q_k e_k + A_k'
-  //   lambda_k+1.
+  // The stage vectors for the new x0 and reference: dx_0 = x0 - x_bar_0, the same cost's linear
+  // terms at the iterate, q_k = Q_k (x_k - x_ref,k), r_k = R (u_k - u_ref,k) + the rate terms,
+  // and the bounds that keep u + du inside U and the trust region.
+  // The state Hessian Q_k + T_k would apply T_k to the free response f_k (from dx_0 and the
+  // defects) too, which the Gauss-Newton model with the curvature on the input-driven part of the
+  // step does not: q_k loses T_k f_k. On (phi, theta), A_k is diagonal (see kNr above), so
+  // f_k there costs O(N).
   dx_.col(0) = x0 - xs_.col(0);
-  State tmp;
-  QpStatus status;
-  if (rqp_) {
-    // Stage-wise: the same cost's linear terms at the iterate, q_k = Q_k (x_k - x_ref,k),
-    // r_k = R (u_k - u_ref,k) + the rate terms; RiccatiBoxQp does the rest in O(N).
-    // The condensed H carries the tilt curvature T_k on the input-driven part of the step only;
-    // in the stage Hessian Q_k + T_k it would also meet the free response f_k (from dx_0 and the
-    // defects), so q_k loses T_k f_k and both paths solve the same QP. On (phi, theta), A_k is
-    // diagonal (see a_times), so f_k there costs O(N).
-    Eigen::Vector2d free_tilt = dx_.col(0).segment<2>(Dyn::kRoll);
-    for (int k = 0; k < n_; ++k) {
-      Input rk = r_ * (us_.col(k) - u_ref_.col(k));
-      const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
-      rk.noalias() += r_delta_ * (us_.col(k) - prev);
-      if (k + 1 < n_) rk.noalias() -= r_delta_ * (us_.col(k + 1) - us_.col(k));
-      rl_.col(k) = rk;
-      lb_.segment<kNu>(kNu * k) = (u_min_ - us_.col(k)).cwiseMax(-step_limit_).cwiseMin(0.0);
-      ub_.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_).cwiseMax(0.0);
-      ql_.col(k + 1).noalias() =
-          q_[static_cast<std::size_t>(k + 1)] * (xs_.col(k + 1) - x_ref_.col(k + 1));
-      const StateMatrix& ak = a_[static_cast<std::size_t>(k)];
-      free_tilt = Eigen::Vector2d(ak(Dyn::kRoll, Dyn::kRoll) * free_tilt(0),
-                                  ak(Dyn::kPitch, Dyn::kPitch) * free_tilt(1)) +
-                  defect_.col(k).segment<2>(Dyn::kRoll);
-      ql_.col(k + 1).segment<2>(Dyn::kRoll).noalias() -=
-          tilt_[static_cast<std::size_t>(k + 1)] * free_tilt;
-    }
-    const State dx0 = dx_.col(0);
-    status = rqp_->solve(dx0, defect_, ql_, rl_, lb_, ub_, warm);
-  } else {
-    for (int k = 0; k < n_; ++k) {
-      tmp.noalias() = a_[static_cast<std::size_t>(k)] * dx_.col(k);
-      dx_.col(k + 1) = tmp + defect_.col(k);
-    }
-    State e = xs_.col(n_) + dx_.col(n_) - x_ref_.col(n_);
-    State lam;
-    lam.noalias() = q_[static_cast<std::size_t>(n_)] * e;
-    Input gk;
-    for (int k = n_ - 1; k >= 0; --k) {
-      const auto ku = static_cast<std::size_t>(k);
-      gk.noalias() = b_[ku].transpose() * lam;
-      gk.noalias() += r_ * (us_.col(k) - u_ref_.col(k));
-      const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
-      gk.noalias() += r_delta_ * (us_.col(k) - prev);
-      if (k + 1 < n_) gk.noalias() -= r_delta_ * (us_.col(k + 1) - us_.col(k));
-      g_.segment<kNu>(kNu * k) = gk;
-      lb_.segment<kNu>(kNu * k) = (u_min_ - us_.col(k)).cwiseMax(-step_limit_);
-      ub_.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_);
-      if (k >= 1) {
-        e = xs_.col(k) + dx_.col(k) - x_ref_.col(k);
-        tmp.noalias() = a_[ku].transpose() * lam;
-        lam = tmp;
-        lam.noalias() += q_[ku] * e;
-      }
-    }
-    // Box constraints: the step keeps u inside U (rounding may leave u a hair outside: clip).
-    lb_ = lb_.cwiseMin(0.0);
-    ub_ = ub_.cwiseMax(0.0);
-    status = qp_.solve(g_, lb_, ub_, warm);
+  problem_.x0 = dx_.col(0);
+  Eigen::Vector2d free_tilt = dx_.col(0).segment<2>(Dyn::kRoll);
+  for (int k = 0; k < n_; ++k) {
+    Input rk = r_ * (us_.col(k) - u_ref_.col(k));
+    const Input prev = k > 0 ? Input(us_.col(k - 1)) : u_prev_used_;
+    rk.noalias() += r_delta_ * (us_.col(k) - prev);
+    if (k + 1 < n_) rk.noalias() -= r_delta_ * (us_.col(k + 1) - us_.col(k));
+    problem_.rl.col(k) = rk;
+    // Rounding may leave u a hair outside U: the bounds always admit du = 0.
+    problem_.lb.segment<kNu>(kNu * k) = (u_min_ - us_.col(k)).cwiseMax(-step_limit_).cwiseMin(0.0);
+    problem_.ub.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_).cwiseMax(0.0);
+    problem_.ql.col(k + 1).noalias() =
+        q_[static_cast<std::size_t>(k + 1)] * (xs_.col(k + 1) - x_ref_.col(k + 1));
+    const StateMatrix& ak = problem_.a[static_cast<std::size_t>(k)];
+    free_tilt = Eigen::Vector2d(ak(Dyn::kRoll, Dyn::kRoll) * free_tilt(0),
+                                ak(Dyn::kPitch, Dyn::kPitch) * free_tilt(1)) +
+                problem_.c.col(k).segment<2>(Dyn::kRoll);
+    problem_.ql.col(k + 1).segment<2>(Dyn::kRoll).noalias() -=
+        tilt_[static_cast<std::size_t>(k + 1)] * free_tilt;
   }
+  QpStatus status = qp_.solve(problem_, warm);
   if (force_qp_failure_) status = QpStatus::kNumericalFailure;
   last_qp_status_ = status;
   out->info.iterations += qp_info().iterations;
@@ -482,20 +350,8 @@ bool NonlinearMpc::solve_qp(const State& x0, bool warm, ControllerOutput* out) n
   if (status == QpStatus::kIterationLimit) out->status = ControllerStatus::kIterationLimit;
   if (qp_info().deadline_reached) out->status = ControllerStatus::kDeadline;
 
-  // SQP step: dx_k+1 = A_k dx_k + B_k du_k + c_k from dx_0 = x0 - x_bar_0 (the Riccati QP has
-  // simulated exactly that for its certificate).
-  if (rqp_) {
-    dx_ = rqp_->states();
-  } else {
-    State d = dx_.col(0);
-    for (int k = 0; k < n_; ++k) {
-      const auto ku = static_cast<std::size_t>(k);
-      tmp.noalias() = a_[ku] * d;
-      tmp.noalias() += b_[ku] * du.segment<kNu>(kNu * k);
-      d = tmp + defect_.col(k);
-      dx_.col(k + 1) = d;
-    }
-  }
+  // SQP step: dx_k+1 = A_k dx_k + B_k du_k + c_k from dx_0 = x0 - x_bar_0.
+  dx_ = qp_.states(problem_);
   // The real-time iteration takes the full step; the converged mode globalises it.
   const double alpha = settings_.sqp_converge ? line_search(x0) : 1.0;
   // The convergence measure is the full step (a short line-search step is no convergence).
@@ -542,7 +398,7 @@ double NonlinearMpc::line_search(const State& x0) noexcept {
   double lam_max = lam.lpNorm<Eigen::Infinity>();
   for (int k = n_ - 1; k >= 1; --k) {
     const State e = xs_.col(k) + dx_.col(k) - x_ref_.col(k);
-    const State next = a_[static_cast<std::size_t>(k)].transpose() * lam;
+    const State next = problem_.a[static_cast<std::size_t>(k)].transpose() * lam;
     lam = next + q_[static_cast<std::size_t>(k)] * e;
     lam_max = std::max(lam_max, lam.lpNorm<Eigen::Infinity>());
   }
@@ -552,7 +408,7 @@ double NonlinearMpc::line_search(const State& x0) noexcept {
   double slope = 0.0;
   double violation = (xs_.col(0) - x0).lpNorm<1>();
   for (int k = 0; k < n_; ++k) {
-    violation += defect_.col(k).lpNorm<1>();
+    violation += problem_.c.col(k).lpNorm<1>();
     const State e = xs_.col(k + 1) - x_ref_.col(k + 1);
     slope += e.dot(q_[static_cast<std::size_t>(k + 1)] * dx_.col(k + 1));
     const Input duk = du.segment<kNu>(kNu * k);

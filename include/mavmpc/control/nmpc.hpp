@@ -1,13 +1,15 @@
 #pragma once
 /// \file Nonlinear model predictive controller of paper §5 (eq. 13-16): multiple shooting over
 /// the attitude-loop model of eq. (3a), (3b), (5), Gauss-Newton SQP in the real-time iteration
-/// (RTI) form, with each QP condensed onto the inputs and solved by the project's box-QP solver.
+/// (RTI) form. Each SQP iteration fills one stage-wise QP (StageQp: the linearisation's A_k, B_k,
+/// defects c_k, the weights and the bounds on the input step) and StageQpSolver solves it,
+/// stage-wise (RiccatiBoxQp, the default) or condensed onto the inputs (CondensedStageQp).
 ///
 /// One control tick = one SQP iteration, split in two phases:
 /// - prepare(): shift the previous solution by the expected tick interval, integrate every
 ///   shooting interval with sensitivities (A_k, B_k, defects c_k) around that guess, condense
 ///   the Gauss-Newton Hessian H onto the input deviations and factorise it. None of this needs
-///   the new state.
+///   the new state. (On the Riccati path the Riccati matrix recursion replaces the condensing.)
 /// - feedback(): embed the new state x0 and reference: a forward pass of the linearised free
 ///   response and a backward adjoint pass give the condensed gradient (the affine map from the
 ///   initial-state deviation x0 - x_bar_0 and the reference to g, evaluated in O(N nx^2)), the
@@ -30,9 +32,9 @@
 #include "mavmpc/control/yaw_controller.hpp"
 #include "mavmpc/model/attitude_loop_model.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
-#include "mavmpc/qp/box_qp.hpp"
 #include "mavmpc/qp/qp_method.hpp"
-#include "mavmpc/qp/riccati_box_qp.hpp"
+#include "mavmpc/qp/stage_qp.hpp"
+#include "mavmpc/qp/stage_qp_solver.hpp"
 
 namespace mavmpc {
 
@@ -132,6 +134,7 @@ class NonlinearMpc final : public Controller {
   using InputMatrix = AttitudeLoopDynamics::InputJacobian;
   using StateTrajectory = Eigen::Matrix<double, kNx, Eigen::Dynamic>;
   using InputTrajectory = Eigen::Matrix<double, kNu, Eigen::Dynamic>;
+  using Qp = StageQpSolver<kNx, kNu, kNr>;
 
   /// Solves the hover DARE for the terminal weight, sizes the condensed QP and allocates every
   /// buffer. Throws ConfigError on invalid settings or vehicle.
@@ -183,20 +186,25 @@ class NonlinearMpc final : public Controller {
   const InputTrajectory& input_reference() const { return u_ref_; }  ///< u_ref,k, k = 0..N-1
   /// u_-1 of the rate weight in the last feedback.
   const Input& previous_input() const { return u_prev_used_; }
+  /// The stage-wise QP of the last SQP iteration (in the step dx, du).
+  const StageQp<kNx, kNu>& stage_qp() const { return problem_; }
   /// Condensed Hessian and gradient of the last QP (1/2 dU' H dU + g' dU).
   /// (Empty on the Riccati path, which never condenses.)
-  const Eigen::MatrixXd& condensed_hessian() const { return h_; }
-  const Eigen::VectorXd& condensed_gradient() const { return g_; }
-  const BoxQpSolver& qp() const { return qp_; }
+  const Eigen::MatrixXd& condensed_hessian() const { return qp_.condensed_hessian(); }
+  const Eigen::VectorXd& condensed_gradient() const { return qp_.condensed_gradient(); }
+  /// The QP solver (either back-end).
+  const Qp& qp() const { return qp_; }
   /// The QP path in use (kAuto resolved).
-  QpMethod qp_method() const { return method_; }
+  QpMethod qp_method() const { return qp_.method(); }
   /// Statistics of the last QP solve, whichever path solved it.
-  const BoxQpInfo& qp_info() const { return active_qp().info(); }
+  const BoxQpInfo& qp_info() const { return qp_.info(); }
   /// Riccati solver of the Riccati path (nullptr on the condensed path).
-  const RiccatiBoxQp<kNx, kNu, kNr>* riccati_qp() const { return rqp_ ? &*rqp_ : nullptr; }
-  /// State Hessian block of stage k = 1..N in the Riccati path's QP: Q_k plus the tilt
-  /// curvature on (phi, theta) (k = N: P). Riccati path only.
-  const StateMatrix& riccati_state_hessian(int k) const { return qh_[static_cast<std::size_t>(k)]; }
+  const RiccatiBoxQp<kNx, kNu, kNr>* riccati_qp() const { return qp_.riccati(); }
+  /// State Hessian block of stage k = 1..N in the QP (both paths): Q_k plus the tilt curvature
+  /// on (phi, theta) (k = N: P).
+  const StateMatrix& riccati_state_hessian(int k) const {
+    return problem_.q[static_cast<std::size_t>(k)];
+  }
   QpStatus last_qp_status() const { return last_qp_status_; }
   /// Max-norm of the last full SQP step (x and u, before any line-search shortening).
   double last_step_norm() const { return last_step_norm_; }
@@ -214,7 +222,7 @@ class NonlinearMpc final : public Controller {
   void initialise_iterate(const State& x0) noexcept;
   void shift_iterate(double steps) noexcept;
   bool linearise() noexcept;
-  bool condense() noexcept;
+  bool fill_stage_matrices() noexcept;
   bool prepare_now() noexcept;
   bool solve_qp(const State& x0, bool warm, ControllerOutput* out) noexcept;
   double merit(const StateTrajectory& xs, const InputTrajectory& us, const State& x0,
@@ -223,12 +231,9 @@ class NonlinearMpc final : public Controller {
   bool iterate_valid() const noexcept;
   void reset_qp_warm_start() noexcept;
   const Eigen::VectorXd& qp_solution() const noexcept { return active_qp().solution(); }
-  // The active-set core of the QP path in use: everything but the solve call itself (warm
-  // start, shift, deadline, statistics, solution) goes through it.
-  BoxActiveSet& active_qp() noexcept { return rqp_ ? rqp_->active_set() : qp_.active_set(); }
-  const BoxActiveSet& active_qp() const noexcept {
-    return rqp_ ? rqp_->active_set() : qp_.active_set();
-  }
+  // The active-set core: warm start, shift, deadline, statistics, solution.
+  BoxActiveSet& active_qp() noexcept { return qp_.active_set(); }
+  const BoxActiveSet& active_qp() const noexcept { return qp_.active_set(); }
   void fallback(ControllerStatus status, double yaw_rate, ControllerOutput* out) noexcept;
   void compose_command(const Input& u, double yaw_rate, ControllerOutput* out) const noexcept;
 
@@ -248,12 +253,13 @@ class NonlinearMpc final : public Controller {
 
   // Workspace (mutable, sized once).
   AttitudeLoopDynamics model_;
-  std::vector<StateMatrix, Eigen::aligned_allocator<StateMatrix>> a_;  // A_k, k < N
-  std::vector<InputMatrix, Eigen::aligned_allocator<InputMatrix>> b_;  // B_k, k < N
+  // The QP of the SQP iteration in the step (dx, du): A_k, B_k, the defects c_k =
+  // F(x_k, u_k) - x_k+1, Q_k + T_k (tilt curvature), the linear terms and the step's bounds.
+  StageQp<kNx, kNu> problem_;
+  Qp qp_;
   std::vector<StateMatrix, Eigen::aligned_allocator<StateMatrix>> q_;  // Q_k (k = N: P)
   StateTrajectory xs_;                                                 // iterate x_k
   InputTrajectory us_;                                                 // iterate u_k
-  StateTrajectory defect_;                                             // c_k = F(x_k, u_k) - x_k+1
   StateTrajectory x_ref_;
   InputTrajectory u_ref_;
   StateTrajectory dx_;        // state step / free response
@@ -261,19 +267,7 @@ class NonlinearMpc final : public Controller {
   StateTrajectory soc_;       // second-order correction of the states (converged mode)
   InputTrajectory us_trial_;
   double merit_penalty_ = 0.0;
-  Eigen::Matrix<double, kNu, Eigen::Dynamic>
-      s_;               // S_m = B_m' W_m+1 (3 x 8N, yaw dropped) of condense()
-  Eigen::MatrixXd h_;   // condensed Hessian (3N x 3N)
-  Eigen::VectorXd g_;   // condensed gradient
-  Eigen::VectorXd lb_;  // QP bounds on the input step
-  Eigen::VectorXd ub_;
-  QpMethod method_;
-  BoxQpSolver qp_;
-  std::optional<RiccatiBoxQp<kNx, kNu, kNr>> rqp_;                      // the Riccati path's solver
-  std::vector<StateMatrix, Eigen::aligned_allocator<StateMatrix>> qh_;  // its Q_k + T_k
   std::vector<Eigen::Matrix2d, Eigen::aligned_allocator<Eigen::Matrix2d>> tilt_;  // T_k (tilt)
-  StateTrajectory ql_;  // its linear state terms Q_k (x_k - x_ref,k)
-  InputTrajectory rl_;  // and input terms
   Input u_prev_ = Input::Zero();
   Input u_prev_used_ = Input::Zero();
   bool have_prev_input_ = false;

@@ -93,9 +93,10 @@ void LinearMpc::fill_stage_vectors(const Vec3& force_n) noexcept {
   const HoverStateVector dist = model_.b_d * force_n;
   problem_.x0 = x0_;
   for (int k = 0; k < n_; ++k) problem_.c.col(k) = dist;
-  for (int k = 1; k <= n_; ++k) {
-    problem_.ql.col(k).noalias() = -(problem_.q[static_cast<std::size_t>(k)] * x_ref_.col(k));
-  }
+  // Q is diagonal: its products cost N nx, not N nx^2 (the same values); P is dense.
+  const HoverStateVector q_diag = q_.diagonal();
+  for (int k = 1; k < n_; ++k) problem_.ql.col(k) = -(q_diag.cwiseProduct(x_ref_.col(k)));
+  problem_.ql.col(n_).noalias() = -(p_ * x_ref_.col(n_));
   for (int k = 0; k < n_; ++k) problem_.rl.col(k).noalias() = -(r_ * u_ref_.col(k));
   problem_.rl.col(0).noalias() -= r_delta_ * u_prev_used_;
 }

@@ -59,10 +59,15 @@ class CondensedStageQp {
   int n_;
   BoxQpSolver::HessianUse use_;
   BoxQpSolver qp_;
-  // Reduced copies of the stage matrices of the last condense() (contiguous, fixed size).
+  // Reduced copies of the stage matrices of the last condense() (contiguous, fixed size). A
+  // stage matrix equal to the previous stage's is not copied again: its pointer is the previous
+  // one's, so a time-invariant QP (the LMPC) reads one A, B and Q per tick, in L1 cache.
   std::vector<RMatrix, Eigen::aligned_allocator<RMatrix>> ar_;
   std::vector<RInputMatrix, Eigen::aligned_allocator<RInputMatrix>> br_;
   std::vector<RMatrix, Eigen::aligned_allocator<RMatrix>> qr_;
+  std::vector<const RMatrix*> arp_;              // A_k, k < N
+  std::vector<const RInputMatrix*> brp_;         // B_k, k < N
+  std::vector<const RMatrix*> qrp_;              // Q_k, k = 1..N (entry 0 unused)
   Eigen::Matrix<double, NU, Eigen::Dynamic> s_;  // S_m = B_m' W_m+1 (NU x NR N)
   Eigen::MatrixXd h_;
   Eigen::VectorXd g_;

@@ -9,8 +9,11 @@
 #include "control/mpc_common.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/model/linear_model.hpp"
+#include "qp/condensed_stage_qp_impl.hpp"
 
 namespace mavmpc {
+
+template class CondensedStageQp<9, 3, 8, NmpcTransitionProducts>;
 namespace {
 
 using mpc_detail::finite_point;

@@ -273,6 +273,36 @@ TEST_P(QpBackendContract, SolvesAllocateNothing) {
   EXPECT_EQ(count, 0);
 }
 
+// A NaN or an infinity in any stage vector, at the first, a middle or the last stage, is a
+// numerical failure (the condensed back-end relies on it reaching g); the next good solve is
+// optimal again.
+TEST_P(QpBackendContract, NonFiniteStageVectorsAreANumericalFailure) {
+  std::mt19937 rng(23);
+  const Problem good = test::random_problem<9>(rng, 12, true, 0.3);
+  QpUnderTest qp(GetParam(), good, BoxQpSettings{});
+  qp.load(good);
+  const double bad_values[] = {std::numeric_limits<double>::quiet_NaN(),
+                               std::numeric_limits<double>::infinity()};
+  int cases = 0;
+  for (double bad : bad_values) {
+    for (int stage : {0, 5, good.n - 1}) {
+      for (int which = 0; which < 4; ++which) {
+        Problem p = good;
+        const int row = stage % 3;
+        if (which == 0) p.x0[row] = bad;             // only one x_0: stage is ignored
+        if (which == 1) p.c(row, stage) = bad;       // c_k, k < N
+        if (which == 2) p.ql(row, stage + 1) = bad;  // q_k, k = 1..N
+        if (which == 3) p.rl(row, stage) = bad;      // r_k, k < N
+        EXPECT_EQ(qp.solve(p, false), QpStatus::kNumericalFailure)
+            << "vector " << which << ", stage " << stage << ", value " << bad;
+        ++cases;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 24);
+  EXPECT_EQ(qp.solve(good, false), QpStatus::kOptimal);
+}
+
 TEST(QpBackendContract, CondensedBackendCondensesAsTheIndependentForm) {
   // H and g of CondensedStageQp against Gamma' Qbar Gamma + Rbar built from scratch, with and
   // without the rate weight: a wrong block, sign or free response fails here.

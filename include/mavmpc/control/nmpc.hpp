@@ -120,6 +120,37 @@ NonlinearMpcSettings nonlinear_mpc_settings_from(const LinearMpcSettings& lmpc);
 /// the condensed path does; `qp_method: condensed` keeps the dense path.
 inline constexpr int kNmpcRiccatiFrom = 1;
 
+/// The products of the condensed back-end with the NMPC's A_k on its reachable states
+/// (p, v, phi, theta), skipping what the model makes zero: the position rows are [I, *] (the
+/// velocity and the tilt move the position, the position nothing), the velocity rows do not
+/// depend on the position, and the roll and pitch responses of eq. (5) are decoupled (A_k
+/// diagonal there: exactly for RK4, to rounding for GL4).
+struct NmpcTransitionProducts {
+  template <class M, int C>
+  static void times(const Eigen::MatrixBase<M>& a, const Eigen::Matrix<double, 8, C>& g,
+                    Eigen::Matrix<double, 8, C>* out) {
+    out->template topRows<3>() = g.template topRows<3>();
+    out->template topRows<3>().noalias() +=
+        a.template block<3, 5>(0, 3).lazyProduct(g.template bottomRows<5>());
+    out->template middleRows<3>(3).noalias() =
+        a.template block<3, 5>(3, 3).lazyProduct(g.template bottomRows<5>());
+    out->row(6) = a(6, 6) * g.row(6);
+    out->row(7) = a(7, 7) * g.row(7);
+  }
+  template <class M, int C>
+  static void transpose_times(const Eigen::MatrixBase<M>& a, const Eigen::Matrix<double, 8, C>& v,
+                              Eigen::Matrix<double, 8, C>* out) {
+    out->template topRows<3>() = v.template topRows<3>();
+    out->template bottomRows<5>().noalias() =
+        a.template block<3, 5>(0, 3).transpose().lazyProduct(v.template topRows<3>());
+    out->template bottomRows<5>().noalias() +=
+        a.template block<3, 5>(3, 3).transpose().lazyProduct(v.template middleRows<3>(3));
+    out->row(6) += a(6, 6) * v.row(6);
+    out->row(7) += a(7, 7) * v.row(7);
+  }
+};
+extern template class CondensedStageQp<9, 3, 8, NmpcTransitionProducts>;
+
 /// Nonlinear MPC for trajectory tracking (paper §5) with the real-time iteration.
 class NonlinearMpc final : public Controller {
  public:
@@ -134,7 +165,8 @@ class NonlinearMpc final : public Controller {
   using InputMatrix = AttitudeLoopDynamics::InputJacobian;
   using StateTrajectory = Eigen::Matrix<double, kNx, Eigen::Dynamic>;
   using InputTrajectory = Eigen::Matrix<double, kNu, Eigen::Dynamic>;
-  using Qp = StageQpSolver<kNx, kNu, kNr>;
+  static_assert(kNr == 8, "NmpcTransitionProducts: p, v, phi, theta");
+  using Qp = StageQpSolver<kNx, kNu, kNr, NmpcTransitionProducts>;
 
   /// Solves the hover DARE for the terminal weight, sizes the condensed QP and allocates every
   /// buffer. Throws ConfigError on invalid settings or vehicle.

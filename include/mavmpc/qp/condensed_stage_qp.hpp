@@ -9,6 +9,10 @@
 /// S_m = B_m' W_m+1: every block H_m,j = S_m A_m-1 ... A_j+1 B_j (m >= j), O(N^2 nx^2 nu), with
 /// no N nx x N nu sensitivity matrix stored; g from a forward pass and an adjoint pass, O(N nx^2).
 ///
+/// The products with A_k are Transition's (DenseTransitionProducts unless the MPC knows zeros
+/// of its A_k); the definitions are in src/qp/condensed_stage_qp_impl.hpp, instantiated in
+/// src/qp for the dense products and by the MPC that brings its own.
+///
 /// Unreachable trailing states (NR < NX, the NMPC's yaw): as in RiccatiBoxQp, the last NX - NR
 /// states must be neither reached by the inputs nor weighted; they enter the reachable ones only
 /// through the known term A_ry y_k, and H and g are built on the NR reachable states. A violated
@@ -24,7 +28,25 @@
 
 namespace mavmpc {
 
-template <int NX, int NU, int NR = NX>
+/// How CondensedStageQp multiplies by the reachable block A_k of a stage's A: out = A g and
+/// out = A' v for NR x C blocks. Dense by default; an MPC whose A_k has known zeros (the NMPC's
+/// kinematic rows) passes its own, O(N^2) of the condensing's work being these products. `a` is
+/// the NR x NR block of a stage's A, in place.
+template <int NR>
+struct DenseTransitionProducts {
+  template <class M, int C>
+  static void times(const Eigen::MatrixBase<M>& a, const Eigen::Matrix<double, NR, C>& g,
+                    Eigen::Matrix<double, NR, C>* out) {
+    out->noalias() = a.lazyProduct(g);
+  }
+  template <class M, int C>
+  static void transpose_times(const Eigen::MatrixBase<M>& a, const Eigen::Matrix<double, NR, C>& v,
+                              Eigen::Matrix<double, NR, C>* out) {
+    out->noalias() = a.transpose().lazyProduct(v);
+  }
+};
+
+template <int NX, int NU, int NR = NX, class Transition = DenseTransitionProducts<NR>>
 class CondensedStageQp {
   static_assert(NR >= 1 && NR <= NX, "NR: the leading reachable states, 1..NX");
 
@@ -52,6 +74,19 @@ class CondensedStageQp {
 
  private:
   static constexpr int kNy = NX - NR;
+  // The reachable blocks of stage k's matrices, in place in p.
+  auto a_rr(const Problem& p, int k) const {
+    return p.a[static_cast<std::size_t>(a_stage_[static_cast<std::size_t>(k)])]
+        .template topLeftCorner<NR, NR>();
+  }
+  auto b_r(const Problem& p, int k) const {
+    return p.b[static_cast<std::size_t>(b_stage_[static_cast<std::size_t>(k)])]
+        .template topRows<NR>();
+  }
+  auto q_rr(const Problem& p, int k) const {
+    return p.q[static_cast<std::size_t>(q_stage_[static_cast<std::size_t>(k)])]
+        .template topLeftCorner<NR, NR>();
+  }
   using RMatrix = Eigen::Matrix<double, NR, NR>;
   using RInputMatrix = Eigen::Matrix<double, NR, NU>;
   using RVector = Eigen::Matrix<double, NR, 1>;
@@ -59,15 +94,10 @@ class CondensedStageQp {
   int n_;
   BoxQpSolver::HessianUse use_;
   BoxQpSolver qp_;
-  // Reduced copies of the stage matrices of the last condense() (contiguous, fixed size). A
-  // stage matrix equal to the previous stage's is not copied again: its pointer is the previous
-  // one's, so a time-invariant QP (the LMPC) reads one A, B and Q per tick, in L1 cache.
-  std::vector<RMatrix, Eigen::aligned_allocator<RMatrix>> ar_;
-  std::vector<RInputMatrix, Eigen::aligned_allocator<RInputMatrix>> br_;
-  std::vector<RMatrix, Eigen::aligned_allocator<RMatrix>> qr_;
-  std::vector<const RMatrix*> arp_;              // A_k, k < N
-  std::vector<const RInputMatrix*> brp_;         // B_k, k < N
-  std::vector<const RMatrix*> qrp_;              // Q_k, k = 1..N (entry 0 unused)
+  // The stage whose A, B, Q each stage reads (itself, or an equal earlier one: see condense()).
+  std::vector<int> a_stage_;                     // k < N
+  std::vector<int> b_stage_;                     // k < N
+  std::vector<int> q_stage_;                     // k = 1..N (entry 0 unused)
   Eigen::Matrix<double, NU, Eigen::Dynamic> s_;  // S_m = B_m' W_m+1 (NU x NR N)
   Eigen::MatrixXd h_;
   Eigen::VectorXd g_;

@@ -15,12 +15,13 @@
 
 namespace mavmpc {
 
-template <int NX, int NU, int NR = NX>
+/// Transition: the condensed back-end's products with A_k (see CondensedStageQp).
+template <int NX, int NU, int NR = NX, class Transition = DenseTransitionProducts<NR>>
 class StageQpSolver {
  public:
   using Problem = StageQp<NX, NU>;
   using Riccati = RiccatiBoxQp<NX, NU, NR>;
-  using Condensed = CondensedStageQp<NX, NU, NR>;
+  using Condensed = CondensedStageQp<NX, NU, NR, Transition>;
   using StateTrajectory = typename Problem::StateTrajectory;
 
   /// The back-end of `method` (kAuto must be resolved first: kAuto is taken as kCondensed) for

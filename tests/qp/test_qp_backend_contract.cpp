@@ -303,6 +303,37 @@ TEST_P(QpBackendContract, NonFiniteStageVectorsAreANumericalFailure) {
   EXPECT_EQ(qp.solve(good, false), QpStatus::kOptimal);
 }
 
+// The same for the stage matrices: prepare() fails, or else the solve is a numerical failure
+// (the condensed back-end: A_0 reaches g only, every other matrix H).
+TEST_P(QpBackendContract, NonFiniteStageMatricesAreRejected) {
+  std::mt19937 rng(29);
+  const Problem good = test::random_problem<9>(rng, 12, true, 0.3);
+  int cases = 0;
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    for (int stage : {0, 5, good.n - 1}) {
+      for (int which = 0; which < 3; ++which) {
+        Problem p = good;
+        const auto k = static_cast<std::size_t>(stage);
+        if (which == 0) p.a[k](1, 2) = bad;
+        if (which == 1) p.b[k](2, 1) = bad;
+        if (which == 2) p.q[k + 1](3, 3) = bad;
+        StageQp<9, 3> sqp(p.n, p.r, p.rd);
+        copy_matrices(p, &sqp);
+        copy_vectors(p, &sqp);
+        StageQpSolver<9, 3> solver(method_of(GetParam()), sqp, BoxQpSettings{}, false);
+        const bool prepared = solver.prepare(sqp);
+        if (prepared) {
+          EXPECT_EQ(solver.solve(sqp, false), QpStatus::kNumericalFailure)
+              << "matrix " << which << ", stage " << stage << ", value " << bad;
+        }
+        ++cases;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 18);
+}
+
 TEST(QpBackendContract, CondensedBackendCondensesAsTheIndependentForm) {
   // H and g of CondensedStageQp against Gamma' Qbar Gamma + Rbar built from scratch, with and
   // without the rate weight: a wrong block, sign or free response fails here.

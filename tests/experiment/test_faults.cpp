@@ -234,10 +234,9 @@ TEST(FaultCampaign, EveryFaultForEveryController) {
   }
 }
 
-TEST(FaultAssessment, ClassifiesAndTimesRecovery) {
-  Scenario s = parse(
-      "faults: {assessment: {max_error_m: 0.5, recovery_band_m: 0.1, "
-      "recovery_from_s: 1}}");
+// 3 s of pid ticks at 100 Hz at hover thrust, x off the reference by error_m(t) [m].
+template <typename Error>
+RunResult hover_run(const Scenario& s, Error error_m) {
   RunResult r;
   r.scenario = "x";
   r.controller = "pid";
@@ -245,10 +244,18 @@ TEST(FaultAssessment, ClassifiesAndTimesRecovery) {
     TickRecord t;
     t.time_s = 0.01 * k;
     t.command.thrust_n = s.vehicle.hover_thrust_n();
-    const double e = (t.time_s >= 1.0 && t.time_s < 1.5) ? 0.3 : 0.0;  // out for 0.5 s
-    t.truth.position_m = Vec3(e, 0, 0);
+    t.truth.position_m = Vec3(error_m(t.time_s), 0, 0);
     r.ticks.push_back(t);
   }
+  return r;
+}
+
+TEST(FaultAssessment, ClassifiesAndTimesRecovery) {
+  Scenario s = parse(
+      "faults: {assessment: {max_error_m: 0.5, recovery_band_m: 0.1, "
+      "recovery_from_s: 1}}");
+  // Out of the 0.1 m band for 0.5 s from t = 1 s.
+  RunResult r = hover_run(s, [](double t) { return (t >= 1.0 && t < 1.5) ? 0.3 : 0.0; });
   r.summary = summarize(s, r.ticks);
   FaultRunAssessment a = assess_fault_run(s, r);
   EXPECT_EQ(a.outcome, FaultOutcome::kSurvived);
@@ -280,15 +287,7 @@ TEST(FaultAssessment, NoteNamesWhatWasNotAsExpected) {
       "faults: {assessment: {max_error_m: 0.5, recovery_band_m: 0.1, recovery_from_s: 1}, "
       "expect: {outcomes: [survived, degraded], events: [deadline, stale_state], "
       "known_issues: [{controller: pid, outcome: crashed, note: \"it flips\"}]}}");
-  RunResult r;
-  r.scenario = "x";
-  r.controller = "pid";
-  for (int k = 0; k < 300; ++k) {
-    TickRecord t;
-    t.time_s = 0.01 * k;
-    t.command.thrust_n = s.vehicle.hover_thrust_n();
-    r.ticks.push_back(t);
-  }
+  RunResult r = hover_run(s, [](double) { return 0.0; });
   r.summary = summarize(s, r.ticks);
   r.summary.stale_state_ticks = 3;
   FaultRunAssessment a = assess_fault_run(s, r);

@@ -55,11 +55,12 @@ class AttitudeControllerGains:
 
 class AttitudeLoopModel:
     fields: ClassVar[List[str]] = ...  # read-only
+    delay_s: float
     pitch_gain: float
     pitch_time_constant_s: float
     roll_gain: float
     roll_time_constant_s: float
-    def __init__(self, *, roll_time_constant_s: float = ..., pitch_time_constant_s: float = ..., roll_gain: float = ..., pitch_gain: float = ...) -> None: ...
+    def __init__(self, *, roll_time_constant_s: float = ..., pitch_time_constant_s: float = ..., roll_gain: float = ..., pitch_gain: float = ..., delay_s: float = ...) -> None: ...
 
 class CommandLimits:
     fields: ClassVar[List[str]] = ...  # read-only

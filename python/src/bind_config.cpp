@@ -25,49 +25,43 @@ void bind_vehicle(py::module_& m) {
                                    "Identified first-order closed-loop attitude response (eq. 5, "
                                    "Table 2); the MPCs and the observer use it.",
                                    "attitude_model")
-      .field("roll_time_constant_s", &AttitudeLoopModel::roll_time_constant_s, "tau_phi [s]")
-      .field("pitch_time_constant_s", &AttitudeLoopModel::pitch_time_constant_s, "tau_theta [s]")
-      .field("roll_gain", &AttitudeLoopModel::roll_gain, "k_phi [-]")
-      .field("pitch_gain", &AttitudeLoopModel::pitch_gain, "k_theta [-]")
+      .fields(AttitudeLoopModel::fields())
       .finish<false>();
 
   SettingsClass<CommandLimits>(m, "CommandLimits",
                                "Command limits: the input set U of eq. (7) and the yaw-rate limit.",
                                "limits")
-      .field("roll_max_rad", &CommandLimits::roll_max_rad, "|phi_cmd| limit [rad]")
-      .field("pitch_max_rad", &CommandLimits::pitch_max_rad, "|theta_cmd| limit [rad]")
-      .field("yaw_rate_max_radps", &CommandLimits::yaw_rate_max_radps, "|yaw rate| limit [rad/s]")
-      .field("thrust_min_n", &CommandLimits::thrust_min_n, "T_cmd,min [N]")
-      .field("thrust_max_n", &CommandLimits::thrust_max_n, "T_cmd,max [N]")
+      .fields(CommandLimits::fields())
       .finish<false>();
 
   SettingsClass<AttitudeControllerGains>(m, "AttitudeControllerGains",
                                          "Gains of the simulated vehicle's own attitude "
                                          "controller (docs/simulator.md).",
                                          "attitude_controller")
-      .field("rate_hz", &AttitudeControllerGains::rate_hz, "loop rate [Hz]")
-      .field("roll_p", &AttitudeControllerGains::roll_p, "[1/s]")
-      .field("pitch_p", &AttitudeControllerGains::pitch_p, "[1/s]")
-      .field("roll_command_scale", &AttitudeControllerGains::roll_command_scale, "[-]")
-      .field("pitch_command_scale", &AttitudeControllerGains::pitch_command_scale, "[-]")
-      .field("rate_p_roll", &AttitudeControllerGains::rate_p_roll, "[1/s]")
-      .field("rate_p_pitch", &AttitudeControllerGains::rate_p_pitch, "[1/s]")
-      .field("rate_p_yaw", &AttitudeControllerGains::rate_p_yaw, "[1/s]")
-      .field("rate_d", &AttitudeControllerGains::rate_d, "[-]")
+      .fields(AttitudeControllerGains::fields())
       .finish<false>();
 
-  py::class_<VehicleParams>(m, "VehicleParams",
-                            "One airframe (a vehicle file under config/vehicles/); SI units. Load "
-                            "it with mavmpc.load_vehicle(); the layout and arm length are fixed "
-                            "there (the rotor positions are derived from them).")
+  py::class_<VehicleParams> vehicle(
+      m, "VehicleParams",
+      "One airframe (a vehicle file under config/vehicles/); SI units. Load "
+      "it with mavmpc.load_vehicle(); the layout and arm length are fixed "
+      "there (the rotor positions are derived from them).");
+  vehicle.def_readonly("layout", &VehicleParams::layout);
+  // The top-level numbers from their table (one fixed after loading: the rotor positions
+  // derive from it).
+  for_each_field(VehicleParams::fields(), [&vehicle](const auto& f) {
+    if (f.has(kSettingFixedAfterLoad)) {
+      vehicle.def_readonly(f.attr, f.member, field_doc(f).c_str());
+    } else {
+      vehicle.def_readwrite(f.attr, f.member, field_doc(f).c_str());
+    }
+  });
+  vehicle
       .def(py::init([]() { return neo_hexacopter(); }),
            "The paper's NEO hexacopter (Table 2), equal to config/vehicles/neo.yaml.")
       .def_readwrite("name", &VehicleParams::name)
-      .def_readwrite("mass_kg", &VehicleParams::mass_kg, "m [kg]")
       .def_readwrite("inertia_kgm2", &VehicleParams::inertia_kgm2,
                      "J about the centre of gravity, body frame [kg m^2], shape (3, 3)")
-      .def_readonly("layout", &VehicleParams::layout)
-      .def_readonly("arm_length_m", &VehicleParams::arm_length_m, "[m]")
       .def_property_readonly(
           "rotor_positions_m",
           [](const VehicleParams& v) {
@@ -76,14 +70,6 @@ void bind_vehicle(py::module_& m) {
             return p;
           },
           "rotor hubs in the body frame [m], shape (rotors, 3), counter-clockwise from the front")
-      .def_readwrite("thrust_constant", &VehicleParams::thrust_constant, "k_n [N s^2/rad^2]")
-      .def_readwrite("moment_constant_m", &VehicleParams::moment_constant_m, "k_m [m]")
-      .def_readwrite("motor_time_constant_s", &VehicleParams::motor_time_constant_s, "[s]")
-      .def_readwrite("rotor_speed_min_radps", &VehicleParams::rotor_speed_min_radps, "[rad/s]")
-      .def_readwrite("rotor_speed_max_radps", &VehicleParams::rotor_speed_max_radps, "[rad/s]")
-      .def_readwrite("rotor_drag_coefficient", &VehicleParams::rotor_drag_coefficient,
-                     "k_D of eq. (3b) [s/m]")
-      .def_readwrite("body_drag_coefficient", &VehicleParams::body_drag_coefficient, "[N s^2/m^2]")
       .def_readwrite("attitude_model", &VehicleParams::attitude_model)
       .def_readwrite("limits", &VehicleParams::limits)
       .def_readwrite("attitude_controller", &VehicleParams::attitude_controller)

@@ -49,11 +49,12 @@ void read_fields(const YamlMap& m, const Fields& fields, S* s, FieldFilter filte
   });
 }
 
-/// read_fields for a mapping that must give every field (a missing key is an error naming it).
+/// read_fields for a mapping that must give every field but those flagged kSettingOptionalKey (a
+/// missing key is an error naming it).
 template <class S, class Fields>
 void read_required_fields(const YamlMap& m, const Fields& fields, S* s) {
   for_each_field(fields, [&](const auto& f) {
-    m.raw(f.key);  // throws "missing required key" when absent
+    if (!f.has(kSettingOptionalKey)) m.raw(f.key);  // throws "missing required key" when absent
     read_field(m, f, s);
   });
 }

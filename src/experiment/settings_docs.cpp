@@ -12,6 +12,7 @@
 #include "mavmpc/estimation/force_engagement.hpp"
 #include "mavmpc/estimation/state_predictor.hpp"
 #include "mavmpc/flight/flight_plan.hpp"
+#include "mavmpc/model/vehicle_params.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
 #include "mavmpc/sim/realism.hpp"
 #include "mavmpc/sim/sim_settings.hpp"
@@ -37,6 +38,21 @@ std::string rows_of(const S& defaults, const Fields& fields, FieldFilter filter 
     const std::string unit = *f.unit ? std::string(" ") + f.unit + " " : " ";
     out += "| `" + key_prefix + f.key + "` | " + field_text(defaults, f) + " |" + unit + "| " +
            field_allowed(f) + " | " + f.doc + " |\n";
+  });
+  return out;
+}
+
+// The rows of a vehicle-file section, whose keys are required but those flagged optional:
+// "required" in place of a default.
+template <class S, class Fields>
+std::string required_rows(const Fields& fields) {
+  const S defaults{};
+  std::string out;
+  for_each_field(fields, [&](const auto& f) {
+    const std::string unit = *f.unit ? std::string(" ") + f.unit + " " : " ";
+    const std::string value = f.has(kSettingOptionalKey) ? field_text(defaults, f) : "required";
+    out += "| `" + std::string(f.key) + "` | " + value + " |" + unit + "| " + field_allowed(f) +
+           " | " + f.doc + " |\n";
   });
   return out;
 }
@@ -69,7 +85,12 @@ std::vector<std::string> settings_table_names() {
           "realism",
           "takeoff",
           "land",
-          "landing_detector"};
+          "landing_detector",
+          "vehicle",
+          "vehicle.attitude_model",
+          "vehicle.limits",
+          "vehicle.attitude_controller",
+          "vehicle.mavlink"};
 }
 
 std::string settings_table(const std::string& name) {
@@ -117,6 +138,16 @@ std::string settings_table(const std::string& name) {
     t += rows<LandingSettings>(LandingSettings::fields());
   } else if (name == "landing_detector") {
     t += rows<LandDetectorSettings>(LandDetectorSettings::fields());
+  } else if (name == "vehicle") {
+    t += required_rows<VehicleParams>(VehicleParams::fields());
+  } else if (name == "vehicle.attitude_model") {
+    t += required_rows<AttitudeLoopModel>(AttitudeLoopModel::fields());
+  } else if (name == "vehicle.limits") {
+    t += required_rows<CommandLimits>(CommandLimits::fields());
+  } else if (name == "vehicle.attitude_controller") {
+    t += required_rows<AttitudeControllerGains>(AttitudeControllerGains::fields());
+  } else if (name == "vehicle.mavlink") {
+    t += required_rows<ThrottleMapSettings>(ThrottleMapSettings::fields());
   } else {
     std::string allowed;
     for (const std::string& n : settings_table_names())

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "core/yaml_settings.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/model/allocation.hpp"
 #include "model/vehicle_yaml.hpp"
@@ -32,7 +33,15 @@ double VehicleParams::max_rotor_thrust_n() const {
 }
 
 void VehicleParams::validate(const std::string& where) const {
-  require_in_range(where, "mass_kg", mass_kg, Range::open_closed(0.0, 1000.0));
+  // Each field's range is its table's (fields() beside each struct); the rules that tie fields
+  // together are here.
+  // The idle speed's bound is the maximum speed's: both by hand first, so that the error names
+  // the real bound ([0, max), not the table's widest [0, 1e5)).
+  const Range max_speed = Range::open_closed(0.0, 1e5);
+  require_in_range(where, "rotor_speed_max_radps", rotor_speed_max_radps, max_speed);
+  require_in_range(where, "rotor_speed_min_radps", rotor_speed_min_radps,
+                   {0.0, rotor_speed_max_radps, true, false});
+  validate_fields(*this, fields(), where);
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       require_in_range(where, "inertia_kgm2[" + std::to_string(i) + "][" + std::to_string(j) + "]",
@@ -57,40 +66,14 @@ void VehicleParams::validate(const std::string& where) const {
                       " break the triangle inequality I1 + I2 >= I3 that every rigid body "
                       "satisfies");
   }
-  require_in_range(where, "arm_length_m", arm_length_m, Range::open_closed(0.0, 10.0));
   if (rotors.size() < 4) {
     throw ConfigError(where + ": needs at least 4 rotors, has " + std::to_string(rotors.size()));
   }
-  require_in_range(where, "thrust_constant", thrust_constant, Range::open_closed(0.0, 1.0));
-  require_in_range(where, "moment_constant_m", moment_constant_m, Range::open_closed(0.0, 1.0));
-  require_in_range(where, "motor_time_constant_s", motor_time_constant_s,
-                   Range::open_closed(0.0, 10.0));
-  require_in_range(where, "rotor_speed_max_radps", rotor_speed_max_radps,
-                   Range::open_closed(0.0, 1e5));
-  require_in_range(where, "rotor_speed_min_radps", rotor_speed_min_radps,
-                   {0.0, rotor_speed_max_radps, true, false});
-  require_in_range(where, "rotor_drag_coefficient", rotor_drag_coefficient,
-                   Range::closed(0.0, 10.0));
-  require_in_range(where, "body_drag_coefficient", body_drag_coefficient,
-                   Range::closed(0.0, 100.0));
 
-  const AttitudeLoopModel& a = attitude_model;
-  require_in_range(where, "attitude_model.roll_time_constant_s", a.roll_time_constant_s,
-                   Range::open_closed(0.0, 10.0));
-  require_in_range(where, "attitude_model.pitch_time_constant_s", a.pitch_time_constant_s,
-                   Range::open_closed(0.0, 10.0));
-  require_in_range(where, "attitude_model.roll_gain", a.roll_gain, Range::open_closed(0.0, 2.0));
-  require_in_range(where, "attitude_model.pitch_gain", a.pitch_gain, Range::open_closed(0.0, 2.0));
-  require_in_range(where, "attitude_model.delay_s", a.delay_s, Range::closed(0.0, 0.5));
+  validate_fields(attitude_model, AttitudeLoopModel::fields(), where, "attitude_model.");
 
   const CommandLimits& l = limits;
-  const Range tilt_deg{0.0, 90.0, false, false};
-  require_angle_in_range_deg(where, "limits.roll_max_deg", l.roll_max_rad, tilt_deg);
-  require_angle_in_range_deg(where, "limits.pitch_max_deg", l.pitch_max_rad, tilt_deg);
-  require_angle_in_range_deg(where, "limits.yaw_rate_max_deg_s", l.yaw_rate_max_radps,
-                             Range::open_closed(0.0, 3600.0));
-  require_in_range(where, "limits.thrust_min_n", l.thrust_min_n, Range::closed(0.0, 1e5));
-  require_in_range(where, "limits.thrust_max_n", l.thrust_max_n, Range::open_closed(0.0, 1e5));
+  validate_fields(l, CommandLimits::fields(), where, "limits.");
   if (!(l.thrust_max_n > l.thrust_min_n)) {
     throw ConfigError(
         where + ": 'limits.thrust_max_n' = " + format_number(l.thrust_max_n) +
@@ -124,29 +107,13 @@ void VehicleParams::validate(const std::string& where) const {
                       "; check layout, arm_length_m, thrust_constant and moment_constant_m");
   }
 
-  const AttitudeControllerGains& g = attitude_controller;
-  require_in_range(where, "attitude_controller.rate_hz", g.rate_hz, Range::closed(10.0, 10000.0));
-  require_in_range(where, "attitude_controller.roll_p", g.roll_p, Range::open_closed(0.0, 1e4));
-  require_in_range(where, "attitude_controller.pitch_p", g.pitch_p, Range::open_closed(0.0, 1e4));
-  require_in_range(where, "attitude_controller.roll_command_scale", g.roll_command_scale,
-                   Range::open_closed(0.0, 2.0));
-  require_in_range(where, "attitude_controller.pitch_command_scale", g.pitch_command_scale,
-                   Range::open_closed(0.0, 2.0));
-  require_in_range(where, "attitude_controller.rate_p_roll", g.rate_p_roll,
-                   Range::open_closed(0.0, 1e4));
-  require_in_range(where, "attitude_controller.rate_p_pitch", g.rate_p_pitch,
-                   Range::open_closed(0.0, 1e4));
-  require_in_range(where, "attitude_controller.rate_p_yaw", g.rate_p_yaw,
-                   Range::open_closed(0.0, 1e4));
-  require_in_range(where, "attitude_controller.rate_d", g.rate_d, Range::closed(0.0, 1e3));
+  validate_fields(attitude_controller, AttitudeControllerGains::fields(), where,
+                  "attitude_controller.");
   if (mavlink) mavlink->validate(where);
 }
 
 void ThrottleMapSettings::validate(const std::string& where) const {
-  // A hover throttle near 0 or 1 leaves no control authority (and is a measurement error).
-  require_in_range(where, "mavlink.hover_throttle", hover_throttle, {0.05, 0.95, false, false});
-  require_in_range(where, "mavlink.thrust_model_factor", thrust_model_factor,
-                   Range::closed(0.0, 1.0));
+  validate_fields(*this, fields(), where, "mavlink.");
 }
 
 VehicleParams neo_hexacopter() {
@@ -182,57 +149,26 @@ Mat3 parse_inertia(const detail::YamlMap& m) {
 // Values only: every range and cross-field rule is VehicleParams::validate()'s, rethrown at the
 // line of the field.
 VehicleParams vehicle_from_map(const detail::YamlMap& m) {
-  const Range any = Range::any();
   VehicleParams p;
   p.name = m.text("name");
-  p.mass_kg = m.number("mass_kg", any);
   p.inertia_kgm2 = parse_inertia(m);
   p.layout = parse_layout(m);
-  p.arm_length_m = m.number("arm_length_m", any);
+  detail::read_required_fields(m, VehicleParams::fields(), &p);
   p.rotors = rotors_for_layout(p.layout, p.arm_length_m);
-  p.thrust_constant = m.number("thrust_constant", any);
-  p.moment_constant_m = m.number("moment_constant_m", any);
-  p.motor_time_constant_s = m.number("motor_time_constant_s", any);
-  p.rotor_speed_min_radps = m.number("rotor_speed_min_radps", any);
-  p.rotor_speed_max_radps = m.number("rotor_speed_max_radps", any);
-  p.rotor_drag_coefficient = m.number("rotor_drag_coefficient", any);
-  p.body_drag_coefficient = m.number_or("body_drag_coefficient", 0.0, any);
 
   const detail::YamlMap a = m.map("attitude_model");
-  AttitudeLoopModel& am = p.attitude_model;
-  am.roll_time_constant_s = a.number("roll_time_constant_s", any);
-  am.pitch_time_constant_s = a.number("pitch_time_constant_s", any);
-  am.roll_gain = a.number("roll_gain", any);
-  am.pitch_gain = a.number("pitch_gain", any);
-  am.delay_s = a.number_or("delay_s", 0.0, any);
+  detail::read_required_fields(a, AttitudeLoopModel::fields(), &p.attitude_model);
   a.finish();
-
   const detail::YamlMap l = m.map("limits");
-  p.limits.roll_max_rad = l.angle_deg("roll_max_deg", any);
-  p.limits.pitch_max_rad = l.angle_deg("pitch_max_deg", any);
-  p.limits.yaw_rate_max_radps = l.angle_deg("yaw_rate_max_deg_s", any);
-  p.limits.thrust_min_n = l.number("thrust_min_n", any);
-  p.limits.thrust_max_n = l.number("thrust_max_n", any);
+  detail::read_required_fields(l, CommandLimits::fields(), &p.limits);
   l.finish();
-
   const detail::YamlMap g = m.map("attitude_controller");
-  AttitudeControllerGains& ac = p.attitude_controller;
-  ac.rate_hz = g.number("rate_hz", any);
-  ac.roll_p = g.number("roll_p", any);
-  ac.pitch_p = g.number("pitch_p", any);
-  ac.roll_command_scale = g.number("roll_command_scale", any);
-  ac.pitch_command_scale = g.number("pitch_command_scale", any);
-  ac.rate_p_roll = g.number("rate_p_roll", any);
-  ac.rate_p_pitch = g.number("rate_p_pitch", any);
-  ac.rate_p_yaw = g.number("rate_p_yaw", any);
-  ac.rate_d = g.number_or("rate_d", 0.0, any);
+  detail::read_required_fields(g, AttitudeControllerGains::fields(), &p.attitude_controller);
   g.finish();
-
   if (m.has("mavlink")) {
     const detail::YamlMap k = m.map("mavlink");
     ThrottleMapSettings t;
-    t.hover_throttle = k.number("hover_throttle", any);
-    t.thrust_model_factor = k.number_or("thrust_model_factor", 0.0, any);
+    detail::read_required_fields(k, ThrottleMapSettings::fields(), &t);
     k.finish();
     p.mavlink = t;
   }

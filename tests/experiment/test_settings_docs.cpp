@@ -70,6 +70,17 @@ TEST(SettingsDocs, TablesComeFromTheDeclarations) {
   EXPECT_EQ(nmpc.find("horizon_steps"), std::string::npos) << "the linear MPC's in a scenario";
   EXPECT_NE(nmpc.find("`r_command`"), std::string::npos);
   EXPECT_NE(settings_table("controller").find("| `deadline_us` | none |"), std::string::npos);
+  // The vehicle file's sections: required keys say so, optional ones give their default.
+  const std::string vehicle = settings_table("vehicle");
+  EXPECT_NE(vehicle.find("| `mass_kg` | required | kg | in (0, 1000] |"), std::string::npos)
+      << vehicle;
+  EXPECT_NE(vehicle.find("| `body_drag_coefficient` | 0 | N s^2/m^2 | in [0, 100] |"),
+            std::string::npos);
+  EXPECT_NE(
+      settings_table("vehicle.limits").find("| `roll_max_deg` | required | deg | in (0, 90) |"),
+      std::string::npos);
+  EXPECT_NE(settings_table("vehicle.attitude_model").find("| `delay_s` | 0 | s | in [0, 0.5] |"),
+            std::string::npos);
   EXPECT_THROW(settings_table("no_such_table"), ConfigError);
 }
 

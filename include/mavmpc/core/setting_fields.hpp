@@ -27,6 +27,12 @@ enum SettingFlag : unsigned {
   kSettingPerController = 1u << 2,
   /// Given once under `controller:` for both MPCs (deadline_us), not in the MPC's own section.
   kSettingControllerKey = 1u << 3,
+  /// In a section whose keys are required (the vehicle file's), one that may be left out: its
+  /// default stands.
+  kSettingOptionalKey = 1u << 4,
+  /// Read-only in Python: other data are derived from it when the file is loaded (the arm
+  /// length gives the rotor positions).
+  kSettingFixedAfterLoad = 1u << 5,
 };
 
 /// One field of the settings struct S (or of a base of it), of type T: double, int, bool, Vec3,

@@ -83,6 +83,12 @@ if(TARGET mavmpc_cli)
 
   # `mavmpc sim` and `mavmpc fly` as two processes on loopback UDP (real time, bounded).
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  # Under a sanitizer the controller runs several times slower (the NMPC's tick 3-4 ms under
+  # ASan at -O1), a delay the tracking bound is not about: the script is told.
+  set(MAVMPC_E2E_BUILD_FLAGS "")
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    set(MAVMPC_E2E_BUILD_FLAGS "--sanitized")
+  endif()
   foreach(flight IN ITEMS step_x:lmpc step_x:nmpc aggressive_wind:lmpc aggressive_wind:nmpc
                           link_loss:lmpc fallback_messages:pid sigint:nmpc reference_origin:pid
                           sigint_on_ground:pid)
@@ -90,7 +96,8 @@ if(TARGET mavmpc_cli)
     add_test(NAME mavlink.e2e.${name}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mavlink/e2e_flight.py
                      --mavmpc $<TARGET_FILE:mavmpc_cli> --source ${PROJECT_SOURCE_DIR}
-                     --work ${PROJECT_BINARY_DIR}/mavlink_e2e --case ${flight})
+                     --work ${PROJECT_BINARY_DIR}/mavlink_e2e --case ${flight}
+                     ${MAVMPC_E2E_BUILD_FLAGS})
     # Real time: alone, so a busy core does not add latency to the flight being judged.
     set_tests_properties(mavlink.e2e.${name} PROPERTIES LABELS mavlink TIMEOUT 180 RUN_SERIAL TRUE)
   endforeach()

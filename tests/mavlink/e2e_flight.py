@@ -4,7 +4,8 @@
 bounded in time (a hung process is killed and the case fails) and checks what the issue asks:
 
   SCENARIO:CONTROLLER   the flight matches `mavmpc run` on the same scenario: no crash, position
-                        RMSE within 20 % (the link adds latency; the figures are printed)
+                        RMSE within 20 % (the link adds latency; the figures are printed; 50 %
+                        for a sanitizer build, --sanitized, whose controller is slower)
   link_loss:CTRL        a 0.5 s outage: fly reports the stale state and recovers; a 3 s outage:
                         fly stops commanding (exit 3), the simulated autopilot levels and holds
   fallback_messages:CTRL  the vehicle refuses ODOMETRY: fly flies on LOCAL_POSITION_NED +
@@ -114,7 +115,13 @@ def case_tracking(args, scenario_name, controller, work):
           f"odometry -> set-point p50 {link['odometry_to_setpoint_us']['p50']:.0f} us p99 "
           f"{link['odometry_to_setpoint_us']['p99']:.0f} us; sim overruns "
           f"{sim['realtime_overruns']}")
-    check(0.8 <= ratio <= 1.2, "RMSE within 20 % of mavmpc run")
+    # The link adds latency; so does a sanitizer build's slower controller (odometry -> set-point
+    # p50 4 ms for the NMPC under ASan, against about 1 ms), which `mavmpc run` does not see.
+    bound = 1.5 if args.sanitized else 1.2
+    check(0.8 <= ratio <= bound,
+          f"RMSE within {round((bound - 1) * 100)} % of mavmpc run"
+          + (" (a sanitizer build: its controller is several times slower)" if args.sanitized
+             else ""))
     check(link["crc_errors"] == 0 and link["sequence_gaps"] == 0, "no CRC errors, no lost frames")
     check(link["clock_synchronised"], "clock synchronised by TIMESYNC")
     check(sim["setpoints_received"] > 0.9 * res["duration_s"] * 100,
@@ -262,6 +269,9 @@ def main():
     ap.add_argument("--source", required=True)
     ap.add_argument("--work", required=True)
     ap.add_argument("--case", required=True)
+    ap.add_argument("--sanitized", action="store_true",
+                    help="mavmpc is a sanitizer build: the tracking bound allows its slower "
+                         "controller")
     args = ap.parse_args()
     name, controller = args.case.split(":")
     work = os.path.join(args.work, args.case.replace(":", "."))

@@ -277,8 +277,11 @@ bool NonlinearMpc::fill_stage_matrices() noexcept {
   // (the stage matrices A_k, B_k are the linearisation's, in place). Then the QP is prepared:
   // condensed and factorised, or the Riccati matrix recursion for the warm start's working set
   // (the feedback then usually needs only the vector pass).
+  // The 9 x 9 products are lazy (coefficient-based): Eigen sends a 9-state product to its
+  // general matrix-vector kernel, whose call costs more than the product at this size.
+  State e = xs_.col(n_) - x_ref_.col(n_);
   State lam;
-  lam.noalias() = q_[static_cast<std::size_t>(n_)] * (xs_.col(n_) - x_ref_.col(n_));
+  lam.noalias() = q_[static_cast<std::size_t>(n_)].lazyProduct(e);
   State tmp;
   problem_.q[static_cast<std::size_t>(n_)] = q_[static_cast<std::size_t>(n_)];
   for (int k = n_ - 1; k >= 1; --k) {
@@ -286,9 +289,10 @@ bool NonlinearMpc::fill_stage_matrices() noexcept {
     tilt_[ku] = tilt_curvature(xs_.col(k), us_(Dyn::kThrust, k), lam, settings_.dt_s);
     problem_.q[ku] = q_[ku];
     problem_.q[ku].block<2, 2>(Dyn::kRoll, Dyn::kRoll) += tilt_[ku];
-    tmp.noalias() = problem_.a[ku].transpose() * lam;
+    tmp.noalias() = problem_.a[ku].transpose().lazyProduct(lam);
+    e = xs_.col(k) - x_ref_.col(k);
     lam = tmp;
-    lam.noalias() += q_[ku] * (xs_.col(k) - x_ref_.col(k));
+    lam.noalias() += q_[ku].lazyProduct(e);
   }
   return qp_.prepare(problem_);
 }
@@ -332,8 +336,8 @@ bool NonlinearMpc::solve_qp(const State& x0, bool warm, ControllerOutput* out) n
     // Rounding may leave u a hair outside U: the bounds always admit du = 0.
     problem_.lb.segment<kNu>(kNu * k) = (u_min_ - us_.col(k)).cwiseMax(-step_limit_).cwiseMin(0.0);
     problem_.ub.segment<kNu>(kNu * k) = (u_max_ - us_.col(k)).cwiseMin(step_limit_).cwiseMax(0.0);
-    problem_.ql.col(k + 1).noalias() =
-        q_[static_cast<std::size_t>(k + 1)] * (xs_.col(k + 1) - x_ref_.col(k + 1));
+    const State e = xs_.col(k + 1) - x_ref_.col(k + 1);
+    problem_.ql.col(k + 1).noalias() = q_[static_cast<std::size_t>(k + 1)].lazyProduct(e);
     const StateMatrix& ak = problem_.a[static_cast<std::size_t>(k)];
     free_tilt = Eigen::Vector2d(ak(Dyn::kRoll, Dyn::kRoll) * free_tilt(0),
                                 ak(Dyn::kPitch, Dyn::kPitch) * free_tilt(1)) +

@@ -48,7 +48,10 @@ bool CondensedStageQp<NX, NU, NR, Transition>::condense(const Problem& p) noexce
     }
     a_stage_[ku] = k;
     b_stage_[ku] = k;
-    if (share && k > 0 && same(a_rr(p, k), a_rr(p, k - 1))) a_stage_[ku] = a_stage_[ku - 1];
+    if (share && k > 0 &&
+        same(a_of(p, k).template topLeftCorner<NR, NR>(),
+             a_of(p, k - 1).template topLeftCorner<NR, NR>()))
+      a_stage_[ku] = a_stage_[ku - 1];
     if (share && k > 0 && same(b_r(p, k), b_r(p, k - 1))) b_stage_[ku] = b_stage_[ku - 1];
   }
   for (int k = 1; k <= n_; ++k) {
@@ -68,8 +71,8 @@ bool CondensedStageQp<NX, NU, NR, Transition>::condense(const Problem& p) noexce
   for (int m = n_ - 1; m >= 0; --m) {
     s_.template block<NU, NR>(0, NR * m).noalias() = b_r(p, m).transpose().lazyProduct(w);
     if (m == 0) break;
-    Transition::transpose_times(a_rr(p, m), w, &wa);                         // A' W
-    Transition::transpose_times(a_rr(p, m), RMatrix(wa.transpose()), &awa);  // A' W A (W = W')
+    Transition::transpose_times(a_of(p, m), w, &wa);                         // A' W
+    Transition::transpose_times(a_of(p, m), RMatrix(wa.transpose()), &awa);  // A' W A (W = W')
     w = q_rr(p, m) + 0.5 * (awa + awa.transpose());
   }
   // H_m,j = S_m Gamma_m+1,j with Gamma_m+1,j = A_m Gamma_m,j carried forward from B_j.
@@ -80,7 +83,7 @@ bool CondensedStageQp<NX, NU, NR, Transition>::condense(const Problem& p) noexce
     blk.noalias() = s_.template block<NU, NR>(0, NR * j).lazyProduct(gk);
     h_.template block<NU, NU>(NU * j, NU * j) = 0.5 * (blk + blk.transpose()) + p.r;
     for (int m = j + 1; m < n_; ++m) {
-      Transition::times(a_rr(p, m), gk, &gn);
+      Transition::times(a_of(p, m), gk, &gn);
       gk = gn;
       blk.noalias() = s_.template block<NU, NR>(0, NR * m).lazyProduct(gk);
       h_.template block<NU, NU>(NU * m, NU * j) = blk;
@@ -121,7 +124,7 @@ QpStatus CondensedStageQp<NX, NU, NR, Transition>::solve(const Problem& p,
     for (int k = 0; k < n_; ++k) {
       const auto& a = p.a[static_cast<std::size_t>(k)];
       fk = f_.col(k);
-      Transition::times(a_rr(p, k), fk, &t);
+      Transition::times(a_of(p, k), fk, &t);
       t.noalias() += a.template topRightCorner<NR, kNy>().lazyProduct(y);
       yn.noalias() = a.template bottomRightCorner<kNy, kNy>().lazyProduct(y);
       y = yn + p.c.col(k).template tail<kNy>();
@@ -130,7 +133,7 @@ QpStatus CondensedStageQp<NX, NU, NR, Transition>::solve(const Problem& p,
   } else {
     for (int k = 0; k < n_; ++k) {
       fk = f_.col(k);
-      Transition::times(a_rr(p, k), fk, &t);
+      Transition::times(a_of(p, k), fk, &t);
       f_.col(k + 1) = t + p.c.col(k);
     }
   }
@@ -147,7 +150,7 @@ QpStatus CondensedStageQp<NX, NU, NR, Transition>::solve(const Problem& p,
     if (k == 0) break;
     next = p.ql.col(k).template head<NR>();
     next.noalias() += q_rr(p, k).lazyProduct(f_.col(k));
-    Transition::transpose_times(a_rr(p, k), lam, &at_lam);
+    Transition::transpose_times(a_of(p, k), lam, &at_lam);
     lam = next + at_lam;
   }
   return qp_.solve(g_, p.lb, p.ub, warm_start);
@@ -158,11 +161,16 @@ const typename CondensedStageQp<NX, NU, NR, Transition>::StateTrajectory&
 CondensedStageQp<NX, NU, NR, Transition>::states(const Problem& p) noexcept {
   const Eigen::VectorXd& u = qp_.solution();
   xs_.col(0) = p.x0;
-  typename Problem::StateVector t;
+  // Lazy products into fixed-size vectors: a 9-state product would otherwise go to Eigen's
+  // general matrix-vector kernel, whose call costs more than the product.
+  typename Problem::StateVector t, xk;
+  Eigen::Matrix<double, NU, 1> uk;
   for (int k = 0; k < n_; ++k) {
     const auto ku = static_cast<std::size_t>(k);
-    t.noalias() = p.a[ku] * xs_.col(k);
-    t.noalias() += p.b[ku] * u.template segment<NU>(NU * k);
+    xk = xs_.col(k);
+    uk = u.template segment<NU>(NU * k);
+    t.noalias() = p.a[ku].lazyProduct(xk);
+    t.noalias() += p.b[ku].lazyProduct(uk);
     xs_.col(k + 1) = t + p.c.col(k);
   }
   return xs_;

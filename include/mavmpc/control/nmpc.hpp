@@ -127,7 +127,7 @@ inline constexpr int kNmpcRiccatiFrom = 1;
 /// diagonal there: exactly for RK4, to rounding for GL4).
 struct NmpcTransitionProducts {
   template <class M, int C>
-  static void times(const Eigen::MatrixBase<M>& a, const Eigen::Matrix<double, 8, C>& g,
+  static void times(const M& a, const Eigen::Matrix<double, 8, C>& g,
                     Eigen::Matrix<double, 8, C>* out) {
     out->template topRows<3>() = g.template topRows<3>();
     out->template topRows<3>().noalias() +=
@@ -138,7 +138,7 @@ struct NmpcTransitionProducts {
     out->row(7) = a(7, 7) * g.row(7);
   }
   template <class M, int C>
-  static void transpose_times(const Eigen::MatrixBase<M>& a, const Eigen::Matrix<double, 8, C>& v,
+  static void transpose_times(const M& a, const Eigen::Matrix<double, 8, C>& v,
                               Eigen::Matrix<double, 8, C>* out) {
     out->template topRows<3>() = v.template topRows<3>();
     out->template bottomRows<5>().noalias() =

@@ -31,18 +31,19 @@ namespace mavmpc {
 /// How CondensedStageQp multiplies by the reachable block A_k of a stage's A: out = A g and
 /// out = A' v for NR x C blocks. Dense by default; an MPC whose A_k has known zeros (the NMPC's
 /// kinematic rows) passes its own, O(N^2) of the condensing's work being these products. `a` is
-/// the NR x NR block of a stage's A, in place.
+/// the stage's whole A (NX x NX, in place), of which the products use the leading NR x NR block
+/// (a matrix, not a block expression: these calls are the condensing's inner loop).
 template <int NR>
 struct DenseTransitionProducts {
   template <class M, int C>
-  static void times(const Eigen::MatrixBase<M>& a, const Eigen::Matrix<double, NR, C>& g,
+  static void times(const M& a, const Eigen::Matrix<double, NR, C>& g,
                     Eigen::Matrix<double, NR, C>* out) {
-    out->noalias() = a.lazyProduct(g);
+    out->noalias() = a.template topLeftCorner<NR, NR>().lazyProduct(g);
   }
   template <class M, int C>
-  static void transpose_times(const Eigen::MatrixBase<M>& a, const Eigen::Matrix<double, NR, C>& v,
+  static void transpose_times(const M& a, const Eigen::Matrix<double, NR, C>& v,
                               Eigen::Matrix<double, NR, C>* out) {
-    out->noalias() = a.transpose().lazyProduct(v);
+    out->noalias() = a.template topLeftCorner<NR, NR>().transpose().lazyProduct(v);
   }
 };
 
@@ -74,10 +75,10 @@ class CondensedStageQp {
 
  private:
   static constexpr int kNy = NX - NR;
-  // The reachable blocks of stage k's matrices, in place in p.
-  auto a_rr(const Problem& p, int k) const {
-    return p.a[static_cast<std::size_t>(a_stage_[static_cast<std::size_t>(k)])]
-        .template topLeftCorner<NR, NR>();
+  // Stage k's A (the products take its reachable block) and the reachable blocks of its B and
+  // Q, in place in p.
+  const typename Problem::StateMatrix& a_of(const Problem& p, int k) const {
+    return p.a[static_cast<std::size_t>(a_stage_[static_cast<std::size_t>(k)])];
   }
   auto b_r(const Problem& p, int k) const {
     return p.b[static_cast<std::size_t>(b_stage_[static_cast<std::size_t>(k)])]

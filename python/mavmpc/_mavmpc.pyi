@@ -167,6 +167,8 @@ class EstimatorErrorSettings:
 
 class FaultSettings:
     drop_probability: float
+    extra_latency_s: float
+    latency_jitter_s: float
     model_gain_scale: float
     model_mass_scale: float
     model_time_constant_scale: float

@@ -198,17 +198,15 @@ void bind_scenario(py::module_& m) {
       .fields(SafetyLimits::fields())
       .finish<false>();
 
-  py::class_<FaultSettings>(m, "FaultSettings",
-                            "The scenario's `faults:` (docs/faults.md). The model scales make the "
-                            "controllers and the observer believe a wrong vehicle; the plant "
-                            "keeps the true one.")
-      .def_readwrite("drop_probability", &FaultSettings::drop_probability, "[0, 1)")
-      .def_readwrite("model_mass_scale", &FaultSettings::model_mass_scale,
-                     "believed mass / true mass, in [0.5, 2]")
-      .def_readwrite("model_time_constant_scale", &FaultSettings::model_time_constant_scale,
-                     "believed tau of eq. (5) / true, in [0.5, 2]")
-      .def_readwrite("model_gain_scale", &FaultSettings::model_gain_scale,
-                     "believed k of eq. (5) / true, in [0.5, 2]");
+  // The numbers of `faults.odometry` and `faults.model` (the lists and sub-sections are the
+  // scenario file's); no keyword constructor: a scenario's faults are changed in place.
+  SettingsClass<FaultSettings>(m, "FaultSettings",
+                               "The scenario's `faults:` (docs/faults.md). The model scales make "
+                               "the controllers and the observer believe a wrong vehicle; the "
+                               "plant keeps the true one.",
+                               "faults")
+      .fields(FaultSettings::odometry_fields())
+      .fields(FaultSettings::model_fields());
 
   py::class_<Scenario>(m, "Scenario",
                        "One closed-loop experiment (a file under config/scenarios/). Load with "

@@ -50,43 +50,25 @@ double FaultSettings::recovery_from_s() const {
 
 void FaultSettings::validate(const std::string& where, int rotor_count) const {
   const std::string w = where + ": faults";
-  require_in_range(w, "odometry.drop_probability", drop_probability, {0.0, 1.0, true, false});
+  validate_fields(*this, odometry_fields(), w, "odometry.");
   for (std::size_t i = 0; i < gaps.size(); ++i) {
-    const std::string k = "odometry.gaps[" + std::to_string(i) + "].";
-    require_in_range(w, k + "start_s", gaps[i].start_s, Range::closed(0.0, 1e6));
-    require_in_range(w, k + "duration_s", gaps[i].duration_s, Range::open_closed(0.0, 1e4));
+    validate_fields(gaps[i], OdometryGap::fields(), w, "odometry.gaps[" + std::to_string(i) + "].");
   }
-  require_in_range(w, "odometry.extra_latency_s", extra_latency_s, Range::closed(0.0, 1.0));
-  require_in_range(w, "odometry.latency_jitter_s", latency_jitter_s, Range::closed(0.0, 1.0));
   for (std::size_t i = 0; i < outliers.size(); ++i) {
-    const std::string k = "odometry.outliers[" + std::to_string(i) + "].";
-    require_in_range(w, k + "time_s", outliers[i].time_s, Range::closed(0.0, 1e6));
-    require_each_in_range(w, k + "offset_m", outliers[i].offset_m, Range::closed(-1e3, 1e3));
+    validate_fields(outliers[i], OdometryOutlier::fields(), w,
+                    "odometry.outliers[" + std::to_string(i) + "].");
   }
-  require_in_range(w, "model.mass_scale", model_mass_scale, Range::closed(0.5, 2.0));
-  require_in_range(w, "model.time_constant_scale", model_time_constant_scale,
-                   Range::closed(0.5, 2.0));
-  require_in_range(w, "model.gain_scale", model_gain_scale, Range::closed(0.5, 2.0));
+  validate_fields(*this, model_fields(), w, "model.");
   if (rotor_failure) {
-    require_in_range(w, "rotor_failure.time_s", rotor_failure->time_s, Range::closed(0.0, 1e6));
+    // The rotor's range is the vehicle's, so it is checked here first.
     require_in_range(w, "rotor_failure.rotor", rotor_failure->rotor_index,
                      Range::closed(0, rotor_count - 1));
-    require_in_range(w, "rotor_failure.detection_delay_s", rotor_failure->detection_delay_s,
-                     Range::closed(0.0, 10.0));
+    validate_fields(*rotor_failure, RotorFailure::fields(), w, "rotor_failure.");
   }
   if (reference_jump) {
-    require_in_range(w, "reference_jump.time_s", reference_jump->time_s, Range::closed(0.0, 1e6));
-    require_each_in_range(w, "reference_jump.offset_m", reference_jump->offset_m,
-                          Range::closed(-1e3, 1e3));
+    validate_fields(*reference_jump, ReferenceJump::fields(), w, "reference_jump.");
   }
-  require_in_range(w, "assessment.max_error_m", assessment.max_error_m,
-                   Range::open_closed(0.0, 1e4));
-  require_in_range(w, "assessment.recovery_band_m", assessment.recovery_band_m,
-                   Range::open_closed(0.0, 1e4));
-  if (assessment.recovery_from_s) {
-    require_in_range(w, "assessment.recovery_from_s", *assessment.recovery_from_s,
-                     Range::closed(0.0, 1e6));
-  }
+  validate_fields(assessment, FaultAssessment::fields(), w, "assessment.");
   if (expected_outcomes.empty()) throw ConfigError(w + ": 'expect.outcomes' must not be empty");
 }
 

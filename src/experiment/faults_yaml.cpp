@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/yaml_settings.hpp"
 #include "mavmpc/experiment/faults.hpp"
 
 namespace mavmpc {
@@ -13,41 +14,34 @@ namespace mavmpc {
 // the scenario's own settings here; the rest is applied by the runner. Values only: the ranges
 // are FaultSettings::validate()'s (and Gust::validate()'s), rethrown at the field's line.
 void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
-  const Range any = Range::any();
   FaultSettings& f = s->faults;
+  // A list entry or a sub-section whose keys are required (but those flagged optional).
+  const auto required = [](auto defaults) {
+    return [defaults](const detail::YamlMap& e) {
+      auto entry = defaults;
+      detail::read_required_fields(e, decltype(entry)::fields(), &entry);
+      return entry;
+    };
+  };
   if (m.has("odometry")) {
     const detail::YamlMap om = m.map("odometry");
-    f.drop_probability = om.number_or("drop_probability", 0.0, any);
-    om.read_maps("gaps", &f.gaps, [&](const detail::YamlMap& g) {
-      OdometryGap gap;
-      gap.start_s = g.number("start_s", any);
-      gap.duration_s = g.number("duration_s", any);
-      return gap;
-    });
-    f.extra_latency_s = om.number_or("extra_latency_s", 0.0, any);
-    f.latency_jitter_s = om.number_or("latency_jitter_s", 0.0, any);
-    om.read_maps("outliers", &f.outliers, [&](const detail::YamlMap& o) {
-      OdometryOutlier out;
-      out.time_s = o.number("time_s", any);
-      out.offset_m = o.vec3("offset_m", any);
-      return out;
-    });
+    detail::read_fields(om, FaultSettings::odometry_fields(), &f);
+    om.read_maps("gaps", &f.gaps, required(OdometryGap{}));
+    om.read_maps("outliers", &f.outliers, required(OdometryOutlier{}));
     om.finish();
     s->sensor.latency_s += f.extra_latency_s;
     s->sensor.latency_jitter_s = f.latency_jitter_s;
   }
   if (m.has("model")) {
     const detail::YamlMap mm = m.map("model");
-    f.model_mass_scale = mm.number_or("mass_scale", 1.0, any);
-    f.model_time_constant_scale = mm.number_or("time_constant_scale", 1.0, any);
-    f.model_gain_scale = mm.number_or("gain_scale", 1.0, any);
+    detail::read_fields(mm, FaultSettings::model_fields(), &f);
     mm.finish();
   }
   if (m.has("gusts")) {
     for (const detail::YamlMap& g : m.maps("gusts")) {
       Gust gust;
-      gust.start_s = g.number("start_s", any);
-      gust.duration_s = g.number("duration_s", any);
+      gust.start_s = g.number("start_s", Range::any());  // Gust::validate()'s ranges below
+      gust.duration_s = g.number("duration_s", Range::any());
       // Speed and direction are the file's way to give Gust::velocity_mps: their rules are the
       // reader's own.
       const double speed = g.number("speed_mps", Range::closed(0.0, 100.0));
@@ -62,28 +56,18 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   }
   if (m.has("rotor_failure")) {
     const detail::YamlMap rm = m.map("rotor_failure");
-    RotorFailure r;
-    r.time_s = rm.number("time_s", any);
-    r.rotor_index = rm.integer("rotor", -detail::kAnyInt, detail::kAnyInt);
-    r.detection_delay_s = rm.number_or("detection_delay_s", 0.0, any);
+    f.rotor_failure = required(RotorFailure{})(rm);
     rm.finish();
-    f.rotor_failure = r;
   }
   if (m.has("reference_jump")) {
     const detail::YamlMap jm = m.map("reference_jump");
-    ReferenceJump j;
-    j.time_s = jm.number("time_s", any);
-    j.offset_m = jm.vec3("offset_m", any);
+    f.reference_jump = required(ReferenceJump{})(jm);
     jm.finish();
-    f.reference_jump = j;
     s->trajectory = with_reference_fault(s->trajectory, f);
   }
   if (m.has("assessment")) {
     const detail::YamlMap am = m.map("assessment");
-    FaultAssessment& a = f.assessment;
-    a.max_error_m = am.number_or("max_error_m", a.max_error_m, any);
-    a.recovery_band_m = am.number_or("recovery_band_m", a.recovery_band_m, any);
-    if (am.has("recovery_from_s")) a.recovery_from_s = am.number("recovery_from_s", any);
+    detail::read_fields(am, FaultAssessment::fields(), &f.assessment);
     am.finish();
   }
   if (m.has("expect")) {

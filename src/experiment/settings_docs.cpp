@@ -11,6 +11,7 @@
 #include "mavmpc/estimation/disturbance_observer.hpp"
 #include "mavmpc/estimation/force_engagement.hpp"
 #include "mavmpc/estimation/state_predictor.hpp"
+#include "mavmpc/experiment/faults.hpp"
 #include "mavmpc/flight/flight_plan.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
 #include "mavmpc/sim/odometry_sensor.hpp"
@@ -86,6 +87,13 @@ std::vector<std::string> settings_table_names() {
           "takeoff",
           "land",
           "landing_detector",
+          "faults.odometry",
+          "faults.odometry.gaps",
+          "faults.odometry.outliers",
+          "faults.model",
+          "faults.rotor_failure",
+          "faults.reference_jump",
+          "faults.assessment",
           "vehicle",
           "vehicle.attitude_model",
           "vehicle.limits",
@@ -138,6 +146,20 @@ std::string settings_table(const std::string& name) {
     t += rows<LandingSettings>(LandingSettings::fields());
   } else if (name == "landing_detector") {
     t += rows<LandDetectorSettings>(LandDetectorSettings::fields());
+  } else if (name == "faults.odometry") {
+    t += rows<FaultSettings>(FaultSettings::odometry_fields());
+  } else if (name == "faults.odometry.gaps") {
+    t += required_rows<OdometryGap>(OdometryGap::fields());
+  } else if (name == "faults.odometry.outliers") {
+    t += required_rows<OdometryOutlier>(OdometryOutlier::fields());
+  } else if (name == "faults.model") {
+    t += rows<FaultSettings>(FaultSettings::model_fields());
+  } else if (name == "faults.rotor_failure") {
+    t += required_rows<RotorFailure>(RotorFailure::fields());
+  } else if (name == "faults.reference_jump") {
+    t += required_rows<ReferenceJump>(ReferenceJump::fields());
+  } else if (name == "faults.assessment") {
+    t += rows<FaultAssessment>(FaultAssessment::fields());
   } else if (name == "vehicle") {
     t += required_rows<VehicleParams>(VehicleParams::fields());
   } else if (name == "vehicle.attitude_model") {

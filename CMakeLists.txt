@@ -126,7 +126,7 @@ install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mavmpc/config)
 # Every plot script the CLI runs by default (compare: report, sweeps, latency; sysid), so an
 # installed mavmpc draws the same plots as the source tree (tests/consumer checks the list).
 install(FILES scripts/plot_compare.py scripts/plot_sweeps.py scripts/plot_latency.py
-              scripts/plot_sysid.py
+              scripts/plot_setup.py scripts/plot_sysid.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/mavmpc/scripts)
 install(EXPORT mavmpcTargets NAMESPACE mavmpc::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mavmpc)

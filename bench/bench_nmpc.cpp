@@ -75,64 +75,55 @@ struct WarmFixed {
     for (int i = 0; i < 5; ++i) controller.update(problem.in);
     times_us.reserve(1 << 20);
   }
+  // The timings' statistics and the integrator's name as the label.
+  void report_to(benchmark::State& state) const {
+    report(state, times_us, "");
+    state.SetLabel(to_string(settings.integrator));
+  }
 };
 
 // range(0): 0 RK4, 1 Gauss-Legendre. prepare() alone (linearise + condense + factorise).
 void BM_NmpcPrepareFixed(benchmark::State& state) {
   WarmFixed w(state);
-  NonlinearMpc& c = w.controller;
-  const NonlinearMpcSettings& s = w.settings;
-  std::vector<double>& t = w.times_us;
   for (auto _ : state) {
     const auto t0 = Clock::now();
-    const bool ok = c.prepare(0.0);
-    t.push_back(us_since(t0));
+    const bool ok = w.controller.prepare(0.0);
+    w.times_us.push_back(us_since(t0));
     benchmark::DoNotOptimize(ok);
   }
-  report(state, t, "");
-  state.SetLabel(to_string(s.integrator));
+  w.report_to(state);
 }
 BENCHMARK(BM_NmpcPrepareFixed)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // feedback() alone: each iteration re-prepares (untimed, manual time) and times the feedback.
 void BM_NmpcFeedbackFixed(benchmark::State& state) {
   WarmFixed w(state);
-  NonlinearMpc& c = w.controller;
-  const FixedProblem& p = w.problem;
-  const NonlinearMpcSettings& s = w.settings;
-  std::vector<double>& t = w.times_us;
   int qp_iterations = 0;
   for (auto _ : state) {
-    c.prepare(0.0);
+    w.controller.prepare(0.0);
     const auto t0 = Clock::now();
-    const ControllerOutput out = c.feedback(p.in);
+    const ControllerOutput out = w.controller.feedback(w.problem.in);
     const double us = us_since(t0);
-    t.push_back(us);
+    w.times_us.push_back(us);
     state.SetIterationTime(us * 1e-6);
     benchmark::DoNotOptimize(out.command.thrust_n);
     qp_iterations = out.info.iterations;
   }
-  report(state, t, "");
+  w.report_to(state);
   state.counters["qp_iterations"] = qp_iterations;
-  state.SetLabel(to_string(s.integrator));
 }
 BENCHMARK(BM_NmpcFeedbackFixed)->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 // One full update() = feedback + prepare (the RTI tick).
 void BM_NmpcTickFixed(benchmark::State& state) {
   WarmFixed w(state);
-  NonlinearMpc& c = w.controller;
-  const FixedProblem& p = w.problem;
-  const NonlinearMpcSettings& s = w.settings;
-  std::vector<double>& t = w.times_us;
   for (auto _ : state) {
     const auto t0 = Clock::now();
-    const ControllerOutput out = c.update(p.in);
-    t.push_back(us_since(t0));
+    const ControllerOutput out = w.controller.update(w.problem.in);
+    w.times_us.push_back(us_since(t0));
     benchmark::DoNotOptimize(out.command.thrust_n);
   }
-  report(state, t, "");
-  state.SetLabel(to_string(s.integrator));
+  w.report_to(state);
 }
 BENCHMARK(BM_NmpcTickFixed)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 

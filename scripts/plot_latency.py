@@ -9,14 +9,9 @@ import json
 import os
 import sys
 
-try:
-    import matplotlib
+from plot_setup import pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError as exc:  # pragma: no cover - depends on the installation
-    sys.stderr.write("plot_latency.py: matplotlib not importable: %s\n" % exc)
-    sys.exit(3)
+plt = pyplot("plot_latency.py")
 
 
 def main():

@@ -9,14 +9,9 @@ Exit codes: 0 success, 1 malformed input, 2 usage error, 3 matplotlib not import
 import csv
 import sys
 
-try:
-    import matplotlib
+from plot_setup import pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError as exc:  # pragma: no cover - depends on the installation
-    sys.stderr.write("plot_scaling.py: matplotlib not importable: %s\n" % exc)
-    sys.exit(3)
+plt = pyplot("plot_scaling.py")
 
 
 def main():

@@ -24,7 +24,7 @@ if(NOT exported)
 endif()
 # The plot scripts `mavmpc compare` and `mavmpc sysid` look for in the data directory
 # (apps/mavmpc/cmd_compare.cpp, cmd_sysid.cpp): without them an installed CLI skips plots.
-foreach(script plot_compare.py plot_sweeps.py plot_latency.py plot_sysid.py)
+foreach(script plot_compare.py plot_sweeps.py plot_latency.py plot_setup.py plot_sysid.py)
   if(NOT EXISTS ${prefix}/share/mavmpc/scripts/${script})
     message(FATAL_ERROR "${script} is not installed under ${prefix}/share/mavmpc/scripts")
   endif()

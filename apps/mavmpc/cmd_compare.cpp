@@ -1,12 +1,15 @@
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -20,6 +23,7 @@
 #include "mavmpc/experiment/fault_campaign.hpp"
 #include "mavmpc/experiment/latency_experiment.hpp"
 #include "mavmpc/experiment/results_io.hpp"
+#include "mavmpc/experiment/results_page.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 #include "mavmpc/experiment/sweeps.hpp"
 
@@ -45,6 +49,7 @@ struct CompareOptions {
   std::string keep_logs = "one";  ///< "one": log.csv of seed 1 per case; "all": every seed
   bool no_latency = false;
   std::string latency_plot_script = "scripts/plot_latency.py";
+  std::string docs;  ///< a Markdown file whose measured block this run regenerates (--docs)
 };
 
 const std::vector<std::string> kExperiments = {"hover_no_wind", "hover_wind", "step_x",
@@ -324,7 +329,55 @@ SweepResults run_sweeps(const CompareOptions& o, const std::vector<std::string>&
   return r;
 }
 
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path.string() + ": cannot read");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The command that regenerates the docs' block, as the block names it.
+std::string docs_command(const CompareOptions& o, int seeds) {
+  std::string c = "mavmpc compare --out " + o.out;
+  if (o.quick) {
+    c += " --quick";
+  } else if (seeds != CompareOptions().seeds) {
+    c += " --seeds " + std::to_string(seeds);
+  }
+  if (o.no_sweeps) c += " --no-sweeps";
+  if (o.no_latency) c += " --no-latency";
+  if (o.no_plots) c += " --no-plots";
+  for (const std::string& name : o.controllers) c += " --controllers " + name;
+  return c + " --docs " + o.docs;
+}
+
+// --docs: the block between the file's markers rendered from this run's results, and the data
+// it was rendered from beside the file (<name>_data.json), for the test that checks the block.
+void write_docs(const CompareOptions& o, const nlohmann::json& results, ResultsPageStamp stamp) {
+  const fs::path doc(o.docs);
+  const std::string data = results_page_data(results.dump(), stamp);
+  const std::string updated =
+      with_results_page(read_text(doc), results_page_markdown(data), doc.string());
+  fs::path data_file = doc;
+  data_file.replace_filename(doc.stem().string() + "_data.json");
+  write_text(data_file, data);
+  write_text(doc, updated);
+  std::printf("docs: %s (data: %s)\n", doc.c_str(), data_file.c_str());
+}
+
+std::string utc_date() {
+  const std::time_t now = std::time(nullptr);
+  std::tm t{};
+  gmtime_r(&now, &t);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", &t);
+  return buf;
+}
+
 void compare_command(const CompareOptions& given) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   CompareOptions o = given;
   o.config_dir = shipped_or_given(o.config_dir, CompareOptions().config_dir);
   o.faults_dir = shipped_or_given(o.faults_dir, CompareOptions().faults_dir);
@@ -348,6 +401,11 @@ void compare_command(const CompareOptions& given) {
   }
   if (o.sweep_only && o.no_sweeps) {
     throw ConfigError("--sweep-only and --no-sweeps exclude each other");
+  }
+  if (!o.docs.empty()) {
+    // Checked before anything runs: a long run must not end on a file it cannot update.
+    if (o.sweep_only) throw ConfigError("--docs needs the paper's experiments: not --sweep-only");
+    results_page_block(read_text(o.docs), o.docs);
   }
   const bool keep_all = o.keep_logs == "all";
   std::vector<Scenario> scenarios;
@@ -434,6 +492,16 @@ void compare_command(const CompareOptions& given) {
   }
   // Last: a report.md is there only when everything it describes is.
   write_text(out / "report.md", report);
+  if (!o.docs.empty()) {
+    ResultsPageStamp stamp;
+    stamp.date = utc_date();
+    stamp.command = docs_command(o, seeds);
+    stamp.seeds = seeds;
+    stamp.wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    stamp.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    write_docs(o, results, stamp);
+  }
 
   int crashed = 0;
   for (const RunResult& r : runs) crashed += r.summary.crashed ? 1 : 0;
@@ -457,6 +525,10 @@ void add_compare_command(CLI::App& app) {
       "Run the paper's experiment suite for every controller and write report.md, "
       "results.json, logs and plots");
   c->add_option("--out", opts->out, "Output directory")->required();
+  c->add_option("--docs", opts->docs,
+                "Regenerate this Markdown file's measured block (between <!-- compare:results "
+                "--> and <!-- /compare -->, e.g. docs/results.md) from the run, and write the "
+                "data beside it (<name>_data.json)");
   c->add_option("--seeds", opts->seeds, "Seeds per experiment")->check(CLI::Range(1, 1000));
   c->add_flag("--quick", opts->quick,
               "One seed per experiment and a reduced sweep (4 peak accelerations, 3 step sizes), "

@@ -1,14 +1,18 @@
+#include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <string>
 
 #include "cli_values.hpp"
 #include "commands.hpp"
 #include "data_files.hpp"
+#include "docs_block.hpp"
 #include "mavmpc/control/lmpc.hpp"
 #include "mavmpc/control/nmpc.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/experiment/controller_factory.hpp"
+#include "mavmpc/experiment/results_page.hpp"
 #include "mavmpc/experiment/scenario.hpp"
 #include "mavmpc/experiment/solve_time_bench.hpp"
 
@@ -21,7 +25,20 @@ struct BenchOptions {
   int repetitions = 5000;
   int horizon = 0;        // 0: the scenario's
   std::string qp_method;  // empty: the scenario's
+  std::string docs;       // a page whose bench:<controller> block this run regenerates
 };
+
+// The command that regenerates the docs' block, as the block names it.
+std::string docs_command(const BenchOptions& o) {
+  std::string c = "mavmpc bench --controller " + o.controller;
+  if (o.scenario != BenchOptions().scenario) c += " --scenario " + o.scenario;
+  if (o.repetitions != BenchOptions().repetitions) {
+    c += " --repetitions " + std::to_string(o.repetitions);
+  }
+  if (o.horizon > 0) c += " --horizon " + std::to_string(o.horizon);
+  if (!o.qp_method.empty()) c += " --qp-method " + o.qp_method;
+  return c + " --docs " + o.docs;
+}
 
 QpMethod parse_qp_method(const std::string& m) {
   if (const auto method = enum_from_name(kQpMethodNames, m)) return *method;
@@ -29,6 +46,10 @@ QpMethod parse_qp_method(const std::string& m) {
 }
 
 void bench_command(const BenchOptions& o) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
+  const std::string block = "bench:" + o.controller;
+  if (!o.docs.empty()) check_docs_block(o.docs, block);
   Scenario scenario = load_scenario_file(
       o.scenario == BenchOptions().scenario ? find_shipped_file(o.scenario) : o.scenario);
   if (o.horizon > 0) {
@@ -46,15 +67,15 @@ void bench_command(const BenchOptions& o) {
   // problem their labels name (the governor would cut the 10 m offset to its step limit).
   std::unique_ptr<Controller> controller = make_bare_controller(o.controller, scenario);
   const std::vector<SolveTimeCase> cases = time_controller(*controller, scenario, o.repetitions);
-  std::string method;
+  std::string qp_method;
   if (const auto* l = dynamic_cast<const LinearMpc*>(controller.get())) {
-    method = std::string(", QP ") + to_string(l->qp_method());
+    qp_method = to_string(l->qp_method());
   } else if (const auto* n = dynamic_cast<const NonlinearMpc*>(controller.get())) {
-    method = std::string(", QP ") + to_string(n->qp_method());
+    qp_method = to_string(n->qp_method());
   }
   std::printf("%s (bare) update() wall time, N = %d, dt = %.4f s%s, %d calls per static case\n",
               controller->name().c_str(), controller->horizon_steps(), controller->horizon_dt_s(),
-              method.c_str(), o.repetitions);
+              qp_method.empty() ? "" : (", QP " + qp_method).c_str(), o.repetitions);
   std::printf("%-34s %9s %9s %9s %9s | %9s %9s | %9s %9s | %7s\n", "case", "mean[us]", "p50[us]",
               "p99[us]", "max[us]", "fb p50", "fb p99", "prep p50", "prep p99", "iters");
   for (const SolveTimeCase& c : cases) {
@@ -66,6 +87,21 @@ void bench_command(const BenchOptions& o) {
   std::printf(
       "update = feedback (state in -> command out) + preparation (for the next tick) [us].\n");
   std::printf("max is dominated by the operating system on a shared machine; read p50 and p99.\n");
+  if (!o.docs.empty()) {
+    BenchPageRun run{controller->name(),
+                     controller->horizon_steps(),
+                     controller->horizon_dt_s(),
+                     qp_method,
+                     o.repetitions,
+                     cases};
+    ResultsPageStamp stamp;
+    stamp.date = utc_date();
+    stamp.command = docs_command(o);
+    stamp.wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    stamp.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    write_docs_block(o.docs, block, bench_page_data(run, stamp));
+  }
 }
 
 }  // namespace
@@ -88,6 +124,10 @@ void add_bench_command(CLI::App& app) {
       ->add_option("--qp-method", opts->qp_method,
                    "MPC QP path: " + enum_words(kQpMethodNames, " or "))
       ->check(CLI::IsMember(enum_word_list(kQpMethodNames)));
+  bench->add_option("--docs", opts->docs,
+                    "Regenerate this Markdown file's bench:<controller> block (e.g. "
+                    "docs/results.md) from the run, and write the data beside it "
+                    "(<name>_bench_<controller>.json)");
   bench->callback([opts]() { bench_command(*opts); });
 }
 

@@ -9,13 +9,13 @@
 #include <iomanip>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "commands.hpp"
 #include "data_files.hpp"
+#include "docs_block.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/core/output_files.hpp"
 #include "mavmpc/experiment/comparison.hpp"
@@ -329,14 +329,6 @@ SweepResults run_sweeps(const CompareOptions& o, const std::vector<std::string>&
   return r;
 }
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path.string() + ": cannot read");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The command that regenerates the docs' block, as the block names it.
 std::string docs_command(const CompareOptions& o, int seeds) {
   std::string c = "mavmpc compare --out " + o.out;
@@ -350,29 +342,6 @@ std::string docs_command(const CompareOptions& o, int seeds) {
   if (o.no_plots) c += " --no-plots";
   for (const std::string& name : o.controllers) c += " --controllers " + name;
   return c + " --docs " + o.docs;
-}
-
-// --docs: the block between the file's markers rendered from this run's results, and the data
-// it was rendered from beside the file (<name>_data.json), for the test that checks the block.
-void write_docs(const CompareOptions& o, const nlohmann::json& results, ResultsPageStamp stamp) {
-  const fs::path doc(o.docs);
-  const std::string data = results_page_data(results.dump(), stamp);
-  const std::string updated =
-      with_results_page(read_text(doc), results_page_markdown(data), doc.string());
-  fs::path data_file = doc;
-  data_file.replace_filename(doc.stem().string() + "_data.json");
-  write_text(data_file, data);
-  write_text(doc, updated);
-  std::printf("docs: %s (data: %s)\n", doc.c_str(), data_file.c_str());
-}
-
-std::string utc_date() {
-  const std::time_t now = std::time(nullptr);
-  std::tm t{};
-  gmtime_r(&now, &t);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", &t);
-  return buf;
 }
 
 void compare_command(const CompareOptions& given) {
@@ -405,7 +374,7 @@ void compare_command(const CompareOptions& given) {
   if (!o.docs.empty()) {
     // Checked before anything runs: a long run must not end on a file it cannot update.
     if (o.sweep_only) throw ConfigError("--docs needs the paper's experiments: not --sweep-only");
-    results_page_block(read_text(o.docs), o.docs);
+    check_docs_block(o.docs, "compare:results");
   }
   const bool keep_all = o.keep_logs == "all";
   std::vector<Scenario> scenarios;
@@ -500,7 +469,7 @@ void compare_command(const CompareOptions& given) {
     stamp.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     stamp.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-    write_docs(o, results, stamp);
+    write_docs_block(o.docs, "compare:results", results_page_data(results.dump(), stamp));
   }
 
   int crashed = 0;
@@ -528,7 +497,7 @@ void add_compare_command(CLI::App& app) {
   c->add_option("--docs", opts->docs,
                 "Regenerate this Markdown file's measured block (between <!-- compare:results "
                 "--> and <!-- /compare -->, e.g. docs/results.md) from the run, and write the "
-                "data beside it (<name>_data.json)");
+                "data beside it (<name>_compare.json)");
   c->add_option("--seeds", opts->seeds, "Seeds per experiment")->check(CLI::Range(1, 1000));
   c->add_flag("--quick", opts->quick,
               "One seed per experiment and a reduced sweep (4 peak accelerations, 3 step sizes), "

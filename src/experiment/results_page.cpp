@@ -1,5 +1,7 @@
 #include "mavmpc/experiment/results_page.hpp"
 
+#include <algorithm>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "experiment/report_template.hpp"
@@ -8,22 +10,40 @@
 namespace mavmpc {
 namespace {
 
-constexpr const char* kBegin = "<!-- compare:results -->";  // on a line of its own
-constexpr const char* kEnd = "<!-- /compare -->";
+constexpr const char* kCompareBlock = "compare:results";
+constexpr const char* kBenchPrefix = "bench:";
 
-// [begin of the block, end of the block) in doc.
-std::pair<std::size_t, std::size_t> block_span(const std::string& doc, const std::string& where) {
-  const std::string begin_line = std::string(kBegin) + "\n";
-  const std::size_t begin = doc.find(begin_line);
-  const std::size_t end = doc.find(kEnd);
-  const bool once = begin != std::string::npos &&
-                    doc.find(begin_line, begin + 1) == std::string::npos &&
-                    end != std::string::npos && doc.find(kEnd, end + 1) == std::string::npos;
-  if (!once || end < begin) {
-    throw ConfigError(where + ": needs one '" + kBegin + "' line and one '" + kEnd +
-                      "' after it, around the measured block");
+// The opening and the closing line of block `name`.
+std::pair<std::string, std::string> markers(const std::string& name) {
+  return {"<!-- " + name + " -->\n", "<!-- /" + name.substr(0, name.find(':')) + " -->"};
+}
+
+// [begin of the block's text, its end) in doc.
+std::pair<std::size_t, std::size_t> block_span(const std::string& doc, const std::string& name,
+                                               const std::string& where) {
+  const auto [open, close] = markers(name);
+  const std::size_t begin = doc.find(open);
+  const bool opened_once =
+      begin != std::string::npos && doc.find(open, begin + 1) == std::string::npos;
+  const std::size_t end = opened_once ? doc.find(close, begin) : std::string::npos;
+  const std::size_t next_open = opened_once ? doc.find("<!-- ", begin + open.size()) : 0;
+  if (!opened_once || end == std::string::npos || next_open < end) {
+    throw ConfigError(where + ": needs one '" + open.substr(0, open.size() - 1) + "' line and a '" +
+                      close + "' after it, around the generated block");
   }
-  return {begin + begin_line.size(), end};
+  return {begin + open.size(), end};
+}
+
+nlohmann::json stamp_json(const ResultsPageStamp& s) {
+  return {{"date", s.date},
+          {"command", s.command},
+          {"seeds", s.seeds},
+          {"wall_s", s.wall_s},
+          {"cpu_s", s.cpu_s}};
+}
+
+nlohmann::json timing_json(const TimingStats& t) {
+  return {{"mean", t.mean}, {"p50", t.p50}, {"p99", t.p99}, {"max", t.max}};
 }
 
 }  // namespace
@@ -36,11 +56,7 @@ std::string results_page_data(const std::string& results_json, const ResultsPage
         "--docs: the run has no findings of the paper's experiments (a --sweep-only run?)");
   }
   nlohmann::json data = findings->at("comparison");
-  data["stamp"] = {{"date", stamp.date},
-                   {"command", stamp.command},
-                   {"seeds", stamp.seeds},
-                   {"wall_s", stamp.wall_s},
-                   {"cpu_s", stamp.cpu_s}};
+  data["stamp"] = stamp_json(stamp);
   const bool sweep = results.contains("sweeps") && results.at("sweeps").contains("findings") &&
                      results.at("sweeps").at("findings").contains("aggressiveness");
   data["has_sweep"] = sweep;
@@ -65,20 +81,71 @@ std::string results_page_data(const std::string& results_json, const ResultsPage
   return data.dump(1) + "\n";
 }
 
-std::string results_page_markdown(const std::string& data_json) {
-  return detail::render_template("config/reports/results_page.md",
-                                 nlohmann::json::parse(data_json));
+std::string bench_page_data(const BenchPageRun& run, const ResultsPageStamp& stamp) {
+  nlohmann::json cases = nlohmann::json::array();
+  for (const SolveTimeCase& c : run.cases) {
+    cases.push_back({{"name", c.name},
+                     {"update_us", timing_json(c.update_us)},
+                     {"feedback_us", timing_json(c.feedback_us)},
+                     {"preparation_us", timing_json(c.preparation_us)},
+                     {"mean_iterations", c.mean_iterations}});
+  }
+  const nlohmann::json data = {{"stamp", stamp_json(stamp)},
+                               {"controller", run.controller},
+                               {"horizon_steps", run.horizon_steps},
+                               {"dt_s", run.dt_s},
+                               {"qp_method", run.qp_method},
+                               {"has_qp", !run.qp_method.empty()},
+                               {"repetitions", run.repetitions},
+                               {"split", run.controller == "nmpc"},
+                               {"cases", cases}};
+  return data.dump(1) + "\n";
 }
 
-std::string with_results_page(const std::string& doc, const std::string& block,
-                              const std::string& where) {
-  const auto [begin, end] = block_span(doc, where);
+std::string generated_block_markdown(const std::string& name, const std::string& data_json) {
+  const nlohmann::json data = nlohmann::json::parse(data_json);
+  if (name == kCompareBlock) return detail::render_template("config/reports/results_page.md", data);
+  if (name.rfind(kBenchPrefix, 0) == 0) {
+    return detail::render_template("config/reports/bench_page.md", data);
+  }
+  throw ConfigError("generated block '" + name + "': allowed: " + kCompareBlock + ", " +
+                    kBenchPrefix + "<controller>");
+}
+
+std::string generated_block_data_path(const std::string& doc_path, const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path doc(doc_path);
+  std::string suffix = name == kCompareBlock ? "_compare" : "_bench_" + name.substr(6);
+  fs::path data = doc;
+  data.replace_filename(doc.stem().string() + suffix + ".json");
+  return data.string();
+}
+
+std::string with_generated_block(const std::string& doc, const std::string& name,
+                                 const std::string& block, const std::string& where) {
+  const auto [begin, end] = block_span(doc, name, where);
   return doc.substr(0, begin) + block + doc.substr(end);
 }
 
-std::string results_page_block(const std::string& doc, const std::string& where) {
-  const auto [begin, end] = block_span(doc, where);
+std::string generated_block(const std::string& doc, const std::string& name,
+                            const std::string& where) {
+  const auto [begin, end] = block_span(doc, name, where);
   return doc.substr(begin, end - begin);
+}
+
+std::vector<std::string> generated_block_names(const std::string& doc) {
+  std::vector<std::pair<std::size_t, std::string>> found;
+  for (const char* kind : {"<!-- compare:", "<!-- bench:"}) {
+    for (std::size_t at = doc.find(kind); at != std::string::npos; at = doc.find(kind, at + 1)) {
+      const std::size_t end = doc.find(" -->", at);
+      if (end == std::string::npos) break;
+      found.emplace_back(at, doc.substr(at + 5, end - at - 5));
+    }
+  }
+  std::sort(found.begin(), found.end());
+  std::vector<std::string> names;
+  for (const auto& f : found) names.push_back(f.second);
+  return names;
 }
 
 }  // namespace mavmpc

@@ -1,37 +1,64 @@
 #pragma once
-/// \file The measured block of docs/results.md: `mavmpc compare --docs docs/results.md` renders
-/// config/reports/results_page.md from the run's findings and puts it between the file's
-/// "<!-- compare:results -->" and "<!-- /compare -->" markers, and writes the data it rendered
-/// beside the file (docs/results_data.json), so that a test can check that the committed block is
-/// the render of the committed data. The block is dated and names the command that made it.
+/// \file The generated blocks of docs/results.md. A block stands between "<!-- NAME -->" and
+/// "<!-- /KIND -->" lines (KIND is NAME up to its colon): `mavmpc compare --docs FILE` renders
+/// config/reports/results_page.md from the run's findings into the block `compare:results`, and
+/// `mavmpc bench --controller C --docs FILE` config/reports/bench_page.md from its timings into
+/// `bench:C`. Each writes the data it rendered beside the file (FILE's stem, then _compare.json or
+/// _bench_C.json), so that a test checks that every committed block is the render of the
+/// committed data. A block is dated and names the command that made it.
 
 #include <string>
+#include <vector>
+
+#include "mavmpc/experiment/solve_time_bench.hpp"
 
 namespace mavmpc {
 
-/// What the block says of the run that made it.
+/// What a block says of the run that made it.
 struct ResultsPageStamp {
   std::string date;     ///< UTC, YYYY-MM-DD
   std::string command;  ///< the command line, to run again
-  int seeds = 0;
-  double wall_s = 0.0;  ///< the whole compare run
+  int seeds = 0;        ///< compare only
+  double wall_s = 0.0;  ///< the whole run
   double cpu_s = 0.0;
 };
 
-/// The data of the block (JSON text) from compare's results.json (its text, with the findings):
-/// the paper's experiments, and the aggressiveness sweep and the latency experiment when they
-/// ran. Throws ConfigError when results.json has no comparison findings (a --sweep-only run).
+/// The data of the compare block (JSON text) from compare's results.json (its text, with the
+/// findings): the paper's experiments, and the aggressiveness sweep and the latency experiment
+/// when they ran. Throws ConfigError when results.json has no comparison findings (a
+/// --sweep-only run).
 std::string results_page_data(const std::string& results_json, const ResultsPageStamp& stamp);
 
-/// The block (Markdown, without the markers) rendered from results_page_data's JSON text.
-std::string results_page_markdown(const std::string& data_json);
+/// The data of a bench block (JSON text): the controller, its grid and QP path, and each case's
+/// update(), feedback and preparation times.
+struct BenchPageRun {
+  std::string controller;
+  int horizon_steps = 0;
+  double dt_s = 0.0;
+  std::string qp_method;  ///< "" for the PID
+  int repetitions = 0;
+  std::vector<SolveTimeCase> cases;
+};
+std::string bench_page_data(const BenchPageRun& run, const ResultsPageStamp& stamp);
 
-/// `doc` with the text between its markers replaced by `block`. Throws ConfigError naming
-/// `where` when the markers are missing, repeated or out of order.
-std::string with_results_page(const std::string& doc, const std::string& block,
-                              const std::string& where);
+/// The block `name` ("compare:results" or "bench:<controller>") rendered from its data's JSON
+/// text. Throws ConfigError for another name.
+std::string generated_block_markdown(const std::string& name, const std::string& data_json);
 
-/// The committed block of `doc` (between the markers); throws as with_results_page.
-std::string results_page_block(const std::string& doc, const std::string& where);
+/// Where `doc` (FILE) keeps the data of block `name`: FILE's stem + "_compare.json" or
+/// "_bench_<controller>.json", beside it.
+std::string generated_block_data_path(const std::string& doc_path, const std::string& name);
+
+/// `doc` with the text of block `name` replaced by `block`. Throws ConfigError naming `where`
+/// when the block's markers are missing, repeated or out of order.
+std::string with_generated_block(const std::string& doc, const std::string& name,
+                                 const std::string& block, const std::string& where);
+
+/// The text of block `name` in `doc`; throws as with_generated_block.
+std::string generated_block(const std::string& doc, const std::string& name,
+                            const std::string& where);
+
+/// The names of the generated blocks in `doc`, in order.
+std::vector<std::string> generated_block_names(const std::string& doc);
 
 }  // namespace mavmpc

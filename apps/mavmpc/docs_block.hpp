@@ -1,0 +1,20 @@
+#pragma once
+// --docs of `compare` and `bench`: a generated block of a Markdown page (results_page.hpp).
+
+#include <string>
+
+namespace mavmpc::cli {
+
+/// Throws ConfigError unless `doc_path` can be read and holds block `name` once: checked before
+/// a long run, so that it cannot end on a file it cannot update.
+void check_docs_block(const std::string& doc_path, const std::string& name);
+
+/// Renders block `name` from `data_json` into `doc_path` and writes the data beside it
+/// (generated_block_data_path), each file whole; prints both paths.
+void write_docs_block(const std::string& doc_path, const std::string& name,
+                      const std::string& data_json);
+
+/// Today in UTC, YYYY-MM-DD: the date a block carries.
+std::string utc_date();
+
+}  // namespace mavmpc::cli

@@ -49,8 +49,20 @@ struct CompareOptions {
   std::string keep_logs = "one";  ///< "one": log.csv of seed 1 per case; "all": every seed
   bool no_latency = false;
   std::string latency_plot_script = "scripts/plot_latency.py";
-  std::string docs;  ///< a Markdown file whose measured block this run regenerates (--docs)
+  std::string docs;      ///< a Markdown file whose measured block this run regenerates (--docs)
+  bool realism = false;  ///< every scenario with the realism profile (with_realism_profile)
 };
+
+// A scenario file of the comparison, with the realism profile when --realism asks for it.
+Scenario load_experiment(const CompareOptions& o, const fs::path& file) {
+  const Scenario s = load_scenario_file(file.string());
+  return o.realism ? with_realism_profile(s) : s;
+}
+
+// The docs' block this run regenerates.
+std::string docs_block_name(const CompareOptions& o) {
+  return o.realism ? "compare:realism" : "compare:results";
+}
 
 const std::vector<std::string> kExperiments = {"hover_no_wind", "hover_wind", "step_x",
                                                "step_x_large", "aggressive_wind"};
@@ -208,7 +220,7 @@ LatencyFindings latency_experiment(const CompareOptions& o, const fs::path& out,
   }
   std::vector<LatencyCase> cases;
   const std::vector<Scenario> scenarios =
-      latency_scenarios(load_scenario_file(file.string()), {0.0, 0.02, 0.04}, &cases);
+      latency_scenarios(load_experiment(o, file), {0.0, 0.02, 0.04}, &cases);
   const std::vector<ComparisonJob> jobs = latency_jobs(controllers, cases.size(), 1);
   std::fprintf(stderr, "latency experiment: %zu runs\n", jobs.size());
   const std::vector<RunResult> runs = run_comparison(scenarios, jobs, threads);
@@ -294,7 +306,7 @@ void fault_campaign_command(const CompareOptions& o) {
 SweepResults run_sweeps(const CompareOptions& o, const std::vector<std::string>& controllers,
                         int seeds, int threads) {
   auto load = [&](const std::string& name) {
-    return load_scenario_file((fs::path(o.config_dir) / (name + ".yaml")).string());
+    return load_experiment(o, fs::path(o.config_dir) / (name + ".yaml"));
   };
   const Scenario aggressive = load("aggressive_wind");
   std::vector<SweepPoint> points =
@@ -340,6 +352,7 @@ std::string docs_command(const CompareOptions& o, int seeds) {
   if (o.no_sweeps) c += " --no-sweeps";
   if (o.no_latency) c += " --no-latency";
   if (o.no_plots) c += " --no-plots";
+  if (o.realism) c += " --realism";
   for (const std::string& name : o.controllers) c += " --controllers " + name;
   return c + " --docs " + o.docs;
 }
@@ -374,13 +387,13 @@ void compare_command(const CompareOptions& given) {
   if (!o.docs.empty()) {
     // Checked before anything runs: a long run must not end on a file it cannot update.
     if (o.sweep_only) throw ConfigError("--docs needs the paper's experiments: not --sweep-only");
-    check_docs_block(o.docs, "compare:results");
+    check_docs_block(o.docs, docs_block_name(o));
   }
   const bool keep_all = o.keep_logs == "all";
   std::vector<Scenario> scenarios;
   if (!o.sweep_only) {
     for (const std::string& name : kExperiments) {
-      scenarios.push_back(load_scenario_file((fs::path(o.config_dir) / (name + ".yaml")).string()));
+      scenarios.push_back(load_experiment(o, fs::path(o.config_dir) / (name + ".yaml")));
     }
   }
   const std::vector<std::string> controllers = checked_controllers(o.controllers);
@@ -469,7 +482,8 @@ void compare_command(const CompareOptions& given) {
     stamp.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     stamp.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-    write_docs_block(o.docs, "compare:results", results_page_data(results.dump(), stamp));
+    stamp.realism = o.realism;
+    write_docs_block(o.docs, docs_block_name(o), results_page_data(results.dump(), stamp));
   }
 
   int crashed = 0;
@@ -496,8 +510,13 @@ void add_compare_command(CLI::App& app) {
   c->add_option("--out", opts->out, "Output directory")->required();
   c->add_option("--docs", opts->docs,
                 "Regenerate this Markdown file's measured block (between <!-- compare:results "
-                "--> and <!-- /compare -->, e.g. docs/results.md) from the run, and write the "
-                "data beside it (<name>_compare.json)");
+                "--> and <!-- /compare -->, e.g. docs/results.md; with --realism "
+                "compare:realism) from the run, and write the data beside it "
+                "(<name>_compare.json, <name>_realism.json)");
+  c->add_flag("--realism", opts->realism,
+              "Fly every experiment with the realism profile on (estimator error, vibration, "
+              "thrust noise; Dryden turbulence in place of the Gauss-Markov one where there is "
+              "a mean wind; docs/simulator.md)");
   c->add_option("--seeds", opts->seeds, "Seeds per experiment")->check(CLI::Range(1, 1000));
   c->add_flag("--quick", opts->quick,
               "One seed per experiment and a reduced sweep (4 peak accelerations, 3 step sizes), "

@@ -11,6 +11,7 @@ namespace mavmpc {
 namespace {
 
 constexpr const char* kCompareBlock = "compare:results";
+constexpr const char* kRealismBlock = "compare:realism";
 constexpr const char* kBenchPrefix = "bench:";
 
 // The opening and the closing line of block `name`.
@@ -35,11 +36,8 @@ std::pair<std::size_t, std::size_t> block_span(const std::string& doc, const std
 }
 
 nlohmann::json stamp_json(const ResultsPageStamp& s) {
-  return {{"date", s.date},
-          {"command", s.command},
-          {"seeds", s.seeds},
-          {"wall_s", s.wall_s},
-          {"cpu_s", s.cpu_s}};
+  return {{"date", s.date},     {"command", s.command}, {"seeds", s.seeds},
+          {"wall_s", s.wall_s}, {"cpu_s", s.cpu_s},     {"realism", s.realism}};
 }
 
 nlohmann::json timing_json(const TimingStats& t) {
@@ -104,18 +102,22 @@ std::string bench_page_data(const BenchPageRun& run, const ResultsPageStamp& sta
 
 std::string generated_block_markdown(const std::string& name, const std::string& data_json) {
   const nlohmann::json data = nlohmann::json::parse(data_json);
-  if (name == kCompareBlock) return detail::render_template("config/reports/results_page.md", data);
+  if (name == kCompareBlock || name == kRealismBlock) {
+    return detail::render_template("config/reports/results_page.md", data);
+  }
   if (name.rfind(kBenchPrefix, 0) == 0) {
     return detail::render_template("config/reports/bench_page.md", data);
   }
   throw ConfigError("generated block '" + name + "': allowed: " + kCompareBlock + ", " +
-                    kBenchPrefix + "<controller>");
+                    kRealismBlock + ", " + kBenchPrefix + "<controller>");
 }
 
 std::string generated_block_data_path(const std::string& doc_path, const std::string& name) {
   namespace fs = std::filesystem;
   const fs::path doc(doc_path);
-  std::string suffix = name == kCompareBlock ? "_compare" : "_bench_" + name.substr(6);
+  const std::string suffix = name == kCompareBlock   ? "_compare"
+                             : name == kRealismBlock ? "_realism"
+                                                     : "_bench_" + name.substr(6);
   fs::path data = doc;
   data.replace_filename(doc.stem().string() + suffix + ".json");
   return data.string();

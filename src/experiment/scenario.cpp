@@ -362,6 +362,21 @@ Scenario parse_scenario_yaml(const std::string& text, const std::string& source,
   return s;
 }
 
+Scenario with_realism_profile(Scenario scenario) {
+  scenario.sim.realism.enabled = true;
+  WindSettings& w = scenario.wind;
+  const double horizontal_mps = Eigen::Vector2d(w.mean_mps.x(), w.mean_mps.y()).norm();
+  if (w.turbulence_model == TurbulenceModel::kGaussMarkov && w.turbulence_intensity_mps > 0.0 &&
+      horizontal_mps >= 0.5) {
+    w.turbulence_intensity_mps = 0.0;
+    w.turbulence_model = TurbulenceModel::kDryden;
+    w.dryden_w20_mps = horizontal_mps;
+    w.dryden_altitude_m = 1.0;
+  }
+  scenario.validate();
+  return scenario;
+}
+
 Scenario load_scenario_file(const std::string& path) {
   const std::filesystem::path p(path);
   const std::string text = detail::read_text_file(path, "file");

@@ -29,6 +29,29 @@ TEST(RealismProfile, TheScenarioSectionTurnsItOnAndTheHoverFeelsIt) {
   EXPECT_LT(b.summary.rmse.xyz, 0.04);
 }
 
+// What `mavmpc compare --realism` flies: the profile on, and Dryden turbulence at the mean wind's
+// speed in place of a Gauss-Markov one only where there is a horizontal mean wind.
+TEST(RealismProfile, CompareRealismTurnsItOnAndPutsDrydenWhereThereIsAMeanWind) {
+  const std::string wind =
+      "wind: {mean_mps: [6, 8, 1], turbulence_intensity_mps: 1.0, "
+      "turbulence_correlation_time_s: 1.0}\n";
+  const Scenario windy = with_realism_profile(test::neo_scenario(std::string(kHover) + wind));
+  EXPECT_TRUE(windy.sim.realism.enabled);
+  EXPECT_EQ(windy.wind.turbulence_model, TurbulenceModel::kDryden);
+  EXPECT_DOUBLE_EQ(windy.wind.dryden_w20_mps, 10.0);  // |(6, 8)|: the vertical part not counted
+  EXPECT_DOUBLE_EQ(windy.wind.dryden_altitude_m, 1.0);
+  EXPECT_DOUBLE_EQ(windy.wind.turbulence_intensity_mps, 0.0);
+  const std::string still_air = "wind: {turbulence_intensity_mps: 1.0}\n";
+  const Scenario gusty = with_realism_profile(test::neo_scenario(std::string(kHover) + still_air));
+  EXPECT_TRUE(gusty.sim.realism.enabled);
+  EXPECT_EQ(gusty.wind.turbulence_model, TurbulenceModel::kGaussMarkov);
+  EXPECT_DOUBLE_EQ(gusty.wind.turbulence_intensity_mps, 1.0);
+  const Scenario calm = with_realism_profile(test::neo_scenario(kHover));
+  EXPECT_TRUE(calm.sim.realism.enabled);
+  EXPECT_EQ(calm.wind.turbulence_model, TurbulenceModel::kGaussMarkov);
+  EXPECT_DOUBLE_EQ(calm.wind.dryden_w20_mps, 0.0);
+}
+
 TEST(RealismProfile, ErrorsNameTheFileLineKeyValueAndRange) {
   try {
     test::neo_scenario(std::string(kHover) +

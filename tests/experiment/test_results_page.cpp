@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -32,16 +33,23 @@ std::string read(const fs::path& p) {
 const fs::path kDocs = fs::path(MAVMPC_SOURCE_DIR) / "docs";
 
 TEST(ResultsPage, CommittedBlocksAreTheRenderOfTheCommittedData) {
-  const std::string path = (kDocs / "results.md").string();
-  const std::string doc = read(path);
-  const std::vector<std::string> names = generated_block_names(doc);
-  EXPECT_EQ(names, (std::vector<std::string>{"compare:results", "bench:lmpc", "bench:nmpc"}));
-  for (const std::string& name : names) {
-    const std::string data = read(generated_block_data_path(path, name));
-    ASSERT_FALSE(data.empty()) << generated_block_data_path(path, name) << " is missing";
-    EXPECT_EQ(generated_block(doc, name, path), generated_block_markdown(name, data))
-        << name << ": regenerate with the command the block names";
+  std::map<std::string, std::vector<std::string>> blocks;
+  for (const auto& entry : fs::directory_iterator(kDocs)) {
+    if (entry.path().extension() != ".md") continue;
+    const std::string path = entry.path().string();
+    const std::string doc = read(path);
+    for (const std::string& name : generated_block_names(doc)) {
+      blocks[entry.path().filename().string()].push_back(name);
+      const std::string data = read(generated_block_data_path(path, name));
+      ASSERT_FALSE(data.empty()) << generated_block_data_path(path, name) << " is missing";
+      EXPECT_EQ(generated_block(doc, name, path), generated_block_markdown(name, data))
+          << path << ", " << name << ": regenerate with the command the block names";
+    }
   }
+  const std::map<std::string, std::vector<std::string>> expected = {
+      {"results.md", {"compare:results", "bench:lmpc", "bench:nmpc"}},
+      {"simulator.md", {"compare:realism"}}};
+  EXPECT_EQ(blocks, expected);
 }
 
 // The committed data with one figure of each table replaced by a value no run gives.

@@ -1,11 +1,12 @@
 #pragma once
 /// \file The generated blocks of docs/results.md. A block stands between "<!-- NAME -->" and
 /// "<!-- /KIND -->" lines (KIND is NAME up to its colon): `mavmpc compare --docs FILE` renders
-/// config/reports/results_page.md from the run's findings into the block `compare:results`, and
+/// config/reports/results_page.md from the run's findings into the block `compare:results`
+/// (`compare:realism` with --realism), and
 /// `mavmpc bench --controller C --docs FILE` config/reports/bench_page.md from its timings into
 /// `bench:C`. Each writes the data it rendered beside the file (FILE's stem, then _compare.json or
-/// _bench_C.json), so that a test checks that every committed block is the render of the
-/// committed data. A block is dated and names the command that made it.
+/// _bench_C.json; _realism.json), so that a test checks that every committed block is the render of
+/// the committed data. A block is dated and names the command that made it.
 
 #include <string>
 #include <vector>
@@ -16,10 +17,11 @@ namespace mavmpc {
 
 /// What a block says of the run that made it.
 struct ResultsPageStamp {
-  std::string date;     ///< UTC, YYYY-MM-DD
-  std::string command;  ///< the command line, to run again
-  int seeds = 0;        ///< compare only
-  double wall_s = 0.0;  ///< the whole run
+  std::string date;      ///< UTC, YYYY-MM-DD
+  std::string command;   ///< the command line, to run again
+  int seeds = 0;         ///< compare only
+  bool realism = false;  ///< compare only: every experiment with the realism profile
+  double wall_s = 0.0;   ///< the whole run
   double cpu_s = 0.0;
 };
 
@@ -41,12 +43,12 @@ struct BenchPageRun {
 };
 std::string bench_page_data(const BenchPageRun& run, const ResultsPageStamp& stamp);
 
-/// The block `name` ("compare:results" or "bench:<controller>") rendered from its data's JSON
-/// text. Throws ConfigError for another name.
+/// The block `name` ("compare:results", "compare:realism" or "bench:<controller>") rendered from
+/// its data's JSON text. Throws ConfigError for another name.
 std::string generated_block_markdown(const std::string& name, const std::string& data_json);
 
-/// Where `doc` (FILE) keeps the data of block `name`: FILE's stem + "_compare.json" or
-/// "_bench_<controller>.json", beside it.
+/// Where `doc` (FILE) keeps the data of block `name`: FILE's stem + "_compare.json",
+/// "_realism.json" or "_bench_<controller>.json", beside it.
 std::string generated_block_data_path(const std::string& doc_path, const std::string& name);
 
 /// `doc` with the text of block `name` replaced by `block`. Throws ConfigError naming `where`

@@ -55,4 +55,11 @@ Scenario load_scenario_file(const std::string& path);
 Scenario parse_scenario_yaml(const std::string& text, const std::string& source,
                              const std::string& base_dir);
 
+/// `scenario` flown with the realism profile (docs/simulator.md, "Realism profile"): every model
+/// on with its defaults, and a Gauss-Markov turbulence replaced by the cited Dryden turbulence at
+/// the mean wind's horizontal speed (W20) and 1 m altitude, as the profile's calibration flew it.
+/// A turbulence without a horizontal mean wind of 0.5 m/s or more (Dryden needs one) stays. What
+/// `mavmpc compare --realism` flies; validated (throws ConfigError naming the scenario).
+Scenario with_realism_profile(Scenario scenario);
+
 }  // namespace mavmpc

@@ -49,7 +49,7 @@ struct CompareOptions {
   std::string keep_logs = "one";  ///< "one": log.csv of seed 1 per case; "all": every seed
   bool no_latency = false;
   std::string latency_plot_script = "scripts/plot_latency.py";
-  std::string docs;      ///< a Markdown file whose measured block this run regenerates (--docs)
+  std::vector<std::string> docs;  ///< Markdown files whose compare blocks this run regenerates
   bool realism = false;  ///< every scenario with the realism profile (with_realism_profile)
 };
 
@@ -59,9 +59,31 @@ Scenario load_experiment(const CompareOptions& o, const fs::path& file) {
   return o.realism ? with_realism_profile(s) : s;
 }
 
-// The docs' block this run regenerates.
-std::string docs_block_name(const CompareOptions& o) {
-  return o.realism ? "compare:realism" : "compare:results";
+// The blocks of a --docs file this run regenerates: compare:results and compare:sweeps, or with
+// --realism compare:realism. Throws ConfigError when the file holds none of them, or one the
+// run does not make.
+std::vector<std::string> docs_blocks_of(const CompareOptions& o, const std::string& doc) {
+  std::vector<std::string> mine;
+  for (const std::string& name : docs_block_names(doc)) {
+    if (name.rfind("compare:", 0) != 0) continue;  // another command's (bench:)
+    const bool realism_block = name == "compare:realism";
+    if (realism_block != o.realism) continue;  // the other kind of run's
+    if (name == "compare:sweeps" && o.no_sweeps) {
+      throw ConfigError("--docs " + doc +
+                        ": its compare:sweeps block needs the sweeps: not "
+                        "--no-sweeps");
+    }
+    if (name != "compare:sweeps" && o.sweep_only) {
+      throw ConfigError("--docs " + doc + ": its " + name +
+                        " block needs the paper's experiments: not --sweep-only");
+    }
+    mine.push_back(name);
+  }
+  if (mine.empty()) {
+    throw ConfigError("--docs " + doc + ": holds no block this run makes (" +
+                      (o.realism ? "compare:realism" : "compare:results or compare:sweeps") + ")");
+  }
+  return mine;
 }
 
 const std::vector<std::string> kExperiments = {"hover_no_wind", "hover_wind", "step_x",
@@ -354,7 +376,8 @@ std::string docs_command(const CompareOptions& o, int seeds) {
   if (o.no_plots) c += " --no-plots";
   if (o.realism) c += " --realism";
   for (const std::string& name : o.controllers) c += " --controllers " + name;
-  return c + " --docs " + o.docs;
+  for (const std::string& doc : o.docs) c += " --docs " + doc;
+  return c;
 }
 
 void compare_command(const CompareOptions& given) {
@@ -386,8 +409,9 @@ void compare_command(const CompareOptions& given) {
   }
   if (!o.docs.empty()) {
     // Checked before anything runs: a long run must not end on a file it cannot update.
-    if (o.sweep_only) throw ConfigError("--docs needs the paper's experiments: not --sweep-only");
-    check_docs_block(o.docs, docs_block_name(o));
+    for (const std::string& doc : o.docs) {
+      for (const std::string& name : docs_blocks_of(o, doc)) check_docs_block(doc, name);
+    }
   }
   const bool keep_all = o.keep_logs == "all";
   std::vector<Scenario> scenarios;
@@ -483,7 +507,14 @@ void compare_command(const CompareOptions& given) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     stamp.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     stamp.realism = o.realism;
-    write_docs_block(o.docs, docs_block_name(o), results_page_data(results.dump(), stamp));
+    const std::string text = results.dump();
+    for (const std::string& doc : o.docs) {
+      for (const std::string& name : docs_blocks_of(o, doc)) {
+        write_docs_block(doc, name,
+                         name == "compare:sweeps" ? sweeps_page_data(text, stamp)
+                                                  : results_page_data(text, stamp));
+      }
+    }
   }
 
   int crashed = 0;
@@ -509,10 +540,10 @@ void add_compare_command(CLI::App& app) {
       "results.json, logs and plots");
   c->add_option("--out", opts->out, "Output directory")->required();
   c->add_option("--docs", opts->docs,
-                "Regenerate this Markdown file's measured block (between <!-- compare:results "
-                "--> and <!-- /compare -->, e.g. docs/results.md; with --realism "
-                "compare:realism) from the run, and write the data beside it "
-                "(<name>_compare.json, <name>_realism.json)");
+                "Regenerate this Markdown file's compare blocks from the run (between "
+                "<!-- compare:results --> or <!-- compare:sweeps --> and <!-- /compare -->; "
+                "with --realism <!-- compare:realism -->), and write each block's data beside "
+                "it (<name>_compare_results.json, ...); may be given more than once");
   c->add_flag("--realism", opts->realism,
               "Fly every experiment with the realism profile on (estimator error, vibration, "
               "thrust noise; Dryden turbulence in place of the Gauss-Markov one where there is "

@@ -36,6 +36,10 @@ void write_docs_block(const std::string& doc_path, const std::string& name,
   std::printf("docs: %s (data: %s)\n", doc_path.c_str(), data_file.c_str());
 }
 
+std::vector<std::string> docs_block_names(const std::string& doc_path) {
+  return generated_block_names(read_text(doc_path));
+}
+
 std::string utc_date() {
   const std::time_t now = std::time(nullptr);
   std::tm t{};

@@ -2,6 +2,7 @@
 // --docs of `compare` and `bench`: a generated block of a Markdown page (results_page.hpp).
 
 #include <string>
+#include <vector>
 
 namespace mavmpc::cli {
 
@@ -13,6 +14,10 @@ void check_docs_block(const std::string& doc_path, const std::string& name);
 /// (generated_block_data_path), each file whole; prints both paths.
 void write_docs_block(const std::string& doc_path, const std::string& name,
                       const std::string& data_json);
+
+/// The names of the generated blocks in the file `doc_path` (generated_block_names); throws
+/// ConfigError when it cannot be read.
+std::vector<std::string> docs_block_names(const std::string& doc_path);
 
 /// Today in UTC, YYYY-MM-DD: the date a block carries.
 std::string utc_date();

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "experiment/report_template.hpp"
+#include "experiment/sweeps_internal.hpp"
 #include "mavmpc/core/config_error.hpp"
 
 namespace mavmpc {
@@ -12,6 +13,7 @@ namespace {
 
 constexpr const char* kCompareBlock = "compare:results";
 constexpr const char* kRealismBlock = "compare:realism";
+constexpr const char* kSweepsBlock = "compare:sweeps";
 constexpr const char* kBenchPrefix = "bench:";
 
 // The opening and the closing line of block `name`.
@@ -79,6 +81,16 @@ std::string results_page_data(const std::string& results_json, const ResultsPage
   return data.dump(1) + "\n";
 }
 
+std::string sweeps_page_data(const std::string& results_json, const ResultsPageStamp& stamp) {
+  const nlohmann::json results = nlohmann::json::parse(results_json);
+  if (!results.contains("sweeps") || !results.at("sweeps").contains("findings")) {
+    throw ConfigError("--docs: the run has no sweeps (a --no-sweeps run?)");
+  }
+  const nlohmann::json data = {{"stamp", stamp_json(stamp)},
+                               {"findings", results.at("sweeps").at("findings")}};
+  return data.dump(1) + "\n";
+}
+
 std::string bench_page_data(const BenchPageRun& run, const ResultsPageStamp& stamp) {
   nlohmann::json cases = nlohmann::json::array();
   for (const SolveTimeCase& c : run.cases) {
@@ -105,21 +117,29 @@ std::string generated_block_markdown(const std::string& name, const std::string&
   if (name == kCompareBlock || name == kRealismBlock) {
     return detail::render_template("config/reports/results_page.md", data);
   }
+  if (name == kSweepsBlock) {
+    // The report's sections one level down (under the page's own heading), without plots.
+    std::string sections =
+        "\n" + detail::render_sweeps_report_json(data.at("findings"), /*plots_drawn=*/false);
+    for (std::size_t at = sections.find("\n## "); at != std::string::npos;
+         at = sections.find("\n## ", at + 4)) {
+      sections.insert(at + 1, "#");
+    }
+    return detail::render_template("config/reports/sweeps_page.md", data) + sections.substr(1);
+  }
   if (name.rfind(kBenchPrefix, 0) == 0) {
     return detail::render_template("config/reports/bench_page.md", data);
   }
   throw ConfigError("generated block '" + name + "': allowed: " + kCompareBlock + ", " +
-                    kRealismBlock + ", " + kBenchPrefix + "<controller>");
+                    kRealismBlock + ", " + kSweepsBlock + ", " + kBenchPrefix + "<controller>");
 }
 
 std::string generated_block_data_path(const std::string& doc_path, const std::string& name) {
   namespace fs = std::filesystem;
-  const fs::path doc(doc_path);
-  const std::string suffix = name == kCompareBlock   ? "_compare"
-                             : name == kRealismBlock ? "_realism"
-                                                     : "_bench_" + name.substr(6);
-  fs::path data = doc;
-  data.replace_filename(doc.stem().string() + suffix + ".json");
+  std::string suffix = name;
+  std::replace(suffix.begin(), suffix.end(), ':', '_');
+  fs::path data(doc_path);
+  data.replace_filename(fs::path(doc_path).stem().string() + "_" + suffix + ".json");
   return data.string();
 }
 

@@ -32,5 +32,7 @@ bool flies(const SweepPoint& p, const std::string& controller);
 nlohmann::json sweep_findings_json(const SweepFindings& f);
 /// The sweeps' sections of report.md from the findings (sweeps_report without the runs).
 std::string render_sweeps_report(const SweepFindings& f, bool plots_drawn);
+/// The same from the findings as results.json holds them (sweep_findings_json's).
+std::string render_sweeps_report_json(const nlohmann::json& findings, bool plots_drawn);
 
 }  // namespace mavmpc::detail

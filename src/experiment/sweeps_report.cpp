@@ -24,7 +24,10 @@ std::string section(const char* path, const nlohmann::json& findings, const char
 namespace detail {
 
 std::string render_sweeps_report(const SweepFindings& findings, bool plots_drawn) {
-  const nlohmann::json f = sweep_findings_json(findings);
+  return render_sweeps_report_json(sweep_findings_json(findings), plots_drawn);
+}
+
+std::string render_sweeps_report_json(const nlohmann::json& f, bool plots_drawn) {
   return section("config/reports/sweeps_aggressiveness.md", f, "aggressiveness", plots_drawn) +
          section("config/reports/sweeps_step.md", f, "step", plots_drawn) +
          section("config/reports/sweeps_ablation.md", f, "ablation", plots_drawn) +

@@ -15,6 +15,7 @@
 
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/experiment/results_page.hpp"
+#include "support/file_text.hpp"
 
 namespace mavmpc {
 namespace {
@@ -23,13 +24,6 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 const fs::path kDocs = fs::path(MAVMPC_SOURCE_DIR) / "docs";
 
 TEST(ResultsPage, CommittedBlocksAreTheRenderOfTheCommittedData) {
@@ -37,10 +31,10 @@ TEST(ResultsPage, CommittedBlocksAreTheRenderOfTheCommittedData) {
   for (const auto& entry : fs::directory_iterator(kDocs)) {
     if (entry.path().extension() != ".md") continue;
     const std::string path = entry.path().string();
-    const std::string doc = read(path);
+    const std::string doc = test::file_text(path);
     for (const std::string& name : generated_block_names(doc)) {
       blocks[entry.path().filename().string()].push_back(name);
-      const std::string data = read(generated_block_data_path(path, name));
+      const std::string data = test::file_text(generated_block_data_path(path, name));
       ASSERT_FALSE(data.empty()) << generated_block_data_path(path, name) << " is missing";
       EXPECT_EQ(generated_block(doc, name, path), generated_block_markdown(name, data))
           << path << ", " << name << ": regenerate with the command the block names";
@@ -48,13 +42,14 @@ TEST(ResultsPage, CommittedBlocksAreTheRenderOfTheCommittedData) {
   }
   const std::map<std::string, std::vector<std::string>> expected = {
       {"results.md", {"compare:results", "bench:lmpc", "bench:nmpc"}},
-      {"simulator.md", {"compare:realism"}}};
+      {"simulator.md", {"compare:realism"}},
+      {"sweeps.md", {"compare:sweeps"}}};
   EXPECT_EQ(blocks, expected);
 }
 
 // The committed data with one figure of each table replaced by a value no run gives.
 nlohmann::json marked_data() {
-  nlohmann::json d = nlohmann::json::parse(read(kDocs / "results_compare.json"));
+  nlohmann::json d = nlohmann::json::parse(test::file_text(kDocs / "results_compare_results.json"));
   d["hover_no_wind"][1]["total_cm"] = {{"mean", 12.3456}, {"std", 0.25}, {"show_std", true}};
   d["aggressive"][2]["total_cm"] = {{"mean", 98.765}, {"std", 0.0}, {"show_std", false}};
   d["step"][0]["rise_s"] = {{"mean", 4.321}, {"std", 0.0}, {"show_std", false}};
@@ -69,6 +64,18 @@ TEST(ResultsPage, RendersTheFiguresItIsGiven) {
   EXPECT_THAT(page, HasSubstr("| 12.35 ± 0.25 |"));
   EXPECT_THAT(page, HasSubstr("| 98.77 |"));
   EXPECT_THAT(page, HasSubstr("| rise time 10–90 % [s] | 1.6 | 1.0 | 4.32 |"));
+}
+
+TEST(ResultsPage, SweepsBlockIsTheReportsSectionsOneLevelDown) {
+  const std::string path = (kDocs / "sweeps.md").string();
+  const std::string data = test::file_text(generated_block_data_path(path, "compare:sweeps"));
+  const std::string block = generated_block_markdown("compare:sweeps", data);
+  EXPECT_THAT(block, HasSubstr("\n### Aggressiveness sweep"));
+  EXPECT_THAT(block, HasSubstr("\n### Step sweep"));
+  EXPECT_THAT(block, HasSubstr("\n### Ablation"));
+  EXPECT_THAT(block, Not(HasSubstr("\n## ")));
+  EXPECT_THAT(block, Not(HasSubstr("](plots/")));  // the run's plots are not beside the page
+  EXPECT_THROW(sweeps_page_data(R"({"findings": {}})", ResultsPageStamp{}), ConfigError);
 }
 
 TEST(ResultsPage, LeavesOutTheExperimentsThatDidNotRun) {
@@ -110,9 +117,11 @@ TEST(ResultsPage, ABlockGoesBetweenItsOwnMarkersOnly) {
   }
   EXPECT_THROW(generated_block_markdown("compare:other", "{}"), ConfigError);
   EXPECT_EQ(generated_block_data_path("docs/results.md", "compare:results"),
-            "docs/results_compare.json");
+            "docs/results_compare_results.json");
   EXPECT_EQ(generated_block_data_path("docs/results.md", "bench:nmpc"),
             "docs/results_bench_nmpc.json");
+  EXPECT_EQ(generated_block_data_path("docs/sweeps.md", "compare:sweeps"),
+            "docs/sweeps_compare_sweeps.json");
 }
 
 TEST(ResultsPage, BenchBlockShowsEachCaseItIsGiven) {

@@ -2,7 +2,7 @@
 /// \file The generated blocks of docs/results.md. A block stands between "<!-- NAME -->" and
 /// "<!-- /KIND -->" lines (KIND is NAME up to its colon): `mavmpc compare --docs FILE` renders
 /// config/reports/results_page.md from the run's findings into the block `compare:results`
-/// (`compare:realism` with --realism), and
+/// (`compare:realism` with --realism) and the sweeps' report sections into `compare:sweeps`, and
 /// `mavmpc bench --controller C --docs FILE` config/reports/bench_page.md from its timings into
 /// `bench:C`. Each writes the data it rendered beside the file (FILE's stem, then _compare.json or
 /// _bench_C.json; _realism.json), so that a test checks that every committed block is the render of
@@ -31,6 +31,10 @@ struct ResultsPageStamp {
 /// --sweep-only run).
 std::string results_page_data(const std::string& results_json, const ResultsPageStamp& stamp);
 
+/// The data of the sweeps' block (`compare:sweeps`, JSON text): the sweeps' findings of
+/// compare's results.json. Throws ConfigError when the run had no sweeps.
+std::string sweeps_page_data(const std::string& results_json, const ResultsPageStamp& stamp);
+
 /// The data of a bench block (JSON text): the controller, its grid and QP path, and each case's
 /// update(), feedback and preparation times.
 struct BenchPageRun {
@@ -47,8 +51,8 @@ std::string bench_page_data(const BenchPageRun& run, const ResultsPageStamp& sta
 /// its data's JSON text. Throws ConfigError for another name.
 std::string generated_block_markdown(const std::string& name, const std::string& data_json);
 
-/// Where `doc` (FILE) keeps the data of block `name`: FILE's stem + "_compare.json",
-/// "_realism.json" or "_bench_<controller>.json", beside it.
+/// Where `doc` (FILE) keeps the data of block `name`: beside it, FILE's stem + "_" + the name
+/// with '_' for ':' + ".json" (docs/results_compare_results.json).
 std::string generated_block_data_path(const std::string& doc_path, const std::string& name);
 
 /// `doc` with the text of block `name` replaced by `block`. Throws ConfigError naming `where`

@@ -11,6 +11,7 @@
 #include "core/text_format.hpp"
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/core/output_files.hpp"
+#include "support/file_text.hpp"
 
 namespace mavmpc {
 namespace {
@@ -24,13 +25,6 @@ fs::path fresh_dir(const std::string& name) {
                      ("mavmpc_output_files_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 TEST(OutputDirectoryLock, SecondHolderIsRefusedNamingDirectoryAndHolder) {
@@ -76,9 +70,9 @@ TEST(AtomicFile, OldFileStaysWholeUntilCommitAndUncommittedLeavesNothing) {
   {
     AtomicFile f(target);
     f.stream() << "new, half written";
-    EXPECT_EQ(read(target), "old\n");  // a reader still sees the whole old file
-  }                                    // destroyed without commit: a killed writer
-  EXPECT_EQ(read(target), "old\n");
+    EXPECT_EQ(test::file_text(target), "old\n");  // a reader still sees the whole old file
+  }                                               // destroyed without commit: a killed writer
+  EXPECT_EQ(test::file_text(target), "old\n");
   int entries = 0;
   for (const auto& e : fs::directory_iterator(dir)) entries += e.path() == target ? 0 : 1;
   EXPECT_EQ(entries, 0) << "the temporary was left behind";
@@ -87,7 +81,7 @@ TEST(AtomicFile, OldFileStaysWholeUntilCommitAndUncommittedLeavesNothing) {
     f.stream() << "new\n";
     f.commit();
   }
-  EXPECT_EQ(read(target), "new\n");
+  EXPECT_EQ(test::file_text(target), "new\n");
   fs::remove_all(dir);
 }
 
@@ -128,7 +122,7 @@ TEST(RemoveOutputs, AFolderWithoutTheMarkerIsRefusedAndNothingIsRemoved) {
     EXPECT_THAT(e.what(), AllOf(HasSubstr((dir / "runs").string() + ": not removed"),
                                 HasSubstr(kOutputMarkerName)));
   }
-  EXPECT_EQ(read(dir / "runs" / "my_precious.txt"), "the user's");
+  EXPECT_EQ(test::file_text(dir / "runs" / "my_precious.txt"), "the user's");
   EXPECT_TRUE(fs::exists(dir / "report.md")) << "a refusal must leave everything as it was";
   fs::remove_all(dir);
 }

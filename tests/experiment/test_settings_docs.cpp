@@ -13,18 +13,12 @@
 
 #include "experiment/settings_docs.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "support/file_text.hpp"
 
 namespace mavmpc {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 constexpr const char* kRegenerate =
     "MAVMPC_UPDATE_DOCS=1 build/ci/tests/mavmpc_test_experiment "
@@ -35,7 +29,7 @@ TEST(SettingsDocs, CommittedTablesAreTheGeneratedOnes) {
   std::set<std::string> seen;
   for (const auto& entry : fs::directory_iterator(fs::path(MAVMPC_SOURCE_DIR) / "docs")) {
     if (entry.path().extension() != ".md") continue;
-    const std::string text = read(entry.path());
+    const std::string text = test::file_text(entry.path());
     for (std::size_t at = text.find("<!-- settings:"); at != std::string::npos;
          at = text.find("<!-- settings:", at + 1)) {
       const std::size_t name_at = at + std::string("<!-- settings:").size();

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fuzz_entry.hpp"
+#include "support/file_text.hpp"
 
 namespace mavmpc {
 namespace {
@@ -21,13 +22,6 @@ namespace fs = std::filesystem;
 using fuzz::Target;
 
 const fs::path kSource = MAVMPC_SOURCE_DIR;
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::vector<fs::path> files_in(const fs::path& dir) {
   std::vector<fs::path> out;
@@ -69,7 +63,7 @@ std::vector<fs::path> seeds_of(Target t) {
 
 // Runs one input through the entry; a contract violation or a slow load fails the test.
 fuzz::Outcome check(Target t, const fs::path& file) {
-  const std::string text = read(file);
+  const std::string text = test::file_text(file);
   const auto start = std::chrono::steady_clock::now();
   const fuzz::Outcome o = fuzz::run_one(t, text);
   const double seconds =

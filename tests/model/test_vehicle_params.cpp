@@ -11,6 +11,7 @@
 
 #include "mavmpc/core/config_error.hpp"
 #include "mavmpc/model/vehicle_params.hpp"
+#include "support/file_text.hpp"
 
 namespace mavmpc {
 namespace {
@@ -18,16 +19,9 @@ namespace {
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 const std::string kNeoPath = std::string(MAVMPC_SOURCE_DIR) + "/config/vehicles/neo.yaml";
 
-std::string neo_text() { return read_file(kNeoPath); }
+std::string neo_text() { return test::file_text(kNeoPath); }
 
 // Replaces the first line that starts (after indentation) with "key:" by "key: value".
 std::string with_value(std::string text, const std::string& key, const std::string& value) {

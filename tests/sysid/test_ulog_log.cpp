@@ -16,6 +16,7 @@
 #include "mavmpc/sysid/autopilot_log.hpp"
 #include "mavmpc/sysid/ulog_log.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/file_text.hpp"
 
 namespace mavmpc {
 namespace {
@@ -25,13 +26,6 @@ using ::testing::HasSubstr;
 const std::string kData = std::string(MAVMPC_SOURCE_DIR) + "/tests/data/sysid/ulog/";
 const std::string kSmall = kData + "sample_log_small.ulg";
 const std::string kAppended = kData + "sample_appended_multiple.ulg";
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// The independent reader's view of a file (and of the window [from, to] if given).
 nlohmann::json reference(const std::string& path, const std::string& window = "") {
@@ -69,7 +63,7 @@ void expect_same_samples(const AttitudeLog& log, const nlohmann::json& ref) {
 
 TEST(UlogLog, SampleLogMatchesTheIndependentReader) {
   const nlohmann::json ref = reference(kSmall);
-  const UlogLog log(read_file(kSmall), "sample_log_small.ulg");
+  const UlogLog log(test::file_text(kSmall), "sample_log_small.ulg");
   EXPECT_EQ(log.version(), 1);
   EXPECT_EQ(log.data_message_count(), ref["data_messages"].get<std::size_t>());
   EXPECT_EQ(log.formats().size(), ref["formats"].get<std::size_t>());
@@ -89,7 +83,7 @@ TEST(UlogLog, SampleLogMatchesTheIndependentReader) {
 }
 
 TEST(UlogAttitude, SampleFlightSegmentIsTheArmedSpan) {
-  const AutopilotAttitudeLog log = parse_ulog_attitude_log(read_file(kSmall), "small.ulg");
+  const AutopilotAttitudeLog log = parse_ulog_attitude_log(test::file_text(kSmall), "small.ulg");
   const nlohmann::json all = reference(kSmall);
   ASSERT_EQ(all["armed_spans"].size(), 1u);
   const double armed_from = all["armed_spans"][0][0].get<double>();
@@ -116,13 +110,13 @@ TEST(UlogAttitude, WindowMatchesTheIndependentReader) {
   FlightLogWindow w;
   w.from_s = 21.0;
   w.to_s = 24.5;
-  const AutopilotAttitudeLog log = parse_ulog_attitude_log(read_file(kSmall), "small.ulg", w);
+  const AutopilotAttitudeLog log = parse_ulog_attitude_log(test::file_text(kSmall), "small.ulg", w);
   EXPECT_EQ(log.segment_reason, "--from/--to");
   expect_same_samples(log.attitude, reference(kSmall, "21 24.5"));
 }
 
 TEST(UlogAttitude, AppendedDataAndTheOlderScalarThrust) {
-  const std::string bytes = read_file(kAppended);
+  const std::string bytes = test::file_text(kAppended);
   const nlohmann::json ref = reference(kAppended);
   ASSERT_EQ(ref["appended_offsets"].size(), 3u);
   const UlogLog log(bytes, "appended.ulg");
@@ -160,7 +154,7 @@ TEST(UlogLog, NoAllocationPerDataMessage) {
     return std::make_pair(allocations, log.data_message_count());
   };
   const auto few = allocations_to_visit(small_log());
-  const auto many = allocations_to_visit(read_file(kSmall));
+  const auto many = allocations_to_visit(test::file_text(kSmall));
   EXPECT_GT(many.second, 100 * few.second);
   // The walk's msg_id table and the callback's wrapper, whatever the number of messages.
   EXPECT_EQ(many.first, few.first);
@@ -289,7 +283,7 @@ TEST(UlogLog, EveryTruncationIsACleanError) {
   }
   EXPECT_GT(cut_inside, whole.size() * 9 / 10);
   // And the real sample, cut every 401 bytes through its definitions and first data.
-  const std::string sample = read_file(kSmall);
+  const std::string sample = test::file_text(kSmall);
   for (std::size_t n = 0; n < 120000; n += 401) {
     ASSERT_THAT(error_of(sample.substr(0, n)), HasSubstr("f.ulg")) << n;
   }

@@ -59,4 +59,13 @@ void read_required_fields(const YamlMap& m, const Fields& fields, S* s) {
   });
 }
 
+/// A struct whose keys are required but those flagged kSettingOptionalKey, read from m
+/// (defaults, then read_required_fields): for read_maps' list entries and such sub-sections.
+template <class S>
+S read_required(const YamlMap& m) {
+  S s{};
+  read_required_fields(m, S::fields(), &s);
+  return s;
+}
+
 }  // namespace mavmpc::detail

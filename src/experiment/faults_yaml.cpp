@@ -15,19 +15,11 @@ namespace mavmpc {
 // are FaultSettings::validate()'s (and Gust::validate()'s), rethrown at the field's line.
 void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   FaultSettings& f = s->faults;
-  // A list entry or a sub-section whose keys are required (but those flagged optional).
-  const auto required = [](auto defaults) {
-    return [defaults](const detail::YamlMap& e) {
-      auto entry = defaults;
-      detail::read_required_fields(e, decltype(entry)::fields(), &entry);
-      return entry;
-    };
-  };
   if (m.has("odometry")) {
     const detail::YamlMap om = m.map("odometry");
     detail::read_fields(om, FaultSettings::odometry_fields(), &f);
-    om.read_maps("gaps", &f.gaps, required(OdometryGap{}));
-    om.read_maps("outliers", &f.outliers, required(OdometryOutlier{}));
+    om.read_maps("gaps", &f.gaps, detail::read_required<OdometryGap>);
+    om.read_maps("outliers", &f.outliers, detail::read_required<OdometryOutlier>);
     om.finish();
     s->sensor.latency_s += f.extra_latency_s;
     s->sensor.latency_jitter_s = f.latency_jitter_s;
@@ -56,12 +48,12 @@ void faults_from_yaml(const detail::YamlMap& m, Scenario* s) {
   }
   if (m.has("rotor_failure")) {
     const detail::YamlMap rm = m.map("rotor_failure");
-    f.rotor_failure = required(RotorFailure{})(rm);
+    f.rotor_failure = detail::read_required<RotorFailure>(rm);
     rm.finish();
   }
   if (m.has("reference_jump")) {
     const detail::YamlMap jm = m.map("reference_jump");
-    f.reference_jump = required(ReferenceJump{})(jm);
+    f.reference_jump = detail::read_required<ReferenceJump>(jm);
     jm.finish();
     s->trajectory = with_reference_fault(s->trajectory, f);
   }

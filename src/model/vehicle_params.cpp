@@ -167,10 +167,8 @@ VehicleParams vehicle_from_map(const detail::YamlMap& m) {
   g.finish();
   if (m.has("mavlink")) {
     const detail::YamlMap k = m.map("mavlink");
-    ThrottleMapSettings t;
-    detail::read_required_fields(k, ThrottleMapSettings::fields(), &t);
+    p.mavlink = detail::read_required<ThrottleMapSettings>(k);
     k.finish();
-    p.mavlink = t;
   }
 
   m.finish();

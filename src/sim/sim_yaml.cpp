@@ -10,11 +10,7 @@ namespace mavmpc {
 WindSettings wind_from_yaml(const detail::YamlMap& m) {
   WindSettings w;
   detail::read_fields(m, WindSettings::fields(), &w);
-  m.read_maps("gusts", &w.gusts, [](const detail::YamlMap& g) {
-    Gust gust;
-    detail::read_required_fields(g, Gust::fields(), &gust);
-    return gust;
-  });
+  m.read_maps("gusts", &w.gusts, detail::read_required<Gust>);
   m.finish();
   m.validate_at(w, m.source());
   return w;

@@ -1,6 +1,4 @@
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <memory>
 #include <string>
 
@@ -46,8 +44,7 @@ QpMethod parse_qp_method(const std::string& m) {
 }
 
 void bench_command(const BenchOptions& o) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
+  const DocsStampClock clock;
   const std::string block = "bench:" + o.controller;
   if (!o.docs.empty()) check_docs_block(o.docs, block);
   Scenario scenario = load_scenario_file(
@@ -88,19 +85,15 @@ void bench_command(const BenchOptions& o) {
       "update = feedback (state in -> command out) + preparation (for the next tick) [us].\n");
   std::printf("max is dominated by the operating system on a shared machine; read p50 and p99.\n");
   if (!o.docs.empty()) {
-    BenchPageRun run{controller->name(),
-                     controller->horizon_steps(),
-                     controller->horizon_dt_s(),
-                     qp_method,
-                     o.repetitions,
-                     cases};
-    ResultsPageStamp stamp;
-    stamp.date = utc_date();
-    stamp.command = docs_command(o);
-    stamp.wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    stamp.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-    write_docs_block(o.docs, block, bench_page_data(run, stamp));
+    BenchPageRun run;
+    run.controller = controller->name();
+    run.split = dynamic_cast<const NonlinearMpc*>(controller.get()) != nullptr;
+    run.horizon_steps = controller->horizon_steps();
+    run.dt_s = controller->horizon_dt_s();
+    run.qp_method = qp_method;
+    run.repetitions = o.repetitions;
+    run.cases = cases;
+    write_docs_block(o.docs, block, bench_page_data(run, clock.stamp(docs_command(o))));
   }
 }
 

@@ -1,9 +1,7 @@
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -381,8 +379,7 @@ std::string docs_command(const CompareOptions& o, int seeds) {
 }
 
 void compare_command(const CompareOptions& given) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
+  const DocsStampClock clock;
   CompareOptions o = given;
   o.config_dir = shipped_or_given(o.config_dir, CompareOptions().config_dir);
   o.faults_dir = shipped_or_given(o.faults_dir, CompareOptions().faults_dir);
@@ -398,6 +395,10 @@ void compare_command(const CompareOptions& given) {
     }
   }
   if (o.faults) {
+    // The campaign flies its own scenarios as they are and writes faults.md: neither option
+    // would change anything, so neither is taken silently.
+    if (!o.docs.empty()) throw ConfigError("--docs: not with --faults (it writes faults.md)");
+    if (o.realism) throw ConfigError("--realism: not with --faults (the fault scenarios' own)");
     fault_campaign_command(o);
     return;
   }
@@ -499,13 +500,8 @@ void compare_command(const CompareOptions& given) {
   // Last: a report.md is there only when everything it describes is.
   write_text(out / "report.md", report);
   if (!o.docs.empty()) {
-    ResultsPageStamp stamp;
-    stamp.date = utc_date();
-    stamp.command = docs_command(o, seeds);
+    ResultsPageStamp stamp = clock.stamp(docs_command(o, seeds));
     stamp.seeds = seeds;
-    stamp.wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    stamp.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     stamp.realism = o.realism;
     const std::string text = results.dump();
     for (const std::string& doc : o.docs) {

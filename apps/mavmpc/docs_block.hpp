@@ -1,8 +1,12 @@
 #pragma once
 // --docs of `compare` and `bench`: a generated block of a Markdown page (results_page.hpp).
 
+#include <chrono>
+#include <ctime>
 #include <string>
 #include <vector>
+
+#include "mavmpc/experiment/results_page.hpp"
 
 namespace mavmpc::cli {
 
@@ -19,7 +23,16 @@ void write_docs_block(const std::string& doc_path, const std::string& name,
 /// ConfigError when it cannot be read.
 std::vector<std::string> docs_block_names(const std::string& doc_path);
 
-/// Today in UTC, YYYY-MM-DD: the date a block carries.
-std::string utc_date();
+/// The clocks a block's stamp reads, started at construction (the start of the command).
+class DocsStampClock {
+ public:
+  DocsStampClock();
+  /// Today's date (UTC, YYYY-MM-DD), the command, and the wall and CPU time since construction.
+  ResultsPageStamp stamp(const std::string& command) const;
+
+ private:
+  std::chrono::steady_clock::time_point wall_start_;
+  std::clock_t cpu_start_;
+};
 
 }  // namespace mavmpc::cli

@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "core/text_file.hpp"
 #include "experiment/report_template.hpp"
 #include "experiment/sweeps_internal.hpp"
 #include "mavmpc/core/config_error.hpp"
+#include "mavmpc/core/output_files.hpp"
 
 namespace mavmpc {
 namespace {
@@ -107,7 +109,7 @@ std::string bench_page_data(const BenchPageRun& run, const ResultsPageStamp& sta
                                {"qp_method", run.qp_method},
                                {"has_qp", !run.qp_method.empty()},
                                {"repetitions", run.repetitions},
-                               {"split", run.controller == "nmpc"},
+                               {"split", run.split},
                                {"cases", cases}};
   return data.dump(1) + "\n";
 }
@@ -168,6 +170,25 @@ std::vector<std::string> generated_block_names(const std::string& doc) {
   std::vector<std::string> names;
   for (const auto& f : found) names.push_back(f.second);
   return names;
+}
+
+std::vector<std::string> generated_block_names_in(const std::string& doc_path) {
+  return generated_block_names(detail::read_text_file(doc_path, "page"));
+}
+
+void check_generated_block_in(const std::string& doc_path, const std::string& name) {
+  generated_block(detail::read_text_file(doc_path, "page"), name, doc_path);
+}
+
+std::string write_generated_block_in(const std::string& doc_path, const std::string& name,
+                                     const std::string& data_json) {
+  const std::string updated =
+      with_generated_block(detail::read_text_file(doc_path, "page"), name,
+                           generated_block_markdown(name, data_json), doc_path);
+  const std::string data_file = generated_block_data_path(doc_path, name);
+  write_file_atomically(data_file, data_json);
+  write_file_atomically(doc_path, updated);
+  return data_file;
 }
 
 }  // namespace mavmpc

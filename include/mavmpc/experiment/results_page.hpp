@@ -39,6 +39,7 @@ std::string sweeps_page_data(const std::string& results_json, const ResultsPageS
 /// update(), feedback and preparation times.
 struct BenchPageRun {
   std::string controller;
+  bool split = false;  ///< the controller times its feedback and its preparation apart (NMPC)
   int horizon_steps = 0;
   double dt_s = 0.0;
   std::string qp_method;  ///< "" for the PID
@@ -66,5 +67,16 @@ std::string generated_block(const std::string& doc, const std::string& name,
 
 /// The names of the generated blocks in `doc`, in order.
 std::vector<std::string> generated_block_names(const std::string& doc);
+
+// The same on files (the page read with the loaders' checks, written whole): what --docs does.
+/// The names of the generated blocks in the page at `doc_path`.
+std::vector<std::string> generated_block_names_in(const std::string& doc_path);
+/// Throws ConfigError unless the page at `doc_path` holds block `name` once: checked before a
+/// long run, so that it cannot end on a page it cannot update.
+void check_generated_block_in(const std::string& doc_path, const std::string& name);
+/// Renders block `name` from `data_json` into the page at `doc_path` and writes the data beside
+/// it (generated_block_data_path), each file whole. Returns the data file's path.
+std::string write_generated_block_in(const std::string& doc_path, const std::string& name,
+                                     const std::string& data_json);
 
 }  // namespace mavmpc
